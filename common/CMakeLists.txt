@@ -1,0 +1,6 @@
+add_library(heritage_common STATIC
+  error.cpp
+  log.cpp
+)
+target_include_directories(heritage_common PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(heritage_common PUBLIC heritage_warnings)

@@ -1,0 +1,3 @@
+target_sources(heritage_engine PRIVATE
+  device_limits.cpp
+)

@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# Heritage's front door. Two commands:
+#   ./run.sh demo   install what is missing, build Release, run the main job
+#   ./run.sh test   install what is missing, build the ASan+UBSan preset, run ctest
+set -euo pipefail
+cd "$(dirname "$0")"
+
+usage() { echo "usage: ./run.sh demo|test" >&2; exit 2; }
+
+install_packages() {
+  local missing=()
+  while read -r pkg; do
+    [[ -z "$pkg" || "$pkg" == \#* ]] && continue
+    dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed" || missing+=("$pkg")
+  done < packages.txt
+  ((${#missing[@]} == 0)) && return 0
+  echo "run.sh: installing ${#missing[@]} Debian packages: ${missing[*]}"
+  local sudo=()
+  [[ $(id -u) -ne 0 ]] && sudo=(sudo)
+  "${sudo[@]}" apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+}
+
+build() {  # $1 = preset
+  cmake --preset "$1" >/dev/null
+  cmake --build --preset "$1" -j "$(nproc)"
+}
+
+cmd=${1:-}
+case "$cmd" in
+  demo)
+    install_packages
+    build release
+    exec ./scripts/demo.sh build/release/heritage
+    ;;
+  test)
+    install_packages
+    build asan
+    # GL tests need a display: run the whole suite under one Xvfb server.
+    if [[ -z "${DISPLAY:-}" ]]; then
+      exec xvfb-run -a -s "-screen 0 1280x1024x24" ctest --preset asan -j "$(nproc)"
+    fi
+    exec ctest --preset asan -j "$(nproc)"
+    ;;
+  *) usage ;;
+esac

@@ -1,0 +1,99 @@
+#include "study/store/audit.hpp"
+
+#include <openssl/evp.h>
+
+#include <array>
+
+namespace heritage::study::store {
+
+namespace {
+
+const std::string kGenesisHash(64, '0');
+
+std::string row_hash(const std::string& prev_hash, std::int64_t seq, const AuditEntry& e) {
+  std::string material;
+  const char sep = '\x1f';
+  material.append(prev_hash).push_back(sep);
+  material.append(std::to_string(seq)).push_back(sep);
+  material.append(e.at_utc).push_back(sep);
+  material.append(e.actor).push_back(sep);
+  material.append(e.action).push_back(sep);
+  material.append(e.subject).push_back(sep);
+  material.append(e.details_json);
+  return sha256_hex(material);
+}
+
+}  // namespace
+
+std::string sha256_hex(std::string_view bytes) {
+  std::array<unsigned char, EVP_MAX_MD_SIZE> digest{};
+  unsigned int length = 0;
+  CHECK_EQ(EVP_Digest(bytes.data(), bytes.size(), digest.data(), &length, EVP_sha256(), nullptr), 1);
+  static const char* hex = "0123456789abcdef";
+  std::string out;
+  out.reserve(2 * length);
+  for (unsigned int i = 0; i < length; ++i) {
+    out.push_back(hex[digest[i] >> 4]);
+    out.push_back(hex[digest[i] & 0xf]);
+  }
+  return out;
+}
+
+Result<std::int64_t> append_audit(Database& db, const AuditEntry& entry) {
+  auto last = db.prepare("SELECT seq, hash FROM audit_log ORDER BY seq DESC LIMIT 1");
+  HERITAGE_TRY(last);
+  auto row = last->step();
+  HERITAGE_TRY(row);
+  std::int64_t seq = 1;
+  std::string prev = kGenesisHash;
+  if (*row) {
+    seq = last->column_int(0) + 1;
+    prev = last->column_text(1);
+  }
+  auto ins = db.prepare(
+      "INSERT INTO audit_log (seq, at_utc, actor, action, subject, details_json, prev_hash, hash) "
+      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
+  HERITAGE_TRY(ins);
+  ins->bind(1, seq)
+      .bind(2, entry.at_utc)
+      .bind(3, entry.actor)
+      .bind(4, entry.action)
+      .bind(5, entry.subject)
+      .bind(6, entry.details_json)
+      .bind(7, prev)
+      .bind(8, row_hash(prev, seq, entry));
+  HERITAGE_TRY(ins->run());
+  return seq;
+}
+
+Result<AuditVerification> verify_audit(Database& db) {
+  auto q = db.prepare(
+      "SELECT seq, at_utc, actor, action, subject, details_json, prev_hash, hash FROM audit_log ORDER BY seq");
+  HERITAGE_TRY(q);
+  AuditVerification v;
+  std::string prev = kGenesisHash;
+  std::int64_t expected_seq = 1;
+  for (;;) {
+    auto row = q->step();
+    HERITAGE_TRY(row);
+    if (!*row) break;
+    ++v.rows;
+    const std::int64_t seq = q->column_int(0);
+    AuditEntry e{q->column_text(1), q->column_text(2), q->column_text(3), q->column_text(4), q->column_text(5)};
+    const std::string stored_prev = q->column_text(6);
+    const std::string stored_hash = q->column_text(7);
+    auto broken = [&](std::string why) {
+      v.first_broken_seq = seq;
+      v.problem = std::move(why);
+      return v;
+    };
+    if (seq != expected_seq) return broken("sequence gap: expected row " + std::to_string(expected_seq));
+    if (stored_prev != prev) return broken("prev_hash does not match the previous row's hash");
+    if (row_hash(prev, seq, e) != stored_hash) return broken("row content does not match its hash");
+    prev = stored_hash;
+    ++expected_seq;
+  }
+  return v;
+}
+
+}  // namespace heritage::study::store

@@ -1,0 +1,117 @@
+// RAII owners for an SQLite connection and its prepared statements, and the
+// opening policy every Heritage database gets: WAL, synchronous=FULL, a busy
+// timeout, foreign keys on, an integrity check, and a 0600 file. This is the
+// only code that calls sqlite3_* directly; everything above it goes through
+// Database and Statement. Not thread-safe: one Database per thread.
+#pragma once
+
+#include <sqlite3.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "common/result.hpp"
+
+namespace heritage::study::store {
+
+using common::Result;
+using common::Status;
+
+struct SqliteCloser {
+  void operator()(sqlite3* db) const { sqlite3_close_v2(db); }
+};
+struct StatementFinalizer {
+  void operator()(sqlite3_stmt* s) const { sqlite3_finalize(s); }
+};
+
+class Statement {
+ public:
+  explicit Statement(std::unique_ptr<sqlite3_stmt, StatementFinalizer> stmt, std::string file)
+      : stmt_(std::move(stmt)), file_(std::move(file)) {}
+
+  // Binders take 1-based parameter indices, as sqlite3_bind_* does.
+  Statement& bind(int index, std::int64_t value);
+  Statement& bind(int index, int value) { return bind(index, static_cast<std::int64_t>(value)); }
+  Statement& bind(int index, double value);
+  Statement& bind(int index, std::string_view text);
+  Statement& bind(int index, const char* text) { return bind(index, std::string_view(text)); }
+  Statement& bind(int index, const std::string& text) { return bind(index, std::string_view(text)); }
+  Statement& bind_blob(int index, std::span<const std::byte> blob);
+  Statement& bind_null(int index);
+  template <typename T>
+  Statement& bind(int index, const std::optional<T>& value) {
+    return value ? bind(index, *value) : bind_null(index);
+  }
+
+  // Steps once. Returns true when a row is available, false when done.
+  Result<bool> step();
+  // Steps to completion, expecting no rows (INSERT/UPDATE/DDL).
+  Status run();
+  void reset();
+
+  int column_count() const;
+  bool is_null(int col) const;
+  std::int64_t column_int(int col) const;
+  double column_double(int col) const;
+  std::string column_text(int col) const;
+  std::vector<std::byte> column_blob(int col) const;
+
+ private:
+  std::unique_ptr<sqlite3_stmt, StatementFinalizer> stmt_;
+  std::string file_;
+};
+
+struct OpenOptions {
+  bool create = false;          // create the file (mode 0600) if it does not exist
+  bool must_not_exist = false;  // refuse an existing file (study init)
+  bool read_only = false;
+  int busy_timeout_ms = 10000;
+  bool integrity_check = true;  // PRAGMA integrity_check on open
+};
+
+class Database {
+ public:
+  static Result<Database> open(const std::filesystem::path& path, const OpenOptions& options);
+
+  Status exec(std::string_view sql);  // statements without parameters (DDL, PRAGMA)
+  Result<Statement> prepare(std::string_view sql);
+  std::int64_t last_insert_rowid() const;
+  int changes() const;
+  const std::string& path() const { return path_; }
+  sqlite3* handle() const { return db_.get(); }
+
+  // Runs PRAGMA integrity_check; the error lists what SQLite found.
+  Status check_integrity();
+
+ private:
+  Database(std::unique_ptr<sqlite3, SqliteCloser> db, std::string path) : db_(std::move(db)), path_(std::move(path)) {}
+  std::unique_ptr<sqlite3, SqliteCloser> db_;
+  std::string path_;
+};
+
+// A transaction that rolls back unless commit() succeeds. `immediate` takes
+// the write lock up front (BEGIN IMMEDIATE), so two writers never interleave
+// a read-then-write.
+class Transaction {
+ public:
+  static Result<Transaction> begin(Database& db, bool immediate = true);
+  Transaction(Transaction&& other) noexcept : db_(other.db_) { other.db_ = nullptr; }
+  Transaction& operator=(Transaction&&) = delete;
+  ~Transaction();
+  Status commit();
+
+ private:
+  explicit Transaction(Database& db) : db_(&db) {}
+  Database* db_;
+};
+
+// The SQLite error of the last call on db, as an Error naming the file.
+common::Error sqlite_error(sqlite3* db, const std::string& file, std::string_view what);
+
+}  // namespace heritage::study::store

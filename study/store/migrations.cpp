@@ -1,0 +1,64 @@
+#include "study/store/migrations.hpp"
+
+#include <cstdlib>
+#include <string>
+
+namespace heritage::study::store {
+
+std::vector<Migration> known_migrations() {
+  std::vector<Migration> out;
+  for (const auto& m : embedded_migrations()) {
+    const std::string file = m.file_name;
+    CHECK(file.size() > 8 && file[3] == '_');
+    Migration mig{std::atoi(file.substr(0, 3).c_str()), file.substr(4, file.size() - 8), m.sql};
+    CHECK_EQ(mig.version, static_cast<int>(out.size()) + 1);  // contiguous from 001
+    out.push_back(std::move(mig));
+  }
+  return out;
+}
+
+int latest_schema_version() { return static_cast<int>(known_migrations().size()); }
+
+Result<int> schema_version(Database& db) {
+  auto has = db.prepare("SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = 'schema_version'");
+  HERITAGE_TRY(has);
+  auto row = has->step();
+  HERITAGE_TRY(row);
+  if (has->column_int(0) == 0) return 0;
+  auto q = db.prepare("SELECT coalesce(max(version), 0) FROM schema_version");
+  HERITAGE_TRY(q);
+  auto r = q->step();
+  HERITAGE_TRY(r);
+  return static_cast<int>(q->column_int(0));
+}
+
+Status migrate(Database& db, int target, std::vector<Migration> migrations) {
+  const int latest = static_cast<int>(migrations.size());
+  if (target < 0) target = latest;
+  CHECK_LE(target, latest);
+  auto current = schema_version(db);
+  HERITAGE_TRY(current);
+  if (*current > latest)
+    return common::bad_input(db.path(), "schema_version",
+                             "database schema version " + std::to_string(*current) +
+                                 " is newer than this build of heritage knows (" + std::to_string(latest) +
+                                 "); use a newer heritage");
+  HERITAGE_TRY(db.exec(
+      "CREATE TABLE IF NOT EXISTS schema_version (version INTEGER PRIMARY KEY, name TEXT NOT NULL, "
+      "applied_utc TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%SZ','now')))"));
+  for (int v = *current + 1; v <= target; ++v) {
+    const Migration& m = migrations[static_cast<size_t>(v - 1)];
+    auto tx = Transaction::begin(db);
+    HERITAGE_TRY(tx);
+    if (auto s = db.exec(m.sql); !s.ok())
+      return common::failure(db.path(), "migration " + std::to_string(v) + " (" + m.name + ")", s.error().reason);
+    auto ins = db.prepare("INSERT INTO schema_version (version, name) VALUES (?1, ?2)");
+    HERITAGE_TRY(ins);
+    ins->bind(1, v).bind(2, m.name);
+    HERITAGE_TRY(ins->run());
+    HERITAGE_TRY(tx->commit());
+  }
+  return {};
+}
+
+}  // namespace heritage::study::store

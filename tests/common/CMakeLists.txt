@@ -1,0 +1,1 @@
+heritage_add_test_suite(heritage_common_tests SOURCES result_test.cpp LIBS heritage_common)

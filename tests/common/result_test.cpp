@@ -1,0 +1,58 @@
+#include "common/result.hpp"
+
+#include "tests/support/fixture.hpp"
+
+namespace heritage::common {
+namespace {
+
+class ResultTest : public testing::HeritageTest {};
+
+Result<int> parse_positive(int x) {
+  if (x <= 0) return bad_input("p.json", "/design/target_n", "must be positive");
+  return x;
+}
+
+Status twice(int x, int& out) {
+  auto r = parse_positive(x);
+  HERITAGE_TRY(r);
+  out = 2 * *r;
+  return {};
+}
+
+TEST_F(ResultTest, CarriesValueOrError) {
+  auto good = parse_positive(3);
+  ASSERT_TRUE(good.ok());
+  EXPECT_EQ(*good, 3);
+  auto bad = parse_positive(-1);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.error().message(), "p.json:/design/target_n: must be positive");
+  EXPECT_EQ(bad.error().exit_code(), 2);
+}
+
+TEST_F(ResultTest, TryPropagates) {
+  int out = 0;
+  EXPECT_TRUE(twice(4, out).ok());
+  EXPECT_EQ(out, 8);
+  Status s = twice(0, out);
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.error().field, "/design/target_n");
+}
+
+TEST_F(ResultTest, MessageElidesEmptyParts) {
+  EXPECT_EQ(failure("", "", "database is locked").message(), "database is locked");
+  EXPECT_EQ(failure("a.db", "", "locked").message(), "a.db: locked");
+  EXPECT_EQ(failure("a.db", "", "locked").exit_code(), 1);
+}
+
+TEST_F(ResultTest, CheckAbortsWithOperands) {
+  EXPECT_DEATH({ CHECK_LT(5, 3); }, "CHECK failed: 5 < 3 with 5 = 5, 3 = 3");
+}
+
+TEST_F(ResultTest, FixtureCatchesExpectedWarning) {
+  expect_warning("low disk");
+  log().warning("low disk space on /work");
+  EXPECT_EQ(records().size(), 1u);
+}
+
+}  // namespace
+}  // namespace heritage::common
