@@ -14,6 +14,7 @@ target_sources(heritage_study PRIVATE
   database.cpp
   migrations.cpp
   audit.cpp
+  study_store.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/migrations_embedded.cpp
 )
 find_package(OpenSSL REQUIRED)

@@ -1,0 +1,96 @@
+#include "study/store/study_store.hpp"
+
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include "study/store/audit.hpp"
+#include "study/store/migrations.hpp"
+
+namespace heritage::study::store {
+
+namespace {
+
+common::Status write_rows(Database& db, const Protocol& protocol, const CreateOptions& options) {
+  auto tx = Transaction::begin(db);
+  HERITAGE_TRY(tx);
+  auto study = db.prepare(
+      "INSERT INTO study (id, protocol_id, title, seed, created_utc, tool_version) VALUES (1, ?1, ?2, ?3, ?4, ?5)");
+  HERITAGE_TRY(study);
+  study->bind(1, protocol.id)
+      .bind(2, protocol.title)
+      .bind(3, static_cast<std::int64_t>(protocol.seed))
+      .bind(4, options.at_utc)
+      .bind(5, kToolVersion);
+  HERITAGE_TRY(study->run());
+  const std::string digest = sha256_hex(protocol.source_text);
+  auto snap = db.prepare("INSERT INTO protocol_snapshot (sha256, source_path, json, loaded_utc) VALUES (?1, ?2, ?3, ?4)");
+  HERITAGE_TRY(snap);
+  snap->bind(1, digest).bind(2, protocol.source_path.string()).bind(3, protocol.source_text).bind(4, options.at_utc);
+  HERITAGE_TRY(snap->run());
+  if (options.populate) HERITAGE_TRY(options.populate(db, protocol));
+  nlohmann::json details = {{"protocol_id", protocol.id}, {"protocol_sha256", digest}, {"seed", protocol.seed},
+                            {"target_n", protocol.target_n}, {"tool_version", kToolVersion}};
+  HERITAGE_TRY(append_audit(db, {options.at_utc, options.actor, "study_init", protocol.id, details.dump()}));
+  return tx->commit();
+}
+
+}  // namespace
+
+common::Status create_study(const std::filesystem::path& path, const Protocol& protocol, const CreateOptions& options) {
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec))
+    return common::bad_input(path.string(), "", "already exists; refusing to overwrite a study database");
+  const auto parent = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
+  if (!std::filesystem::is_directory(parent, ec))
+    return common::bad_input(path.string(), "", "folder '" + parent.string() + "' does not exist");
+  const auto tmp = parent / ("." + path.filename().string() + ".creating-" + std::to_string(::getpid()));
+  auto cleanup = [&] {
+    for (const char* suffix : {"", "-wal", "-shm", "-journal"}) std::filesystem::remove(tmp.string() + suffix, ec);
+  };
+  cleanup();
+  {
+    auto db = Database::open(tmp, OpenOptions{.create = true, .must_not_exist = true});
+    if (!db.ok()) {
+      cleanup();
+      return db.error();
+    }
+    common::Status s = migrate(*db);
+    if (s.ok()) s = write_rows(*db, protocol, options);
+    if (s.ok()) s = db->exec("PRAGMA wal_checkpoint(TRUNCATE)");
+    if (!s.ok()) {
+      cleanup();
+      common::Error e = s.error();
+      e.file = e.file == tmp.string() ? path.string() : e.file;
+      return e;
+    }
+  }  // closed: the WAL is checkpointed and removed
+  // link() + unlink() refuses to replace a file that appeared meanwhile.
+  if (::link(tmp.c_str(), path.c_str()) != 0) {
+    cleanup();
+    return common::failure(path.string(), "", "cannot move the new database into place");
+  }
+  cleanup();
+  return {};
+}
+
+common::Result<Database> open_study(const std::filesystem::path& path, bool read_only) {
+  auto db = Database::open(path, OpenOptions{.read_only = read_only});
+  HERITAGE_TRY(db);
+  auto version = schema_version(*db);
+  HERITAGE_TRY(version);
+  if (*version == 0) return common::bad_input(path.string(), "", "is not a Heritage study database (no schema_version)");
+  if (*version > latest_schema_version() || !read_only) HERITAGE_TRY(migrate(*db));
+  return db;
+}
+
+common::Result<std::string> protocol_snapshot(Database& db) {
+  auto q = db.prepare("SELECT json FROM protocol_snapshot ORDER BY id LIMIT 1");
+  HERITAGE_TRY(q);
+  auto row = q->step();
+  HERITAGE_TRY(row);
+  if (!*row) return common::bad_input(db.path(), "protocol_snapshot", "has no protocol snapshot");
+  return q->column_text(0);
+}
+
+}  // namespace heritage::study::store
