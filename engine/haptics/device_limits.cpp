@@ -1,5 +1,6 @@
 #include "engine/haptics/device_limits.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -9,7 +10,9 @@ WallCheck check_wall(const DeviceLimits& device, double stiffness_N_per_m, doubl
   WallCheck c;
   c.stiffness_N_per_m = stiffness_N_per_m;
   c.damping_Ns_per_m = damping_Ns_per_m;
-  c.required_damping_Ns_per_m = stiffness_N_per_m * device.servo_period_s / 2.0 + std::fabs(damping_Ns_per_m);
+  const double lag_s = device.servo_period_s / 2.0 + device.transport_delay_s;
+  c.required_damping_Ns_per_m = stiffness_N_per_m * lag_s + std::fabs(damping_Ns_per_m);
+  c.max_passive_stiffness_N_per_m = std::max(0.0, (device.device_damping_Ns_per_m - std::fabs(damping_Ns_per_m)) / lag_s);
   c.passive = device.device_damping_Ns_per_m > c.required_damping_Ns_per_m;
   c.within_nominal_stiffness = stiffness_N_per_m <= device.nominal_max_stiffness_N_per_m;
   c.within_nominal_damping = std::fabs(damping_Ns_per_m) <= device.nominal_max_damping_Ns_per_m;

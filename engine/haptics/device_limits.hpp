@@ -21,6 +21,9 @@ struct DeviceLimits {
   double max_velocity_m_per_s;         // [m/s] software velocity limit
   double device_damping_Ns_per_m;      // [N*s/m] physical viscous damping b of the mechanism
   double servo_period_s;               // [s] T of the force loop
+  // [s] delay between sampling the position and the force taking effect,
+  // beyond the zero-order hold. 0 is Colgate's model (sample, compute, hold).
+  double transport_delay_s = 0.0;
 };
 
 // The 3D Systems Touch. Force limits from FACTS.md (3.3 N peak, 0.88 N
@@ -35,15 +38,18 @@ inline constexpr DeviceLimits touch_limits() {
 struct WallCheck {
   double stiffness_N_per_m = 0;        // K being checked
   double damping_Ns_per_m = 0;         // B being checked (virtual)
-  double required_damping_Ns_per_m = 0;  // K T / 2 + |B|
-  bool passive = false;                // Colgate-Brown: b_device > K T / 2 + |B|
+  double required_damping_Ns_per_m = 0;  // K (T / 2 + T_d) + |B|
+  double max_passive_stiffness_N_per_m = 0;  // the largest K that is passive with this B
+  bool passive = false;                // Colgate-Brown: b_device > K T / 2 + |B| (T_d = 0)
   bool within_nominal_stiffness = false;
   bool within_nominal_damping = false;
   bool ok() const { return passive && within_nominal_stiffness && within_nominal_damping; }
   std::string explanation;             // one sentence saying why, for the user
 };
 
-// Colgate & Brown's sampled-wall passivity condition and the vendor limits.
+// Colgate & Brown's sampled-wall passivity condition, b > K T / 2 + |B|, with
+// a transport delay T_d adding K T_d to the right-hand side (Diolaiti et al.,
+// IEEE T-RO 22(2), 2006), and the vendor limits.
 WallCheck check_wall(const DeviceLimits& device, double stiffness_N_per_m, double damping_Ns_per_m);
 
 }  // namespace heritage::engine::haptics
