@@ -1,8 +1,374 @@
-// Registers the analysis subcommands: anova, analyze, power, check-summary (issue 3).
+// Registers the analysis subcommands (issue 3): anova (a CSV), analyze (a
+// study database, the design its protocol declares), power (noncentral F)
+// and check-summary (reported mean +- SD against reported p). Outputs are
+// written only after the analysis succeeded, so bad input writes nothing.
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "analysis/anova.hpp"
+#include "analysis/consistency.hpp"
+#include "analysis/csv.hpp"
+#include "analysis/dataset.hpp"
+#include "analysis/descriptives.hpp"
+#include "analysis/power.hpp"
+#include "analysis/r_script.hpp"
+#include "analysis/report.hpp"
+#include "analysis/study_dataset.hpp"
+#include "analysis/svg_plot.hpp"
 #include "study/cli/commands.hpp"
 
 namespace heritage::cli {
 
-void add_analysis_commands(CLI::App& /*app*/, Context& /*ctx*/) {}
+namespace {
+
+using namespace heritage::analysis;
+
+std::vector<std::string> split_commas(const std::string& s) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char c : s) {
+    if (c == ',') {
+      if (!cur.empty()) out.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  if (!cur.empty()) out.push_back(cur);
+  return out;
+}
+
+common::Result<Format> format_of(const std::string& name) {
+  if (auto f = parse_format(name)) return *f;
+  return common::bad_input("--format", "", "unknown format '" + name + "' (text, json, csv, markdown, latex)");
+}
+
+common::Result<SsType> ss_type_of(int t) {
+  if (t < 1 || t > 3) return common::bad_input("--ss-type", "", "must be 1, 2 or 3");
+  return static_cast<SsType>(t);
+}
+
+// Writes text to a file; a failure to write is exit 1.
+common::Status write_file(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) return common::failure(path, "", "cannot open for writing");
+  out << text;
+  out.close();
+  if (!out) return common::failure(path, "", "write failed");
+  return {};
+}
+
+// Everything one analysis of one dv produces.
+struct AnalysisOutput {
+  AnovaTable anova;
+  Descriptives descriptives;
+  std::optional<std::vector<ArmTaskRow>> arm_table;
+  std::optional<std::vector<SimpleEffect>> simple;
+  std::optional<BrownForsythe> levene;
+};
+
+common::Result<AnalysisOutput> analyse(const Dataset& data, SsType type) {
+  auto table = run_anova(data, type);
+  if (!table) return table.error();
+  AnalysisOutput out;
+  out.anova = std::move(*table);
+  const CellData cells = cell_data(data);
+  out.descriptives = describe(cells);
+  const bool two_level_arm = !data.between.empty() && data.between[0].levels.size() == 2 &&
+                             (data.within || data.between.size() == 2);
+  if (two_level_arm) {
+    auto rows = arm_task_table(data);
+    if (rows) out.arm_table = std::move(*rows);
+    auto se = simple_effects(data);
+    if (se) out.simple = std::move(*se);
+  }
+  if (cells.values.size() >= 2) {
+    bool all_two = true;
+    for (const auto& v : cells.values) all_two = all_two && v.size() >= 2;
+    if (all_two) out.levene = brown_forsythe(cells.values);
+  }
+  return out;
+}
+
+nlohmann::json to_json(const AnalysisOutput& a) {
+  nlohmann::json j = analysis::to_json(a.anova);
+  j["descriptives"] = analysis::to_json(a.descriptives);
+  if (a.arm_table) j["arm_task_table"] = analysis::to_json(*a.arm_table);
+  if (a.simple) j["simple_effects"] = analysis::to_json(*a.simple);
+  if (a.levene) {
+    nlohmann::json l{{"F", a.levene->F}, {"df1", a.levene->df1}, {"df2", a.levene->df2}};
+    l["p"] = analysis::to_json(a.levene->p);
+    j["brown_forsythe"] = l;
+  }
+  return j;
+}
+
+void write_output(std::ostream& os, const AnalysisOutput& a, Format format) {
+  if (format == Format::json) {
+    os << to_json(a).dump(2) << '\n';
+    return;
+  }
+  write_anova(os, a.anova, format);
+  if (format == Format::csv) return;  // one table per CSV stream
+  os << '\n';
+  write_descriptives(os, a.descriptives, format);
+  if (a.arm_table && !a.arm_table->empty()) {
+    os << '\n';
+    write_arm_task_table(os, *a.arm_table, a.anova.dv, format);
+  }
+  if (a.simple && !a.simple->empty()) {
+    os << '\n';
+    write_simple_effects(os, *a.simple, format);
+  }
+  if (a.levene && format != Format::latex)
+    os << "\nBrown-Forsythe test of equal variances: F(" << a.levene->df1 << ", " << a.levene->df2
+       << ") = " << a.levene->F << ", p = " << a.levene->p.text() << '\n';
+}
+
+struct AnovaOptions {
+  std::string csv, dv, subject, between, within, format = "text", input = "exact", svg, r_script;
+  int ss_type = 3;
+};
+
+int run_anova_command(Context& ctx, const AnovaOptions& o) {
+  auto format = format_of(o.format);
+  if (!format) return ctx.fail(format.error());
+  auto type = ss_type_of(o.ss_type);
+  if (!type) return ctx.fail(type.error());
+  if (o.input != "exact" && o.input != "double")
+    return ctx.fail(common::bad_input("--input", "", "must be exact or double"));
+  DatasetSpec spec;
+  spec.dv = o.dv;
+  spec.subject = o.subject;
+  spec.between = split_commas(o.between);
+  if (!o.within.empty()) spec.within = o.within;
+  spec.input = o.input == "exact" ? NumericInput::exact_decimal : NumericInput::plain_double;
+  if (spec.between.size() > 2) return ctx.fail(common::bad_input("--between", "", "at most two between factors"));
+  if (spec.between.empty() && !spec.within)
+    return ctx.fail(common::bad_input("--between", "", "name a between factor (--between) or a within factor (--within)"));
+  auto table = read_csv(o.csv);
+  if (!table) return ctx.fail(table.error());
+  auto data = dataset_from_csv(*table, spec);
+  if (!data) return ctx.fail(data.error());
+  auto result = analyse(*data, *type);
+  if (!result) return ctx.fail(result.error());
+  std::ostringstream svg;
+  if (!o.svg.empty()) {
+    Descriptives d = result->descriptives;
+    if (d.factors.size() != 2)
+      return ctx.fail(common::bad_input("--svg", "", "an interaction plot needs two factors"));
+    auto st = write_interaction_svg(svg, d, PlotSpec{"Interaction: " + d.factors[0] + " x " + d.factors[1], o.dv});
+    if (!st) return ctx.fail(st.error());
+  }
+  std::ostringstream rs;
+  if (!o.r_script.empty()) {
+    RScriptSpec r;
+    r.csv_path = o.csv;
+    r.dv = o.dv;
+    r.subject = o.subject;
+    r.between = spec.between;
+    r.within = spec.within;
+    r.ss_type = *type;
+    write_r_script(rs, r);
+  }
+  if (!o.svg.empty())
+    if (auto st = write_file(o.svg, svg.str()); !st) return ctx.fail(st.error());
+  if (!o.r_script.empty())
+    if (auto st = write_file(o.r_script, rs.str()); !st) return ctx.fail(st.error());
+  write_output(ctx.out, *result, *format);
+  return 0;
+}
+
+struct AnalyzeOptions {
+  std::string db, dv, format = "text", svg_dir;
+  int ss_type = 3;
+};
+
+int run_analyze_command(Context& ctx, const AnalyzeOptions& o) {
+  auto format = format_of(o.format);
+  if (!format) return ctx.fail(format.error());
+  auto type = ss_type_of(o.ss_type);
+  if (!type) return ctx.fail(type.error());
+  auto data = load_study_data(o.db);
+  if (!data) return ctx.fail(data.error());
+  if (data->rows.empty())
+    return ctx.fail(common::failure(o.db, "trial_metric",
+                                    "the study has no completed trials with metrics yet: nothing to analyse"));
+  std::vector<std::string> metrics = data->metrics;
+  if (!o.dv.empty()) metrics = {o.dv};
+  std::vector<std::pair<std::string, AnalysisOutput>> outputs;
+  for (const auto& m : metrics) {
+    auto ds = study_dataset(*data, m);
+    if (!ds) return ctx.fail(ds.error());
+    auto a = analyse(*ds, *type);
+    if (!a) return ctx.fail(a.error());
+    outputs.emplace_back(m, std::move(*a));
+  }
+  if (!o.svg_dir.empty())
+    for (const auto& [m, a] : outputs) {
+      if (a.descriptives.factors.size() != 2) continue;
+      std::ostringstream svg;
+      auto st = write_interaction_svg(svg, a.descriptives, PlotSpec{m + ": " + a.descriptives.factors[0] + " x " +
+                                                                       a.descriptives.factors[1], m});
+      if (!st) return ctx.fail(st.error());
+      if (auto w = write_file(o.svg_dir + "/" + m + ".svg", svg.str()); !w) return ctx.fail(w.error());
+    }
+  if (*format == Format::json) {
+    if (!o.dv.empty()) {
+      nlohmann::json j = to_json(outputs[0].second);
+      j["db"] = o.db;
+      ctx.out << j.dump(2) << '\n';
+    } else {
+      nlohmann::json arr = nlohmann::json::array();
+      for (const auto& [m, a] : outputs) arr.push_back(to_json(a));
+      ctx.out << nlohmann::json{{"db", o.db}, {"protocol_id", data->design.protocol_id}, {"analyses", arr}}.dump(2)
+              << '\n';
+    }
+    return 0;
+  }
+  for (size_t i = 0; i < outputs.size(); ++i) {
+    if (i) ctx.out << '\n';
+    write_output(ctx.out, outputs[i].second, *format);
+  }
+  return 0;
+}
+
+struct PowerOptions {
+  double f = 0.0, alpha = 0.05, target = 0.0, df = 1.0, rho = 0.5, epsilon = 1.0;
+  long long n = 0;
+  int groups = 2, measurements = 2;
+  std::string design = "between", format = "text";
+};
+
+int run_power_command(Context& ctx, const PowerOptions& o) {
+  auto format = format_of(o.format);
+  if (!format) return ctx.fail(format.error());
+  if (o.groups < 1) return ctx.fail(common::bad_input("--groups", "", "must be at least 1"));
+  PowerDesign design;
+  if (o.design == "between") {
+    design = BetweenDesign{o.df, static_cast<size_t>(o.groups)};
+  } else if (o.design == "within-between") {
+    if (o.measurements < 1) return ctx.fail(common::bad_input("--measurements", "", "must be at least 2"));
+    design = WithinBetweenDesign{static_cast<size_t>(o.groups), static_cast<size_t>(o.measurements), o.rho, o.epsilon};
+  } else {
+    return ctx.fail(common::bad_input("--design", "", "must be between or within-between"));
+  }
+  if ((o.n > 0) == (o.target > 0.0))
+    return ctx.fail(common::bad_input("--n", "", "give exactly one of --n (to get power) or --power (to get N)"));
+  auto r = o.n > 0 ? power_at(design, o.f, o.alpha, static_cast<size_t>(o.n)) : sample_size_for(design, o.f, o.alpha, o.target);
+  if (!r) return ctx.fail(r.error());
+  if (*format == Format::json) {
+    ctx.out << nlohmann::json{{"design", o.design}, {"f", o.f}, {"alpha", o.alpha}, {"total_n", r->total_n},
+                              {"power", r->power}, {"lambda", r->lambda}, {"df1", r->df1}, {"df2", r->df2},
+                              {"critical_F", r->critical_F}}
+                   .dump(2)
+            << '\n';
+    return 0;
+  }
+  TextTable t;
+  t.caption = o.n > 0 ? "Power (noncentral F)" : "Sample size (noncentral F)";
+  t.header = {"design", "f", "alpha", "total N", "power", "lambda", "df1", "df2", "critical F"};
+  t.numeric = {false, true, true, true, true, true, true, true, true};
+  auto g = [](double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+  };
+  t.rows.push_back({o.design, g(o.f), g(o.alpha), std::to_string(r->total_n), g(r->power), g(r->lambda), g(r->df1),
+                    g(r->df2), g(r->critical_F)});
+  write_table(ctx.out, t, *format);
+  return 0;
+}
+
+int run_check_summary(Context& ctx, const std::string& file, const std::string& format_name, bool strict) {
+  auto format = format_of(format_name);
+  if (!format) return ctx.fail(format.error());
+  std::ifstream in(file);
+  if (!in) return ctx.fail(common::bad_input(file, "", "cannot open the file"));
+  nlohmann::json doc = nlohmann::json::parse(in, nullptr, false);
+  if (doc.is_discarded()) return ctx.fail(common::bad_input(file, "", "not valid JSON"));
+  auto checks = check_summaries(doc, file);
+  if (!checks) return ctx.fail(checks.error());
+  size_t flagged = 0;
+  for (const auto& c : *checks) flagged += c.consistent ? 0 : 1;
+  if (*format == Format::json) {
+    nlohmann::json arr = nlohmann::json::array();
+    for (const auto& c : *checks) {
+      nlohmann::json g = nlohmann::json::array();
+      for (const auto& x : c.groups) g.push_back({{"name", x.name}, {"mean", x.mean}, {"sd", x.sd}, {"n", x.n}});
+      arr.push_back({{"where", c.where}, {"groups", g}, {"test", c.test}, {"statistic", c.statistic}, {"df1", c.df1},
+                     {"df2", c.df2}, {"p", c.p}, {"p_min", c.p_min}, {"p_max", c.p_max},
+                     {"reported", !c.reported.empty()}, {"consistent", c.consistent}, {"verdict", c.verdict}});
+    }
+    ctx.out << nlohmann::json{{"file", file}, {"checks", arr}, {"flagged", flagged}}.dump(2) << '\n';
+  } else {
+    for (const auto& c : *checks) {
+      ctx.out << c.where << ": ";
+      for (size_t i = 0; i < c.groups.size(); ++i)
+        ctx.out << (i ? " vs " : "") << c.groups[i].name << " " << c.groups[i].mean << " ± " << c.groups[i].sd
+                << " (n=" << c.groups[i].n << ")";
+      ctx.out << "\n  " << c.verdict << '\n';
+    }
+    ctx.out << flagged << " of " << checks->size() << " comparisons flagged\n";
+  }
+  if (strict && flagged > 0) ctx.exit_code = 1;
+  return ctx.exit_code;
+}
+
+}  // namespace
+
+void add_analysis_commands(CLI::App& app, Context& ctx) {
+  auto anova_opts = std::make_shared<AnovaOptions>();
+  CLI::App* anova = app.add_subcommand("anova", "ANOVA of a long-format CSV (one-way, two-way between, or mixed)");
+  anova->add_option("--csv", anova_opts->csv, "long-format CSV file (RFC 4180, header row; empty or NA = missing)")->required();
+  anova->add_option("--dv", anova_opts->dv, "dependent-variable column")->required();
+  anova->add_option("--subject", anova_opts->subject, "subject column")->required();
+  anova->add_option("--between", anova_opts->between, "between-subjects factor column(s): A or A,B");
+  anova->add_option("--within", anova_opts->within, "within-subjects factor column");
+  anova->add_option("--ss-type", anova_opts->ss_type, "sums of squares type: 1, 2 or 3 (default 3, as SPSS)");
+  anova->add_option("--format", anova_opts->format, "text, json, csv, markdown or latex");
+  anova->add_option("--input", anova_opts->input, "exact (exact-decimal centring, default) or double");
+  anova->add_option("--svg", anova_opts->svg, "also write an interaction plot (SVG) to this file");
+  anova->add_option("--r-script", anova_opts->r_script, "also write an R (afex/car) script reproducing the analysis");
+  anova->callback([&ctx, anova_opts] { run_anova_command(ctx, *anova_opts); });
+
+  auto analyze_opts = std::make_shared<AnalyzeOptions>();
+  CLI::App* analyze = app.add_subcommand("analyze", "analyse a study database with the design its protocol declares");
+  analyze->add_option("--db", analyze_opts->db, "study database")->required();
+  analyze->add_option("--dv", analyze_opts->dv, "metric to analyse (default: every metric)");
+  analyze->add_option("--format", analyze_opts->format, "text, json, csv, markdown or latex");
+  analyze->add_option("--ss-type", analyze_opts->ss_type, "sums of squares type: 1, 2 or 3 (default 3)");
+  analyze->add_option("--svg-dir", analyze_opts->svg_dir, "also write one interaction plot per metric into this folder");
+  analyze->callback([&ctx, analyze_opts] { run_analyze_command(ctx, *analyze_opts); });
+
+  auto power_opts = std::make_shared<PowerOptions>();
+  CLI::App* power = app.add_subcommand("power", "power or sample size of an F test (noncentral F, G*Power conventions)");
+  power->add_option("--f", power_opts->f, "Cohen's effect size f")->required();
+  power->add_option("--alpha", power_opts->alpha, "significance level (default 0.05)");
+  power->add_option("--n", power_opts->n, "total sample size: report the power");
+  power->add_option("--power", power_opts->target, "target power: report the smallest total N");
+  power->add_option("--design", power_opts->design, "between (fixed effects, main effects and interactions) or within-between");
+  power->add_option("--df", power_opts->df, "numerator df of the effect (between design)");
+  power->add_option("--groups", power_opts->groups, "number of cells (between) or groups (within-between)");
+  power->add_option("--measurements", power_opts->measurements, "levels of the within factor (within-between)");
+  power->add_option("--rho", power_opts->rho, "correlation among repeated measures (within-between, default 0.5)");
+  power->add_option("--epsilon", power_opts->epsilon, "nonsphericity correction (within-between, default 1)");
+  power->add_option("--format", power_opts->format, "text or json");
+  power->callback([&ctx, power_opts] { run_power_command(ctx, *power_opts); });
+
+  auto summary_file = std::make_shared<std::string>();
+  auto summary_format = std::make_shared<std::string>("text");
+  auto strict = std::make_shared<bool>(false);
+  CLI::App* check = app.add_subcommand("check-summary", "check reported p-values against reported mean ± SD and n");
+  check->add_option("file", *summary_file, "JSON file of summaries (e.g. shared/reference/seed-tables.json)")->required();
+  check->add_option("--format", *summary_format, "text or json");
+  check->add_flag("--strict", *strict, "exit 1 when a reported p is flagged");
+  check->callback([&ctx, summary_file, summary_format, strict] { run_check_summary(ctx, *summary_file, *summary_format, *strict); });
+}
 
 }  // namespace heritage::cli

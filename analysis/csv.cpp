@@ -1,0 +1,131 @@
+#include "analysis/csv.hpp"
+
+#include <fstream>
+#include <sstream>
+
+namespace heritage::analysis {
+
+std::optional<size_t> CsvTable::column(std::string_view name) const {
+  for (size_t i = 0; i < header_.size(); ++i)
+    if (header_[i] == name) return i;
+  return std::nullopt;
+}
+
+std::string_view trim_cell(std::string_view cell) {
+  while (!cell.empty() && (cell.front() == ' ' || cell.front() == '\t')) cell.remove_prefix(1);
+  while (!cell.empty() && (cell.back() == ' ' || cell.back() == '\t')) cell.remove_suffix(1);
+  return cell;
+}
+
+bool is_missing_cell(std::string_view cell) {
+  cell = trim_cell(cell);
+  return cell.empty() || cell == "NA";
+}
+
+common::Result<CsvTable> parse_csv(std::string text, std::string file_name) {
+  CsvTable table;
+  table.file_ = std::move(file_name);
+  table.buffer_ = std::make_unique<std::string>(std::move(text));
+  const std::string& s = *table.buffer_;
+  size_t pos = 0;
+  if (s.size() >= 3 && static_cast<unsigned char>(s[0]) == 0xEF && static_cast<unsigned char>(s[1]) == 0xBB &&
+      static_cast<unsigned char>(s[2]) == 0xBF)
+    pos = 3;
+  std::uint32_t line = 1;
+  std::vector<std::string_view> row;
+  size_t expected = 0;
+  bool have_header = false;
+  const size_t n = s.size();
+
+  while (pos < n) {
+    const std::uint32_t row_line = line;
+    row.clear();
+    // Skip blank lines between records.
+    if (s[pos] == '\n' || (s[pos] == '\r' && pos + 1 < n && s[pos + 1] == '\n')) {
+      pos += s[pos] == '\r' ? 2 : 1;
+      ++line;
+      continue;
+    }
+    for (;;) {
+      if (pos < n && s[pos] == '"') {
+        const std::uint32_t quote_line = line;
+        const size_t start = ++pos;
+        bool escaped = false;
+        for (;;) {
+          if (pos >= n)
+            return common::bad_input(table.file_, std::to_string(quote_line) + ":" + std::to_string(row.size() + 1),
+                                     "unterminated quoted field");
+          if (s[pos] == '"') {
+            if (pos + 1 < n && s[pos + 1] == '"') {
+              escaped = true;
+              pos += 2;
+              continue;
+            }
+            break;
+          }
+          if (s[pos] == '\n') ++line;
+          ++pos;
+        }
+        std::string_view raw(s.data() + start, pos - start);
+        ++pos;  // closing quote
+        if (escaped) {
+          std::string un;
+          un.reserve(raw.size());
+          for (size_t i = 0; i < raw.size(); ++i) {
+            un.push_back(raw[i]);
+            if (raw[i] == '"') ++i;
+          }
+          table.unescaped_.push_back(std::move(un));
+          raw = table.unescaped_.back();
+        }
+        row.push_back(raw);
+        if (pos < n && s[pos] != ',' && s[pos] != '\n' && s[pos] != '\r')
+          return common::bad_input(table.file_, std::to_string(line) + ":" + std::to_string(row.size()),
+                                   "text after a closing quote");
+      } else {
+        const size_t start = pos;
+        while (pos < n && s[pos] != ',' && s[pos] != '\n' && s[pos] != '\r') ++pos;
+        row.emplace_back(s.data() + start, pos - start);
+      }
+      if (pos < n && s[pos] == ',') {
+        ++pos;
+        continue;
+      }
+      if (pos < n && s[pos] == '\r') ++pos;
+      if (pos < n && s[pos] == '\n') ++pos;
+      ++line;
+      break;
+    }
+    if (!have_header) {
+      for (auto v : row) table.header_.emplace_back(trim_cell(v));
+      expected = row.size();
+      have_header = true;
+      continue;
+    }
+    if (row.size() != expected)
+      return common::bad_input(table.file_, std::to_string(row_line),
+                               "row has " + std::to_string(row.size()) + " fields but the header has " +
+                                   std::to_string(expected));
+    table.cells_.insert(table.cells_.end(), row.begin(), row.end());
+    table.lines_.push_back(row_line);
+  }
+  if (!have_header) return common::bad_input(table.file_, "1", "the file is empty (no header row)");
+  return table;
+}
+
+common::Result<CsvTable> read_csv(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return common::bad_input(path.string(), "", "cannot open the file");
+  std::string text;
+  in.seekg(0, std::ios::end);
+  const auto size = in.tellg();
+  if (size > 0) {
+    text.resize(static_cast<size_t>(size));
+    in.seekg(0);
+    in.read(text.data(), size);
+  }
+  if (!in && !in.eof()) return common::failure(path.string(), "", "read error");
+  return parse_csv(std::move(text), path.string());
+}
+
+}  // namespace heritage::analysis

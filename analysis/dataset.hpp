@@ -1,0 +1,63 @@
+// analysis::Dataset: long-format data (one row per observation) with a
+// numeric dependent variable, up to two between-subjects factors, an optional
+// within-subjects factor and an optional subject factor. Built from a CSV
+// table or from a study database (study_dataset.hpp). The dependent variable
+// is held either exactly centred (exact-decimal input) or as parsed doubles.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "analysis/csv.hpp"
+#include "common/result.hpp"
+
+namespace heritage::analysis {
+
+enum class NumericInput {
+  exact_decimal,  // parse the text exactly, remove a common decimal offset, then round once
+  plain_double,   // std::from_chars straight to double
+};
+
+// A categorical column. Levels are sorted (as R sorts factor levels);
+// codes[i] indexes levels.
+struct Factor {
+  std::string name;
+  std::vector<std::string> levels;
+  std::vector<std::uint32_t> codes;
+};
+
+struct Dataset {
+  std::string source;                  // the file or database the data came from (for messages)
+  std::string dv_name;
+  std::vector<double> dv;              // value - dv_offset for every row (never NaN: missing rows are dropped)
+  double dv_offset = 0.0;              // add back to recover the data (means)
+  std::string dv_offset_text;          // the offset as exact decimal text ("0" for plain input)
+  bool dv_exact = false;               // true when every value went through exact centring without rounding
+  NumericInput input = NumericInput::exact_decimal;
+  std::vector<Factor> between;         // 0, 1 or 2 factors
+  std::optional<Factor> within;
+  std::optional<Factor> subject;
+  std::vector<std::uint32_t> lines;    // source line of each row (0 when not from a file)
+  size_t dropped_missing = 0;          // rows dropped because the dv or a factor was missing
+
+  size_t rows() const { return dv.size(); }
+};
+
+struct DatasetSpec {
+  std::string dv;
+  std::optional<std::string> subject;
+  std::vector<std::string> between;
+  std::optional<std::string> within;
+  NumericInput input = NumericInput::exact_decimal;
+};
+
+// Bad input: a named column that is not in the header, a dv cell that is not
+// a number (file:line:column), or no rows left.
+common::Result<Dataset> dataset_from_csv(const CsvTable& table, const DatasetSpec& spec);
+
+// Builds a factor from level names given row by row (levels sorted).
+Factor make_factor(std::string name, const std::vector<std::string>& values);
+
+}  // namespace heritage::analysis

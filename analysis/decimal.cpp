@@ -1,0 +1,222 @@
+#include "analysis/decimal.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <limits>
+
+namespace heritage::analysis {
+
+namespace {
+
+constexpr int kMaxDigits = 18;
+
+constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                             1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+
+// __extension__: __int128 is a GCC/Clang extension, which -Wpedantic would reject.
+__extension__ typedef __int128 i128;
+__extension__ typedef unsigned __int128 u128;
+
+i128 pow10_i128(int k) {
+  i128 r = 1;
+  for (int i = 0; i < k; ++i) r *= 10;
+  return r;
+}
+
+// value = v * 10^e, rounded once where possible.
+double scaled_to_double(i128 v, int e, bool* exact) {
+  const i128 limit = static_cast<i128>(1) << 53;
+  const bool small = v < limit && v > -limit;
+  if (small && e == 0) return static_cast<double>(v);
+  if (small && e > 0 && e <= 22) return static_cast<double>(v) * kPow10[e];
+  if (small && e < 0 && e >= -22) return static_cast<double>(v) / kPow10[-e];
+  // Rare: go through text, which from_chars rounds correctly.
+  const bool negative = v < 0;
+  u128 u = negative ? static_cast<u128>(-v) : static_cast<u128>(v);
+  char buf[64];
+  int pos = 63;
+  buf[pos] = '\0';
+  do {
+    buf[--pos] = static_cast<char>('0' + static_cast<int>(u % 10));
+    u /= 10;
+  } while (u != 0);
+  if (negative) buf[--pos] = '-';
+  std::string text = std::string(buf + pos) + "e" + std::to_string(e);
+  double out = 0.0;
+  const auto res = std::from_chars(text.data(), text.data() + text.size(), out);
+  if (res.ec != std::errc()) {
+    if (exact) *exact = false;
+    return static_cast<double>(v) * std::pow(10.0, e);
+  }
+  return out;
+}
+
+}  // namespace
+
+double Decimal::to_double() const {
+  bool exact = true;
+  return scaled_to_double(significand, exponent, &exact);
+}
+
+std::string Decimal::to_string() const {
+  std::string digits = std::to_string(significand < 0 ? -significand : significand);
+  std::string out = significand < 0 ? "-" : "";
+  if (exponent >= 0) {
+    out += digits;
+    if (significand != 0) out.append(static_cast<size_t>(exponent), '0');
+    return out;
+  }
+  const size_t frac = static_cast<size_t>(-exponent);
+  if (digits.size() <= frac) digits.insert(0, frac - digits.size() + 1, '0');
+  out += digits.substr(0, digits.size() - frac);
+  out += '.';
+  out += digits.substr(digits.size() - frac);
+  return out;
+}
+
+std::optional<Decimal> parse_decimal(std::string_view text) {
+  const char* p = text.data();
+  const char* end = p + text.size();
+  if (p == end) return std::nullopt;
+  bool negative = false;
+  if (*p == '+' || *p == '-') {
+    negative = *p == '-';
+    ++p;
+  }
+  std::uint64_t sig = 0;
+  int digits = 0;       // significant digits kept
+  int exponent = 0;
+  bool any_digit = false;
+  bool rounded = false;
+  bool round_up = false;
+  bool dropped_first = false;
+  for (; p != end && *p >= '0' && *p <= '9'; ++p) {
+    any_digit = true;
+    const unsigned d = static_cast<unsigned>(*p - '0');
+    if (digits < kMaxDigits) {
+      if (sig != 0 || d != 0) {
+        sig = sig * 10 + d;
+        ++digits;
+      }
+    } else {
+      ++exponent;
+      if (!dropped_first) {
+        round_up = d >= 5;
+        dropped_first = true;
+      }
+      if (d != 0) rounded = true;
+    }
+  }
+  if (p != end && *p == '.') {
+    ++p;
+    for (; p != end && *p >= '0' && *p <= '9'; ++p) {
+      any_digit = true;
+      const unsigned d = static_cast<unsigned>(*p - '0');
+      if (digits < kMaxDigits) {
+        if (sig != 0 || d != 0) {
+          sig = sig * 10 + d;
+          ++digits;
+        }
+        --exponent;
+      } else {
+        if (!dropped_first) {
+        round_up = d >= 5;
+        dropped_first = true;
+      }
+        if (d != 0) rounded = true;
+      }
+    }
+  }
+  if (!any_digit) return std::nullopt;
+  if (p != end && (*p == 'e' || *p == 'E')) {
+    ++p;
+    bool eneg = false;
+    if (p != end && (*p == '+' || *p == '-')) {
+      eneg = *p == '-';
+      ++p;
+    }
+    if (p == end) return std::nullopt;
+    int e = 0;
+    for (; p != end && *p >= '0' && *p <= '9'; ++p) {
+      if (e < 100000) e = e * 10 + (*p - '0');
+    }
+    if (e >= 100000) return std::nullopt;
+    exponent += eneg ? -e : e;
+  }
+  if (p != end) return std::nullopt;
+  if (round_up) {
+    ++sig;
+    if (sig >= 1000000000000000000ULL) {
+      sig /= 10;
+      ++exponent;
+    }
+  }
+  if (sig == 0) exponent = 0;
+  Decimal out;
+  out.significand = negative ? -static_cast<std::int64_t>(sig) : static_cast<std::int64_t>(sig);
+  out.exponent = exponent;
+  out.rounded = rounded;
+  return out;
+}
+
+CentredColumn centre_exactly(std::span<const std::optional<Decimal>> column) {
+  CentredColumn out;
+  out.values.assign(column.size(), std::numeric_limits<double>::quiet_NaN());
+  int e_min = std::numeric_limits<int>::max();
+  int e_max = std::numeric_limits<int>::min();
+  size_t present = 0;
+  for (const auto& d : column) {
+    if (!d) continue;
+    ++present;
+    if (d->rounded) out.exact = false;
+    if (d->significand == 0) continue;
+    e_min = std::min(e_min, static_cast<int>(d->exponent));
+    e_max = std::max(e_max, static_cast<int>(d->exponent));
+  }
+  if (present == 0) return out;
+  if (e_min == std::numeric_limits<int>::max()) {  // every value is zero
+    for (size_t i = 0; i < column.size(); ++i)
+      if (column[i]) out.values[i] = 0.0;
+    return out;
+  }
+  // 18 digits + 20 shifts stays below 2^127.
+  if (e_max - e_min > 19) {
+    out.exact = false;
+    for (size_t i = 0; i < column.size(); ++i)
+      if (column[i]) out.values[i] = column[i]->to_double();
+    return out;
+  }
+  i128 pow_table[21];
+  for (int k = 0; k <= 20; ++k) pow_table[k] = pow10_i128(k);
+  auto aligned = [&](const Decimal& d) -> i128 {
+    return d.significand == 0 ? 0 : static_cast<i128>(d.significand) * pow_table[d.exponent - e_min];
+  };
+  bool first = true;
+  i128 lo = 0, hi = 0;
+  for (const auto& d : column) {
+    if (!d) continue;
+    const i128 v = aligned(*d);
+    if (first || v < lo) lo = v;
+    if (first || v > hi) hi = v;
+    first = false;
+  }
+  i128 mid = lo / 2 + hi / 2;  // no overflow; exactness of the offset itself is all that matters
+  int off_exp = e_min;
+  const i128 sig_limit = static_cast<i128>(1000000000000000000LL);
+  while (mid >= sig_limit || mid <= -sig_limit) {
+    mid /= 10;
+    ++off_exp;
+  }
+  out.offset.significand = static_cast<std::int64_t>(mid);
+  out.offset.exponent = mid == 0 ? 0 : off_exp;
+  out.offset_value = out.offset.to_double();
+  const i128 off_aligned = mid * pow_table[off_exp - e_min];
+  for (size_t i = 0; i < column.size(); ++i) {
+    if (!column[i]) continue;
+    out.values[i] = scaled_to_double(aligned(*column[i]) - off_aligned, e_min, &out.exact);
+  }
+  return out;
+}
+
+}  // namespace heritage::analysis

@@ -1,0 +1,29 @@
+// Writes an R script that reproduces a Heritage ANOVA from the exported CSV
+// with afex (aov_ez, sum-to-zero contrasts) and car::Anova, so an analyst can
+// cross-check our numbers. `heritage study export` puts it beside the CSV as
+// analysis.R. The script is text; nothing here runs R.
+#pragma once
+
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "analysis/anova_table.hpp"
+
+namespace heritage::analysis {
+
+struct RScriptSpec {
+  std::string csv_path;                 // as the script should open it (usually relative: "data.csv")
+  std::string dv;
+  std::optional<std::string> subject;   // required when `within` is set
+  std::vector<std::string> between;
+  std::optional<std::string> within;
+  SsType ss_type = SsType::type3;
+  std::optional<std::string> filter_column;  // long exports with several metrics: keep rows where
+  std::optional<std::string> filter_value;   // filter_column == filter_value
+};
+
+void write_r_script(std::ostream& os, const RScriptSpec& spec);
+
+}  // namespace heritage::analysis
