@@ -7,4 +7,6 @@ target_sources(heritage_engine PRIVATE
   passivity.cpp
   servo_loop.cpp
   wall_experiment.cpp
+  openhaptics_device.cpp
+  usb_probe.cpp
 )

@@ -1,0 +1,81 @@
+// OpenHapticsDevice: a Touch driven through the 3D Systems OpenHaptics
+// runtime, libHD.so, loaded with dlopen at run time (so the build never needs
+// it) and used through the few HD entry points it resolves. Positions and
+// velocities arrive in mm and leave this class in metres. The vendor's own
+// 1 kHz scheduler calls the ServoCore (start()), so no ServoLoop thread runs
+// with this device. It is not an implementation of the Touch's USB protocol,
+// which is unpublished.
+#pragma once
+
+#include <atomic>
+#include <memory>
+#include <string>
+
+#include "common/result.hpp"
+#include "engine/haptics/device.hpp"
+#include "engine/haptics/hd_api.hpp"
+
+namespace heritage::engine::haptics {
+
+class ServoCore;
+
+struct OpenHapticsOptions {
+  std::string library_path = "libHD.so";  // a name for the loader's search path, or a path
+  std::string device_name;                // HD configuration name; empty: the default device
+};
+
+// Whether the runtime can be loaded, and from where; does not touch a device.
+struct HdRuntimeProbe {
+  bool found = false;
+  std::string path;    // the file the loader actually opened (dladdr), when found
+  std::string detail;  // dlerror() or the missing entry point, when not
+};
+HdRuntimeProbe probe_hd_runtime(const std::string& library_path);
+
+class OpenHapticsDevice final : public Device {
+ public:
+  // Loads the runtime, resolves the entry points, initialises the device,
+  // reads its nominal limits and enables force output. Every failure is a
+  // common::Error naming the library or the HD error in one sentence.
+  static common::Result<std::unique_ptr<OpenHapticsDevice>> open(const OpenHapticsOptions& options);
+  ~OpenHapticsDevice() override;
+  OpenHapticsDevice(const OpenHapticsDevice&) = delete;
+  OpenHapticsDevice& operator=(const OpenHapticsDevice&) = delete;
+
+  std::string_view name() const noexcept override { return "OpenHaptics device"; }
+  const DeviceLimits& limits() const noexcept override { return limits_; }
+  engine::DeviceSample begin_tick() noexcept override;
+  void end_tick(const engine::ForceCommand& command) noexcept override;
+
+  // Schedules core.tick() on the HD scheduler and starts it. stop() ends it.
+  common::Status start(ServoCore& core);
+  void stop();
+
+  const std::string& library_path() const noexcept { return library_path_; }
+  std::uint64_t servo_errors() const noexcept { return servo_errors_.load(std::memory_order_relaxed); }
+  hd::HDerror last_servo_error() const noexcept { return last_servo_error_.load(std::memory_order_relaxed); }
+  std::uint64_t callbacks() const noexcept { return callbacks_.load(std::memory_order_relaxed); }
+
+  struct Api;  // the resolved entry points
+
+ private:
+  OpenHapticsDevice();
+  static hd::HDCallbackCode servo_callback(void* self) noexcept;
+
+  std::unique_ptr<Api> api_;
+  void* library_ = nullptr;
+  std::string library_path_;
+  hd::HHD handle_ = hd::kInvalidHandle;
+  DeviceLimits limits_{};
+  ServoCore* core_ = nullptr;
+  hd::HDSchedulerHandle scheduled_ = 0;
+  bool scheduler_running_ = false;
+  std::atomic<bool> stop_requested_{false};
+  std::atomic<std::uint64_t> servo_errors_{0};
+  std::atomic<hd::HDerror> last_servo_error_{hd::kSuccess};
+  std::atomic<std::uint64_t> callbacks_{0};
+  std::int64_t start_ns_ = 0;
+  std::uint64_t tick_ = 0;
+};
+
+}  // namespace heritage::engine::haptics
