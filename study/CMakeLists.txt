@@ -5,7 +5,7 @@ target_include_directories(heritage_study PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(heritage_study
   PUBLIC heritage_common heritage_engine nlohmann_json::nlohmann_json SQLite::SQLite3 Threads::Threads
   PRIVATE heritage_readstat)
-foreach(sub store protocol enrollment session questionnaire export participants)
+foreach(sub store protocol enrollment session questionnaire export logger participants)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()

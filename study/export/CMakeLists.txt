@@ -1,0 +1,1 @@
+target_sources(heritage_study PRIVATE export.cpp sav.cpp)

@@ -1,0 +1,1 @@
+target_sources(heritage_study PRIVATE condition.cpp session.cpp)

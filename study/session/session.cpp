@@ -1,0 +1,487 @@
+#include "study/session/session.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "study/questionnaire/likert.hpp"
+#include "study/store/audit.hpp"
+
+namespace heritage::study {
+
+namespace {
+
+using common::bad_input;
+using common::failure;
+using common::Result;
+using common::Status;
+using store::Database;
+using Json = nlohmann::ordered_json;
+
+constexpr const char* kTlx = "nasa_tlx";
+constexpr const char* kRealism = "realism_likert7";
+
+const char* instrument_name(Questionnaire q) { return q == Questionnaire::nasa_tlx ? kTlx : kRealism; }
+
+Status write_transition(Database& db, std::int64_t session_id, const std::string& code, SessionState from,
+                        SessionState to, int step_index, const std::string& at_utc, const std::string& note,
+                        const std::string& actor) {
+  auto up = db.prepare("UPDATE session SET state = ?1, step_index = ?2, updated_utc = ?3 WHERE id = ?4");
+  HERITAGE_TRY(up);
+  up->bind(1, std::string(to_string(to))).bind(2, step_index).bind(3, at_utc).bind(4, session_id);
+  HERITAGE_TRY(up->run());
+  auto ins = db.prepare(
+      "INSERT INTO session_transition (session_id, from_state, to_state, step_index, at_utc, note) "
+      "VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
+  HERITAGE_TRY(ins);
+  ins->bind(1, session_id)
+      .bind(2, std::string(to_string(from)))
+      .bind(3, std::string(to_string(to)))
+      .bind(4, step_index)
+      .bind(5, at_utc)
+      .bind(6, note);
+  HERITAGE_TRY(ins->run());
+  Json details = {{"from", to_string(from)}, {"to", to_string(to)}, {"step_index", step_index}, {"note", note}};
+  auto audit = store::append_audit(db, {at_utc, actor, "transition", code, details.dump()});
+  if (!audit.ok()) return audit.error();
+  return {};
+}
+
+struct SessionRow {
+  SessionState state = SessionState::created;
+  int step_index = 0;
+};
+
+Result<SessionRow> read_session(Database& db, std::int64_t session_id) {
+  auto q = db.prepare("SELECT state, step_index FROM session WHERE id = ?1");
+  HERITAGE_TRY(q);
+  q->bind(1, session_id);
+  auto row = q->step();
+  HERITAGE_TRY(row);
+  if (!*row) return failure(db.path(), "session", "session " + std::to_string(session_id) + " does not exist");
+  auto state = parse_session_state(q->column_text(0));
+  HERITAGE_TRY(state);
+  return SessionRow{*state, static_cast<int>(q->column_int(1))};
+}
+
+Status check_reason(const std::string& reason) {
+  if (reason.empty()) return bad_input("--reason", "", "a reason is required");
+  if (reason.size() > 2000) return bad_input("--reason", "", "is longer than 2000 characters");
+  return {};
+}
+
+Status terminate_session(Database& db, std::int64_t session_id, std::int64_t participant_id, const std::string& code,
+                         SessionState to, const std::string& reason, const std::string& at_utc, const std::string& actor) {
+  HERITAGE_TRY(check_reason(reason));
+  auto tx = store::Transaction::begin(db);
+  HERITAGE_TRY(tx);
+  auto row = read_session(db, session_id);
+  HERITAGE_TRY(row);
+  if (row->state == SessionState::withdrawn)
+    return bad_input("--participant", "", "participant '" + code + "' is already withdrawn");
+  if (to == SessionState::aborted && is_terminal(row->state))
+    return bad_input("--participant", "", "the session of '" + code + "' has already ended (" +
+                                              std::string(to_string(row->state)) + ")");
+  auto stop = db.prepare("UPDATE trial SET status = 'aborted', ended_utc = ?1 WHERE session_id = ?2 AND status = 'running'");
+  HERITAGE_TRY(stop);
+  stop->bind(1, at_utc).bind(2, session_id);
+  HERITAGE_TRY(stop->run());
+  const int aborted_trials = db.changes();
+  if (to == SessionState::withdrawn) {
+    auto w = db.prepare("INSERT INTO withdrawal (participant_id, reason, at_utc) VALUES (?1, ?2, ?3)");
+    HERITAGE_TRY(w);
+    w->bind(1, participant_id).bind(2, reason).bind(3, at_utc);
+    HERITAGE_TRY(w->run());
+  }
+  Json details = {{"reason", reason}, {"from", to_string(row->state)}, {"aborted_trials", aborted_trials}};
+  HERITAGE_TRY(store::append_audit(db, {at_utc, actor, to == SessionState::withdrawn ? "withdraw" : "abort", code, details.dump()}));
+  HERITAGE_TRY(write_transition(db, session_id, code, row->state, to, row->step_index, at_utc, reason, actor));
+  return tx->commit();
+}
+
+Status validate_metrics(const std::vector<Metric>& metrics) {
+  std::set<std::string> seen;
+  for (const auto& m : metrics) {
+    const std::string field = "metric '" + m.name + "'";
+    if (m.name.empty() || m.name.size() > 64 ||
+        m.name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") != std::string::npos ||
+        !std::islower(static_cast<unsigned char>(m.name[0])))
+      return bad_input("trial_metric", field, "a metric name is 1-64 of a-z, 0-9 and '_', starting with a letter");
+    if (!std::isfinite(m.value)) return bad_input("trial_metric", field, "value is not a finite number");
+    if (m.unit.empty()) return bad_input("trial_metric", field, "has no unit (write \"1\" for a dimensionless value)");
+    if (!seen.insert(m.name).second) return bad_input("trial_metric", field, "is given twice");
+  }
+  return {};
+}
+
+}  // namespace
+
+std::string_view to_string(SessionState s) {
+  switch (s) {
+    case SessionState::created: return "created";
+    case SessionState::task: return "task";
+    case SessionState::questionnaires: return "questionnaires";
+    case SessionState::complete: return "complete";
+    case SessionState::withdrawn: return "withdrawn";
+    case SessionState::aborted: return "aborted";
+  }
+  return "?";
+}
+
+Result<SessionState> parse_session_state(std::string_view text) {
+  for (auto s : {SessionState::created, SessionState::task, SessionState::questionnaires, SessionState::complete,
+                 SessionState::withdrawn, SessionState::aborted})
+    if (to_string(s) == text) return s;
+  return failure("", "session.state", "unknown session state '" + std::string(text) + "'");
+}
+
+Result<Session> Session::open(Database& db, const Protocol& protocol, std::string_view code, std::string actor) {
+  auto e = find_enrollment(db, std::string(code));
+  HERITAGE_TRY(e);
+  auto c = condition_for(protocol, e->allocation, e->code);
+  HERITAGE_TRY(c);
+  Session s(db, protocol, std::move(*c), e->session_id, std::move(actor));
+  HERITAGE_TRY(s.reload());
+  return s;
+}
+
+Result<Session> Session::enroll(Database& db, const Protocol& protocol, const EnrollRequest& request,
+                                const EnrollContext& context) {
+  auto e = study::enroll(db, protocol, request, context);
+  HERITAGE_TRY(e);
+  return open(db, protocol, e->code, context.actor);
+}
+
+Status Session::reload() {
+  auto row = read_session(*db_, session_id_);
+  HERITAGE_TRY(row);
+  state_ = row->state;
+  step_index_ = row->step_index;
+  return {};
+}
+
+Result<bool> Session::has_running_trial() {
+  auto q = db_->prepare("SELECT 1 FROM trial WHERE session_id = ?1 AND status = 'running' LIMIT 1");
+  HERITAGE_TRY(q);
+  q->bind(1, session_id_);
+  return q->step();
+}
+
+Result<NextStep> Session::compute_next() {
+  NextStep next;
+  if (is_terminal(state_)) return next;
+  if (state_ == SessionState::created) {
+    next.kind = NextStep::Kind::trial;
+    return next;
+  }
+  if (state_ == SessionState::questionnaires) {
+    next.kind = NextStep::Kind::questionnaires;
+    auto q = db_->prepare("SELECT 1 FROM questionnaire_response WHERE session_id = ?1 AND instrument = ?2 AND task = ?3 LIMIT 1");
+    HERITAGE_TRY(q);
+    for (const auto& t : condition_.tasks)
+      for (const auto instrument : protocol_->questionnaires) {
+        q->bind(1, session_id_).bind(2, instrument_name(instrument)).bind(3, t.task_id);
+        auto has = q->step();
+        HERITAGE_TRY(has);
+        q->reset();
+        if (!*has) next.pending.emplace_back(t.task_id, instrument);
+      }
+    return next;
+  }
+  auto index = next_trial_index();
+  HERITAGE_TRY(index);
+  if (!*index) return failure(db_->path(), "session", "the current task is finished but the session did not advance");
+  next.kind = NextStep::Kind::trial;
+  next.task_position = step_index_;
+  next.trial_index = **index;
+  return next;
+}
+
+Result<std::optional<int>> Session::next_trial_index() {
+  CHECK(state_ == SessionState::task);
+  CHECK_LT(step_index_, static_cast<int>(condition_.tasks.size()));
+  const TaskCondition& t = condition_.tasks[static_cast<size_t>(step_index_)];
+  const bool skip = protocol_->interrupted_trial_policy == InterruptedTrialPolicy::skip;
+  auto q = db_->prepare(
+      "SELECT DISTINCT trial_index FROM trial WHERE session_id = ?1 AND task = ?2 AND "
+      "(status = 'completed' OR (?3 AND status = 'interrupted'))");
+  HERITAGE_TRY(q);
+  q->bind(1, session_id_).bind(2, t.task_id).bind(3, skip ? 1 : 0);
+  std::set<int> done;
+  for (;;) {
+    auto row = q->step();
+    HERITAGE_TRY(row);
+    if (!*row) break;
+    done.insert(static_cast<int>(q->column_int(0)));
+  }
+  for (int i = 0; i < t.total_trials(); ++i)
+    if (!done.count(i)) return std::optional<int>(i);
+  return std::optional<int>();
+}
+
+Result<NextStep> Session::next() {
+  HERITAGE_TRY(reload());
+  auto running = has_running_trial();
+  HERITAGE_TRY(running);
+  if (*running) return failure(db_->path(), "trial", "a trial of '" + code() + "' is still running; resume the session first");
+  return compute_next();
+}
+
+Status Session::transition(SessionState to, int step_index, const std::string& at_utc, const std::string& note) {
+  HERITAGE_TRY(write_transition(*db_, session_id_, code(), state_, to, step_index, at_utc, note, actor_));
+  state_ = to;
+  step_index_ = step_index;
+  return {};
+}
+
+Status Session::advance_if_task_done(const std::string& at_utc) {
+  if (state_ != SessionState::task) return {};
+  auto index = next_trial_index();
+  HERITAGE_TRY(index);
+  if (*index) return {};  // a trial of this task is still to do
+  const int k = static_cast<int>(condition_.tasks.size());
+  const std::string done_task = condition_.tasks[static_cast<size_t>(step_index_)].task_id;
+  if (step_index_ + 1 < k) return transition(SessionState::task, step_index_ + 1, at_utc, "finished " + done_task);
+  return transition(SessionState::questionnaires, k, at_utc, "finished " + done_task);
+}
+
+Result<ResumeReport> Session::resume(const std::string& at_utc) {
+  ResumeReport report;
+  {
+    auto tx = store::Transaction::begin(*db_);
+    HERITAGE_TRY(tx);
+    HERITAGE_TRY(reload());
+    auto q = db_->prepare("SELECT id, task, trial_index, attempt FROM trial WHERE session_id = ?1 AND status = 'running' ORDER BY id");
+    HERITAGE_TRY(q);
+    q->bind(1, session_id_);
+    std::vector<Json> interrupted;
+    for (;;) {
+      auto row = q->step();
+      HERITAGE_TRY(row);
+      if (!*row) break;
+      interrupted.push_back({{"trial_id", q->column_int(0)},
+                             {"task", q->column_text(1)},
+                             {"trial_index", q->column_int(2)},
+                             {"attempt", q->column_int(3)}});
+    }
+    if (!interrupted.empty()) {
+      auto mark = db_->prepare("UPDATE trial SET status = 'interrupted', ended_utc = ?1 WHERE id = ?2 AND status = 'running'");
+      HERITAGE_TRY(mark);
+      const char* policy = protocol_->interrupted_trial_policy == InterruptedTrialPolicy::rerun ? "rerun" : "skip";
+      for (auto& t : interrupted) {
+        mark->bind(1, at_utc).bind(2, t["trial_id"].get<std::int64_t>());
+        HERITAGE_TRY(mark->run());
+        t["policy"] = policy;
+        HERITAGE_TRY(store::append_audit(*db_, {at_utc, actor_, "trial_interrupted", code(), t.dump()}));
+      }
+      HERITAGE_TRY(advance_if_task_done(at_utc));
+      HERITAGE_TRY(tx->commit());
+    }
+    report.interrupted_trials = static_cast<int>(interrupted.size());
+  }
+  HERITAGE_TRY(reload());
+  auto next = compute_next();
+  HERITAGE_TRY(next);
+  report.next = std::move(*next);
+  return report;
+}
+
+Result<TrialRef> Session::begin_trial(const std::string& at_utc) {
+  auto tx = store::Transaction::begin(*db_);
+  HERITAGE_TRY(tx);
+  auto next = this->next();
+  HERITAGE_TRY(next);
+  if (next->kind != NextStep::Kind::trial)
+    return failure(db_->path(), "session", "participant '" + code() + "' has no trial to run (state " +
+                                               std::string(to_string(state_)) + ")");
+  if (state_ == SessionState::created) HERITAGE_TRY(transition(SessionState::task, 0, at_utc, "first trial"));
+  const TaskCondition& t = condition_.tasks[static_cast<size_t>(next->task_position)];
+  TrialRef ref;
+  ref.task_position = next->task_position;
+  ref.task_id = t.task_id;
+  ref.trial_index = next->trial_index;
+  ref.practice = t.is_practice(next->trial_index);
+  auto att = db_->prepare("SELECT coalesce(max(attempt), 0) FROM trial WHERE session_id = ?1 AND task = ?2 AND trial_index = ?3");
+  HERITAGE_TRY(att);
+  att->bind(1, session_id_).bind(2, t.task_id).bind(3, ref.trial_index);
+  HERITAGE_TRY(att->step());
+  ref.attempt = static_cast<int>(att->column_int(0)) + 1;
+  att->reset();
+  auto ins = db_->prepare(
+      "INSERT INTO trial (session_id, task, within_level, trial_index, attempt, practice, status, condition_json, started_utc) "
+      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, 'running', ?7, ?8)");
+  HERITAGE_TRY(ins);
+  ins->bind(1, session_id_)
+      .bind(2, t.task_id)
+      .bind(3, t.within_level)
+      .bind(4, ref.trial_index)
+      .bind(5, ref.attempt)
+      .bind(6, ref.practice ? 1 : 0)
+      .bind(7, condition_.task_json(t))
+      .bind(8, at_utc);
+  HERITAGE_TRY(ins->run());
+  ref.trial_id = db_->last_insert_rowid();
+  if (auto s = tx->commit(); !s.ok()) {
+    (void)reload();
+    return s.error();
+  }
+  return ref;
+}
+
+Status Session::end_trial(const TrialRef& trial, const std::vector<Metric>& metrics, const std::string& at_utc,
+                          const FlushFn& flush) {
+  HERITAGE_TRY(validate_metrics(metrics));
+  if (flush) HERITAGE_TRY(flush());
+  Status s = [&]() -> Status {
+    auto tx = store::Transaction::begin(*db_);
+    HERITAGE_TRY(tx);
+    HERITAGE_TRY(reload());
+    auto q = db_->prepare("SELECT status FROM trial WHERE id = ?1 AND session_id = ?2");
+    HERITAGE_TRY(q);
+    q->bind(1, trial.trial_id).bind(2, session_id_);
+    auto row = q->step();
+    HERITAGE_TRY(row);
+    if (!*row) return failure(db_->path(), "trial", "trial " + std::to_string(trial.trial_id) + " is not a trial of '" + code() + "'");
+    if (q->column_text(0) != "running")
+      return failure(db_->path(), "trial", "trial " + std::to_string(trial.trial_id) + " is " + q->column_text(0) + ", not running");
+    q->reset();
+    auto ins = db_->prepare("INSERT INTO trial_metric (trial_id, name, value, unit) VALUES (?1, ?2, ?3, ?4)");
+    HERITAGE_TRY(ins);
+    Json metric_json = Json::object();
+    for (const auto& m : metrics) {
+      ins->bind(1, trial.trial_id).bind(2, m.name).bind(3, m.value).bind(4, m.unit);
+      HERITAGE_TRY(ins->run());
+      metric_json[m.name] = m.value;
+    }
+    auto up = db_->prepare("UPDATE trial SET status = 'completed', ended_utc = ?1 WHERE id = ?2");
+    HERITAGE_TRY(up);
+    up->bind(1, at_utc).bind(2, trial.trial_id);
+    HERITAGE_TRY(up->run());
+    Json details = {{"trial_id", trial.trial_id}, {"task", trial.task_id}, {"trial_index", trial.trial_index},
+                    {"attempt", trial.attempt},   {"practice", trial.practice}, {"metrics", metric_json}};
+    HERITAGE_TRY(store::append_audit(*db_, {at_utc, actor_, "trial_end", code(), details.dump()}));
+    HERITAGE_TRY(advance_if_task_done(at_utc));
+    return tx->commit();
+  }();
+  if (!s.ok()) (void)reload();
+  return s;
+}
+
+Status Session::record_items(const std::string& instrument, const std::string& task_id,
+                             const std::vector<std::pair<std::string, double>>& items, const std::string& at_utc) {
+  const auto it = std::find_if(condition_.tasks.begin(), condition_.tasks.end(), [&](const TaskCondition& t) { return t.task_id == task_id; });
+  if (it == condition_.tasks.end()) return bad_input(instrument, "task", "'" + task_id + "' is not a task of this session");
+  const Questionnaire q = instrument == kTlx ? Questionnaire::nasa_tlx : Questionnaire::realism_likert7;
+  if (std::find(protocol_->questionnaires.begin(), protocol_->questionnaires.end(), q) == protocol_->questionnaires.end())
+    return bad_input(instrument, "", "the protocol does not include this questionnaire");
+  Status s = [&]() -> Status {
+    auto tx = store::Transaction::begin(*db_);
+    HERITAGE_TRY(tx);
+    HERITAGE_TRY(reload());
+    if (state_ != SessionState::questionnaires)
+      return bad_input(instrument, "", "questionnaires are answered after the tasks; the session is in state " +
+                                           std::string(to_string(state_)));
+    auto has = db_->prepare("SELECT 1 FROM questionnaire_response WHERE session_id = ?1 AND instrument = ?2 AND task = ?3 LIMIT 1");
+    HERITAGE_TRY(has);
+    has->bind(1, session_id_).bind(2, instrument).bind(3, task_id);
+    auto row = has->step();
+    HERITAGE_TRY(row);
+    if (*row)
+      return bad_input(instrument, task_id, "already answered; a change is a correction, which appends rather than overwrites");
+    has->reset();
+    auto ins = db_->prepare(
+        "INSERT INTO questionnaire_response (session_id, instrument, task, item, value, recorded_utc) VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
+    HERITAGE_TRY(ins);
+    for (const auto& [item, value] : items) {
+      ins->bind(1, session_id_).bind(2, instrument).bind(3, task_id).bind(4, item).bind(5, value).bind(6, at_utc);
+      HERITAGE_TRY(ins->run());
+    }
+    return tx->commit();
+  }();
+  if (!s.ok()) (void)reload();
+  return s;
+}
+
+Status Session::record_tlx(const std::string& task_id, const TlxResponse& r, const std::string& at_utc) {
+  HERITAGE_TRY(validate_tlx(r, protocol_->nasa_tlx_weighted, std::string(kTlx) + "[" + task_id + "]"));
+  const TlxScores scores = score_tlx(r);
+  std::vector<std::pair<std::string, double>> items;
+  for (size_t i = 0; i < kTlxDimensions; ++i) items.emplace_back(std::string(kTlxNames[i]), r.ratings[i]);
+  if (r.weights)
+    for (size_t i = 0; i < kTlxDimensions; ++i) items.emplace_back("weight_" + std::string(kTlxNames[i]), (*r.weights)[i]);
+  items.emplace_back("raw_0_100", scores.raw_0_100);
+  if (scores.weighted_0_100) items.emplace_back("weighted_0_100", *scores.weighted_0_100);
+  return record_items(kTlx, task_id, items, at_utc);
+}
+
+Status Session::record_realism(const std::string& task_id, int rating, const std::string& at_utc) {
+  HERITAGE_TRY(validate_realism(rating, std::string(kRealism) + "[" + task_id + "]"));
+  return record_items(kRealism, task_id, {{"realism", static_cast<double>(rating)}}, at_utc);
+}
+
+Status Session::complete(const std::string& at_utc) {
+  Status s = [&]() -> Status {
+    auto tx = store::Transaction::begin(*db_);
+    HERITAGE_TRY(tx);
+    auto next = this->next();
+    HERITAGE_TRY(next);
+    if (next->kind != NextStep::Kind::questionnaires)
+      return failure(db_->path(), "session", "participant '" + code() + "' cannot complete in state " + std::string(to_string(state_)));
+    if (!next->pending.empty())
+      return bad_input("questionnaires", next->pending.front().first,
+                       std::string(instrument_name(next->pending.front().second)) + " is not answered yet");
+    HERITAGE_TRY(transition(SessionState::complete, step_index_, at_utc, "complete"));
+    return tx->commit();
+  }();
+  (void)reload();
+  return s;
+}
+
+Status Session::withdraw(const std::string& reason, const std::string& at_utc) {
+  auto e = find_enrollment(*db_, code());
+  HERITAGE_TRY(e);
+  Status s = terminate_session(*db_, session_id_, e->participant_id, code(), SessionState::withdrawn, reason, at_utc, actor_);
+  (void)reload();
+  return s;
+}
+
+Status Session::abort(const std::string& reason, const std::string& at_utc) {
+  auto e = find_enrollment(*db_, code());
+  HERITAGE_TRY(e);
+  Status s = terminate_session(*db_, session_id_, e->participant_id, code(), SessionState::aborted, reason, at_utc, actor_);
+  (void)reload();
+  return s;
+}
+
+Status withdraw_participant(Database& db, const std::string& code, const std::string& reason, const std::string& at_utc,
+                            const std::string& actor) {
+  auto e = find_enrollment(db, code);
+  HERITAGE_TRY(e);
+  return terminate_session(db, e->session_id, e->participant_id, code, SessionState::withdrawn, reason, at_utc, actor);
+}
+
+Result<std::int64_t> append_correction(Database& db, const CorrectionRequest& c, const std::string& at_utc,
+                                       const std::string& actor) {
+  HERITAGE_TRY(check_reason(c.reason));
+  if (c.table_name.empty() || c.row_key.empty() || c.column_name.empty())
+    return bad_input("correction", "", "a correction names a table, a row and a column");
+  auto tx = store::Transaction::begin(db);
+  HERITAGE_TRY(tx);
+  auto ins = db.prepare(
+      "INSERT INTO correction (table_name, row_key, column_name, old_value, new_value, reason, at_utc) "
+      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)");
+  HERITAGE_TRY(ins);
+  ins->bind(1, c.table_name).bind(2, c.row_key).bind(3, c.column_name).bind(4, c.old_value).bind(5, c.new_value).bind(6, c.reason).bind(7, at_utc);
+  HERITAGE_TRY(ins->run());
+  const std::int64_t id = db.last_insert_rowid();
+  auto opt = [](const std::optional<std::string>& v) { return v ? Json(*v) : Json(nullptr); };
+  Json details = {{"correction_id", id}, {"table", c.table_name}, {"row_key", c.row_key}, {"column", c.column_name},
+                  {"old_value", opt(c.old_value)}, {"new_value", opt(c.new_value)}, {"reason", c.reason}};
+  HERITAGE_TRY(store::append_audit(db, {at_utc, actor, "correction", c.table_name + "/" + c.row_key, details.dump()}));
+  HERITAGE_TRY(tx->commit());
+  return id;
+}
+
+}  // namespace heritage::study

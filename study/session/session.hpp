@@ -1,0 +1,150 @@
+// The persisted session state machine and the one API through which the
+// interactive app and simulated participants drive a participant:
+//
+//   created -> task 1 .. task k (the within order) -> questionnaires -> complete
+//   withdrawn / aborted from any state
+//
+// Every change is one transaction: a trial's summary row and all its metrics
+// commit together when it ends (after the logger has flushed its events), so
+// a crash leaves either the whole trial or a `running` row. resume() marks a
+// running trial `interrupted` and, per the protocol's policy, reruns it as a
+// new attempt or skips it. Callers never write SQL. Each Session borrows a
+// Database it does not own; timestamps are passed in (system or virtual clock).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "common/result.hpp"
+#include "study/enrollment/enrollment.hpp"
+#include "study/protocol/protocol.hpp"
+#include "study/questionnaire/nasa_tlx.hpp"
+#include "study/session/condition.hpp"
+#include "study/store/database.hpp"
+
+namespace heritage::study {
+
+enum class SessionState { created, task, questionnaires, complete, withdrawn, aborted };
+std::string_view to_string(SessionState state);
+common::Result<SessionState> parse_session_state(std::string_view text);
+inline bool is_terminal(SessionState s) {
+  return s == SessionState::complete || s == SessionState::withdrawn || s == SessionState::aborted;
+}
+
+struct Metric {
+  std::string name;  // e.g. tct_s, error_rate_percent, uniformity_percent
+  double value = 0;  // finite
+  std::string unit;  // e.g. s, percent, mm
+};
+
+struct TrialRef {
+  std::int64_t trial_id = 0;
+  int task_position = 0;  // index into Condition::tasks
+  std::string task_id;
+  int trial_index = 0;  // 0-based within the task, practice included
+  int attempt = 1;      // > 1 when an interrupted attempt is rerun
+  bool practice = false;
+};
+
+struct NextStep {
+  enum class Kind { trial, questionnaires, finished };
+  Kind kind = Kind::finished;
+  int task_position = 0;  // for Kind::trial
+  int trial_index = 0;    // for Kind::trial
+  // For Kind::questionnaires: the (task, instrument) pairs still unanswered.
+  std::vector<std::pair<std::string, Questionnaire>> pending;
+};
+
+struct ResumeReport {
+  int interrupted_trials = 0;  // running trials found and marked interrupted
+  NextStep next;
+};
+
+// Called by end_trial before it commits: it must return once every event and
+// telemetry sample of the trial is in the database (Logger::flush).
+using FlushFn = std::function<common::Status()>;
+
+class Session {
+ public:
+  // Opens the session of an enrolled participant. `actor` goes into the audit rows.
+  static common::Result<Session> open(store::Database& db, const Protocol& protocol, std::string_view participant_code,
+                                      std::string actor = "session");
+  // Enrolls a participant and opens its session in one step.
+  static common::Result<Session> enroll(store::Database& db, const Protocol& protocol, const EnrollRequest& request,
+                                        const EnrollContext& context);
+
+  const Condition& condition() const { return condition_; }
+  const std::string& code() const { return condition_.participant_code; }
+  std::int64_t id() const { return session_id_; }
+  SessionState state() const { return state_; }
+  int step_index() const { return step_index_; }
+
+  // True when a trial is `running` in the database (after a crash, or while
+  // this process runs it).
+  common::Result<bool> has_running_trial();
+  // Marks running trials interrupted (a crash happened) and applies the policy.
+  common::Result<ResumeReport> resume(const std::string& at_utc);
+  // What the participant does next. Refused while a trial is running.
+  common::Result<NextStep> next();
+
+  // Starts the next trial (created -> task on the first one).
+  common::Result<TrialRef> begin_trial(const std::string& at_utc);
+  // Commits the trial's summary and metrics in one transaction; advances to
+  // the next task (or to questionnaires) after a task's last trial.
+  common::Status end_trial(const TrialRef& trial, const std::vector<Metric>& metrics, const std::string& at_utc,
+                           const FlushFn& flush = {});
+
+  // Questionnaires (state questionnaires), one per task and instrument; a
+  // second answer to the same item is refused (corrections append instead).
+  common::Status record_tlx(const std::string& task_id, const TlxResponse& response, const std::string& at_utc);
+  common::Status record_realism(const std::string& task_id, int rating, const std::string& at_utc);
+  common::Status complete(const std::string& at_utc);
+
+  // Terminal transitions; a running trial becomes `aborted`. Data stays.
+  common::Status withdraw(const std::string& reason, const std::string& at_utc);
+  common::Status abort(const std::string& reason, const std::string& at_utc);
+
+ private:
+  Session(store::Database& db, const Protocol& protocol, Condition condition, std::int64_t session_id,
+          std::string actor)
+      : db_(&db), protocol_(&protocol), condition_(std::move(condition)), session_id_(session_id), actor_(std::move(actor)) {}
+  common::Status reload();
+  common::Result<NextStep> compute_next();
+  common::Result<std::optional<int>> next_trial_index();  // of the current task; empty when it is done
+  common::Status transition(SessionState to, int step_index, const std::string& at_utc, const std::string& note);
+  common::Status advance_if_task_done(const std::string& at_utc);
+  common::Status record_items(const std::string& instrument, const std::string& task_id,
+                              const std::vector<std::pair<std::string, double>>& items, const std::string& at_utc);
+  common::Status terminate(SessionState to, const std::string& reason, const std::string& at_utc);
+
+  store::Database* db_;
+  const Protocol* protocol_;
+  Condition condition_;
+  std::int64_t session_id_ = 0;
+  std::string actor_;
+  SessionState state_ = SessionState::created;
+  int step_index_ = 0;
+};
+
+// Withdraws a participant by code without needing the protocol (the CLI's
+// `study withdraw`): records the withdrawal, ends the session and audits it.
+common::Status withdraw_participant(store::Database& db, const std::string& code, const std::string& reason,
+                                    const std::string& at_utc, const std::string& actor);
+
+// Appends a correction (never overwrites) and audits it.
+struct CorrectionRequest {
+  std::string table_name;
+  std::string row_key;
+  std::string column_name;
+  std::optional<std::string> old_value;
+  std::optional<std::string> new_value;
+  std::string reason;
+};
+common::Result<std::int64_t> append_correction(store::Database& db, const CorrectionRequest& correction,
+                                               const std::string& at_utc, const std::string& actor);
+
+}  // namespace heritage::study
