@@ -201,7 +201,7 @@ CentredColumn centre_exactly(std::span<const std::optional<Decimal>> column) {
     if (first || v > hi) hi = v;
     first = false;
   }
-  i128 mid = lo / 2 + hi / 2;  // no overflow; exactness of the offset itself is all that matters
+  i128 mid = lo + (hi - lo) / 2;  // |values| < 10^37, so no overflow
   int off_exp = e_min;
   const i128 sig_limit = static_cast<i128>(1000000000000000000LL);
   while (mid >= sig_limit || mid <= -sig_limit) {

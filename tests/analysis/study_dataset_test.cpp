@@ -1,1 +1,111 @@
+// Datasets from a study database built here with the real schema
+// (data_schema/sqlite/001_initial.sql).
 #include <gtest/gtest.h>
+
+#include <sqlite3.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "analysis/mixed_anova.hpp"
+#include "analysis/study_dataset.hpp"
+#include "tests/support/fixture.hpp"
+
+namespace heritage::analysis {
+namespace {
+
+class StudyDatasetTest : public testing::HeritageTest {
+ protected:
+  void exec(sqlite3* db, const std::string& sql) {
+    char* err = nullptr;
+    ASSERT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &err), SQLITE_OK) << (err ? err : "") << "\n" << sql;
+  }
+
+  // n participants per arm, both materials; `complete` = false leaves the
+  // trials running (not completed).
+  std::filesystem::path make_db(int per_arm, bool complete) {
+    const auto path = scratch() / "study.db";
+    sqlite3* db = nullptr;
+    EXPECT_EQ(sqlite3_open(path.string().c_str(), &db), SQLITE_OK);
+    std::ifstream schema(testing::source_dir() / "data_schema" / "sqlite" / "001_initial.sql");
+    std::stringstream ss;
+    ss << schema.rdbuf();
+    exec(db, ss.str());
+    exec(db, "BEGIN");
+    exec(db, R"(INSERT INTO protocol_snapshot VALUES (1, 'x', 'p.json', '{"id": "paper-replication", "design": {"between": [{"name": "mode", "levels": ["visual_only", "multimodal"]}], "within": [{"name": "material", "levels": ["ceramic", "embroidery"]}]}}', 't'))");
+    int trial = 0;
+    for (int i = 0; i < 2 * per_arm; ++i) {
+      const std::string id = std::to_string(i + 1);
+      const std::string mode = i < per_arm ? "visual_only" : "multimodal";
+      exec(db, "INSERT INTO participant VALUES (" + id + ", 'P" + id + "', 'F', 25, 1, 't')");
+      exec(db, "INSERT INTO allocation VALUES (" + id + ", 'F', " + id + ", 0, 2, '{\"mode\": \"" + mode +
+                   "\"}', NULL, '[\"ceramic\", \"embroidery\"]', " + id + ", 't')");
+      exec(db, "INSERT INTO session VALUES (" + id + ", " + id + ", 'complete', 0, 't', 't')");
+      for (const std::string mat : {"ceramic", "embroidery"}) {
+        ++trial;
+        const std::string status = complete ? "completed" : "running";
+        exec(db, "INSERT INTO trial VALUES (" + std::to_string(trial) + ", " + id + ", '" + mat + "', '" + mat + "', 0, 1, 0, '" +
+                     status + "', '{}', 't', NULL)");
+        const double tct = (mat == "ceramic" ? 45.0 : 88.0) - (i < per_arm ? 0.0 : (mat == "ceramic" ? 3.0 : 23.0)) + (i % 5);
+        exec(db, "INSERT INTO trial_metric VALUES (" + std::to_string(trial) + ", 'tct_s', " + std::to_string(tct) + ", 's')");
+        exec(db, "INSERT INTO trial_metric VALUES (" + std::to_string(trial) + ", 'error_rate_percent', " +
+                     std::to_string(4.0 + (i % 3)) + ", '%')");
+      }
+      // A practice trial that must be ignored.
+      ++trial;
+      exec(db, "INSERT INTO trial VALUES (" + std::to_string(trial) + ", " + id +
+                   ", 'glazing', 'ceramic', 1, 1, 1, 'completed', '{}', 't', NULL)");
+      exec(db, "INSERT INTO trial_metric VALUES (" + std::to_string(trial) + ", 'tct_s', 9999, 's')");
+    }
+    exec(db, "COMMIT");
+    sqlite3_close(db);
+    return path;
+  }
+};
+
+TEST_F(StudyDatasetTest, LoadsTheDesignAndCompletedNonPracticeTrials) {
+  const auto path = make_db(5, true);
+  auto data = load_study_data(path);
+  ASSERT_TRUE(data.ok()) << data.error().message();
+  EXPECT_EQ(data->design.protocol_id, "paper-replication");
+  EXPECT_EQ(data->design.between, "mode");
+  EXPECT_EQ(*data->design.within, "material");
+  EXPECT_EQ(data->metrics, (std::vector<std::string>{"error_rate_percent", "tct_s"}));
+  EXPECT_EQ(data->rows.size(), 10u * 2u * 2u);
+  for (const auto& r : data->rows) EXPECT_LT(r.value, 1000.0);  // the practice trial is out
+  auto ds = study_dataset(*data, "tct_s");
+  ASSERT_TRUE(ds.ok());
+  EXPECT_EQ(ds->rows(), 20u);
+  auto t = mixed_anova(*ds, SsType::type3);
+  ASSERT_TRUE(t.ok()) << t.error().message();
+  EXPECT_EQ(t->effects[0].name, "mode");
+  EXPECT_EQ(t->effects[2].name, "mode:material");
+  EXPECT_EQ(t->n_subjects, 10u);
+  auto missing = study_dataset(*data, "nasa_tlx");
+  ASSERT_FALSE(missing.ok());
+  EXPECT_EQ(missing.error().exit_code(), 2);
+}
+
+TEST_F(StudyDatasetTest, NoCompletedTrialsGivesNoRows) {
+  auto data = load_study_data(make_db(3, false));
+  ASSERT_TRUE(data.ok());
+  EXPECT_TRUE(data->rows.empty());
+}
+
+TEST_F(StudyDatasetTest, DatabaseIsNotModified) {
+  const auto path = make_db(3, true);
+  const auto before = std::filesystem::last_write_time(path);
+  const auto size = std::filesystem::file_size(path);
+  ASSERT_TRUE(load_study_data(path).ok());
+  EXPECT_EQ(std::filesystem::last_write_time(path), before);
+  EXPECT_EQ(std::filesystem::file_size(path), size);
+}
+
+TEST_F(StudyDatasetTest, MissingDatabaseIsAFailure) {
+  auto data = load_study_data(scratch() / "nope.db");
+  ASSERT_FALSE(data.ok());
+  EXPECT_EQ(data.error().exit_code(), 1);
+}
+
+}  // namespace
+}  // namespace heritage::analysis
