@@ -15,6 +15,7 @@ function(heritage_add_test_suite name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE heritage_test_support ${ARG_LIBS})
+  add_dependencies(${name} heritage)  # CLI tests run the real executable
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "HERITAGE_BIN=$<TARGET_FILE:heritage>")
 endfunction()
