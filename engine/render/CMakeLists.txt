@@ -1,0 +1,35 @@
+# heritage_render: the OpenGL 4.5 core renderer (GLFW window or offscreen EGL
+# context, libepoxy loader), its GLSL shaders, the CPU BRDF references, the
+# procedural meshes, stereo eye views and PNG output.
+#
+# The shaders in shaders/*.glsl are embedded into the library at build time as
+# raw string literals, so `heritage render` needs no source tree.
+file(GLOB heritage_render_shaders CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/shaders/*.glsl)
+list(SORT heritage_render_shaders)
+set(heritage_shader_entries "")
+foreach(f ${heritage_render_shaders})
+  get_filename_component(fname ${f} NAME)
+  file(READ ${f} glsl)
+  string(APPEND heritage_shader_entries "  {\"${fname}\", R\"heritage_glsl(${glsl})heritage_glsl\"},\n")
+endforeach()
+configure_file(shader_sources_embedded.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/shader_sources_embedded.cpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${heritage_render_shaders})
+
+add_library(heritage_render STATIC
+  gl_context.cpp
+  shader_sources.cpp
+  shader_program.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/shader_sources_embedded.cpp
+  material_shading.cpp
+  brdf_probe.cpp
+  offscreen_target.cpp
+  png_writer.cpp
+  gpu_timer.cpp
+  frame_time_log.cpp
+  mesh.cpp
+  gpu_mesh.cpp
+)
+target_include_directories(heritage_render PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(heritage_render
+  PUBLIC heritage_engine glm::glm PkgConfig::EPOXY
+  PRIVATE glfw PkgConfig::EGL PNG::PNG heritage_warnings)

@@ -1,0 +1,193 @@
+// The three shading models of engine/render/shaders/ as pure C++ functions on
+// GLM float types: Cook-Torrance (Eq. 1), Kajiya-Kay (Eq. 2) and the
+// Blinn-Phong baseline. Each function mirrors its GLSL namesake term by term,
+// guards included, so tests can use these as the reference for GPU readback.
+// They are not an offline renderer and carry no state.
+#pragma once
+
+#include <glm/glm.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace heritage::render::brdf {
+
+inline constexpr float kPi = 3.14159265358979f;
+inline constexpr float kMinPerceptualRoughness = 0.045f;  // lighting.glsl MIN_PERCEPTUAL_ROUGHNESS
+inline constexpr float kMinNDotV = 1e-5f;                 // lighting.glsl MIN_N_DOT_V
+inline constexpr float kMinLengthSq = 1e-12f;             // lighting.glsl MIN_LENGTH_SQ
+inline constexpr float kTerminatorWidth = 0.1f;           // lighting.glsl TERMINATOR_WIDTH
+
+struct CookTorrance {
+  glm::vec3 albedo{0.8f};       // linear RGB body colour
+  glm::vec3 f0{0.04f};          // reflectance at normal incidence (glaze: 0.04)
+  float perceptual_roughness = 0.2f;  // r; alpha = r^2
+};
+
+struct KajiyaKay {
+  glm::vec3 color{0.6f, 0.1f, 0.1f};  // linear RGB thread colour
+  glm::vec3 specular_color{1.0f};     // linear RGB highlight tint
+  float k_a = 0.05f;
+  float k_d = 0.6f;
+  float k_s = 0.4f;
+  float p = 60.0f;  // specular exponent
+};
+
+struct BlinnPhong {
+  glm::vec3 color{0.6f, 0.1f, 0.1f};
+  glm::vec3 specular_color{1.0f};
+  float k_a = 0.05f;
+  float k_d = 0.6f;
+  float k_s = 0.4f;
+  float shininess = 60.0f;
+};
+
+inline float saturate(float x) { return std::clamp(x, 0.0f, 1.0f); }
+
+inline float sin_from_cos(float c) { return std::sqrt(std::max(0.0f, 1.0f - c * c)); }
+
+inline glm::vec3 safe_normalize(const glm::vec3& v, const glm::vec3& fallback) {
+  const float len_sq = glm::dot(v, v);
+  return len_sq > kMinLengthSq ? v * (1.0f / std::sqrt(len_sq)) : fallback;
+}
+
+inline glm::vec3 any_orthogonal(const glm::vec3& n) {
+  const float s = n.z >= 0.0f ? 1.0f : -1.0f;
+  const float a = -1.0f / (s + n.z);
+  const float b = n.x * n.y * a;
+  return {1.0f + s * n.x * n.x * a, s * b, -s * n.x};
+}
+
+inline float pow5(float x) {
+  const float x2 = x * x;
+  return x2 * x2 * x;
+}
+
+inline float terminator(float n_dot_l_raw) { return saturate(n_dot_l_raw / kTerminatorWidth); }
+
+inline glm::vec2 decode_thread_tangent(const glm::vec2& code) {
+  if (glm::dot(code, code) < kMinLengthSq) return glm::vec2(0.0f);
+  const float theta = 0.5f * std::atan2(code.y, code.x);
+  return {std::cos(theta), std::sin(theta)};
+}
+
+// The inverse of decode_thread_tangent for a thread at angle theta [rad] in uv.
+inline glm::vec2 encode_thread_tangent(float theta_rad) {
+  return {std::cos(2.0f * theta_rad), std::sin(2.0f * theta_rad)};
+}
+
+inline glm::vec3 thread_tangent(const glm::vec3& n, const glm::vec3& geometric_tangent,
+                                const glm::vec2& tangent_space_dir) {
+  glm::vec3 tg = safe_normalize(geometric_tangent - n * glm::dot(n, geometric_tangent), glm::vec3(0.0f));
+  if (glm::dot(tg, tg) == 0.0f) tg = any_orthogonal(n);
+  const glm::vec3 bt = glm::cross(n, tg);
+  const glm::vec3 t = tangent_space_dir.x * tg + tangent_space_dir.y * bt;
+  return safe_normalize(t, tg);
+}
+
+inline float srgb_encode_channel(float c) {
+  c = saturate(c);
+  return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
+}
+
+inline glm::vec3 srgb_encode(const glm::vec3& linear) {
+  return {srgb_encode_channel(linear.r), srgb_encode_channel(linear.g), srgb_encode_channel(linear.b)};
+}
+
+inline float srgb_decode_channel(float c) {
+  return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
+}
+
+// --- Cook-Torrance, Eq. (1) -------------------------------------------------
+
+inline float ggx_distribution(float alpha, float n_dot_h, const glm::vec3& n, const glm::vec3& h) {
+  const glm::vec3 n_cross_h = glm::cross(n, h);
+  const float sin2 = n_dot_h > 0.0f ? glm::dot(n_cross_h, n_cross_h) : 1.0f;
+  const float a = n_dot_h * alpha;
+  const float k = alpha / (sin2 + a * a);
+  return k * k * (1.0f / kPi);
+}
+
+// The textbook form alpha^2 / (pi ((n.h)^2 (alpha^2 - 1) + 1)^2), for integrals
+// over n.h alone (equal to ggx_distribution for unit n and h).
+inline double ggx_distribution_cos(double alpha, double n_dot_h) {
+  const double a2 = alpha * alpha;
+  const double d = n_dot_h * n_dot_h * (a2 - 1.0) + 1.0;
+  return a2 / (3.14159265358979323846 * d * d);
+}
+
+inline float smith_ggx_correlated_visibility(float alpha, float n_dot_v, float n_dot_l) {
+  const float a2 = alpha * alpha;
+  const float ggx_v = n_dot_l * std::sqrt(n_dot_v * n_dot_v * (1.0f - a2) + a2);
+  const float ggx_l = n_dot_v * std::sqrt(n_dot_l * n_dot_l * (1.0f - a2) + a2);
+  return 0.5f / (ggx_v + ggx_l);
+}
+
+// Smith's separable masking G1 for GGX (the furnace test's G1(v)).
+inline double smith_ggx_g1(double alpha, double n_dot_v) {
+  const double a2 = alpha * alpha;
+  return 2.0 * n_dot_v / (n_dot_v + std::sqrt(a2 + (1.0 - a2) * n_dot_v * n_dot_v));
+}
+
+inline glm::vec3 schlick_fresnel(const glm::vec3& f0, float v_dot_h) {
+  return f0 + (glm::vec3(1.0f) - f0) * pow5(1.0f - v_dot_h);
+}
+
+inline glm::vec3 shade_cook_torrance(const glm::vec3& n, const glm::vec3& v, const glm::vec3& l,
+                                     const CookTorrance& m, const glm::vec3& albedo,
+                                     const glm::vec3& light_color, const glm::vec3& ambient) {
+  const glm::vec3 h = safe_normalize(l + v, n);
+  const float n_dot_v = std::abs(glm::dot(n, v)) + kMinNDotV;
+  const float n_dot_l = saturate(glm::dot(n, l));
+  const float n_dot_h = saturate(glm::dot(n, h));
+  const float v_dot_h = saturate(glm::dot(v, h));
+  const float r = std::max(m.perceptual_roughness, kMinPerceptualRoughness);
+  const float alpha = r * r;
+  const float d = ggx_distribution(alpha, n_dot_h, n, h);
+  const float vis = smith_ggx_correlated_visibility(alpha, n_dot_v, n_dot_l);
+  const glm::vec3 f = schlick_fresnel(m.f0, v_dot_h);
+  const glm::vec3 specular = d * vis * f;
+  const glm::vec3 diffuse = (glm::vec3(1.0f) - f) * albedo * (1.0f / kPi);
+  return (diffuse + specular) * light_color * n_dot_l + ambient * albedo;
+}
+
+// An upper bound on shade_cook_torrance over all unit n, v, l: D <= 1/(pi alpha^2),
+// V n.l <= 0.5/alpha (the sqrt is >= alpha), F <= 1, plus diffuse and ambient.
+inline float cook_torrance_bound(const CookTorrance& m, float albedo_max, float light_max, float ambient_max) {
+  const float r = std::max(m.perceptual_roughness, kMinPerceptualRoughness);
+  const float alpha = r * r;
+  const float spec = (1.0f / (kPi * alpha * alpha)) * (0.5f / alpha);
+  return (albedo_max / kPi + spec) * light_max + ambient_max * albedo_max;
+}
+
+// --- Kajiya-Kay, Eq. (2) ----------------------------------------------------
+
+inline glm::vec3 shade_kajiya_kay(const glm::vec3& n, const glm::vec3& v, const glm::vec3& l, const glm::vec3& t,
+                                  const KajiyaKay& m, float thread_shade, const glm::vec3& light_color) {
+  const glm::vec3 h = safe_normalize(l + v, n);
+  const float t_dot_l = std::clamp(glm::dot(t, l), -1.0f, 1.0f);
+  const float t_dot_h = std::clamp(glm::dot(t, h), -1.0f, 1.0f);
+  const float diffuse = sin_from_cos(t_dot_l);
+  const float specular = std::pow(std::max(0.0f, 1.0f - t_dot_h * t_dot_h), 0.5f * std::max(m.p, 1.0f));
+  const float facing = terminator(glm::dot(n, l));
+  return thread_shade * light_color *
+         (m.color * (m.k_a + facing * m.k_d * diffuse) + m.specular_color * (facing * m.k_s * specular));
+}
+
+// The intensity of Eq. (2) alone, for unit T, L, H: no guards beyond the sqrt.
+inline float kajiya_kay_intensity(float k_a, float k_d, float k_s, float p, float t_dot_l, float t_dot_h) {
+  return k_a + k_d * sin_from_cos(t_dot_l) + k_s * std::pow(sin_from_cos(t_dot_h), p);
+}
+
+// --- Blinn-Phong (ablation baseline) ----------------------------------------
+
+inline glm::vec3 shade_blinn_phong(const glm::vec3& n, const glm::vec3& v, const glm::vec3& l, const BlinnPhong& m,
+                                   const glm::vec3& albedo, const glm::vec3& light_color) {
+  const glm::vec3 h = safe_normalize(l + v, n);
+  const float n_dot_l = saturate(glm::dot(n, l));
+  const float n_dot_h = saturate(glm::dot(n, h));
+  const float specular = std::pow(n_dot_h, std::max(m.shininess, 1.0f)) * terminator(glm::dot(n, l));
+  return light_color * (m.color * albedo * (m.k_a + m.k_d * n_dot_l) + m.specular_color * (m.k_s * specular));
+}
+
+}  // namespace heritage::render::brdf

@@ -1,0 +1,113 @@
+#include "engine/render/material_shading.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace heritage::render {
+
+ShadingModel model_of(const MaterialShading& shading) {
+  switch (shading.index()) {
+    case 0: return ShadingModel::cook_torrance;
+    case 1: return ShadingModel::kajiya_kay;
+    default: return ShadingModel::blinn_phong;
+  }
+}
+
+namespace {
+
+float shininess_from_roughness(float perceptual_roughness) {
+  const float r = std::max(perceptual_roughness, brdf::kMinPerceptualRoughness);
+  const float alpha = r * r;
+  return std::max(1.0f, 2.0f / (alpha * alpha) - 2.0f);
+}
+
+float roughness_from_shininess(float s) {
+  const float alpha = std::sqrt(2.0f / (std::max(s, 1.0f) + 2.0f));
+  return std::clamp(std::sqrt(alpha), brdf::kMinPerceptualRoughness, 1.0f);
+}
+
+struct Common {
+  glm::vec3 color;
+  glm::vec3 specular;
+  float k_a, k_d, k_s, shininess;
+};
+
+Common common_of(const MaterialShading& s) {
+  if (const auto* ct = std::get_if<brdf::CookTorrance>(&s)) {
+    // A glaze's highlight is white with strength near f0 at normal incidence,
+    // scaled up because Blinn-Phong has no Fresnel rise.
+    const float ks = std::clamp(4.0f * std::max({ct->f0.r, ct->f0.g, ct->f0.b}), 0.05f, 1.0f);
+    return {ct->albedo, glm::vec3(1.0f), 0.05f, 0.9f, ks, shininess_from_roughness(ct->perceptual_roughness)};
+  }
+  if (const auto* kk = std::get_if<brdf::KajiyaKay>(&s))
+    return {kk->color, kk->specular_color, kk->k_a, kk->k_d, kk->k_s, kk->p};
+  const auto& bp = std::get<brdf::BlinnPhong>(s);
+  return {bp.color, bp.specular_color, bp.k_a, bp.k_d, bp.k_s, bp.shininess};
+}
+
+}  // namespace
+
+MaterialShading convert_shading(const MaterialShading& shading, ShadingModel target) {
+  if (model_of(shading) == target) return shading;
+  const Common c = common_of(shading);
+  switch (target) {
+    case ShadingModel::cook_torrance: {
+      brdf::CookTorrance ct;
+      ct.albedo = c.color;
+      ct.f0 = glm::vec3(0.04f);
+      ct.perceptual_roughness = roughness_from_shininess(c.shininess);
+      return ct;
+    }
+    case ShadingModel::kajiya_kay: {
+      brdf::KajiyaKay kk;
+      kk.color = c.color;
+      kk.specular_color = c.specular;
+      kk.k_a = c.k_a;
+      kk.k_d = c.k_d;
+      kk.k_s = c.k_s;
+      kk.p = c.shininess;
+      return kk;
+    }
+    case ShadingModel::blinn_phong: break;
+  }
+  brdf::BlinnPhong bp;
+  bp.color = c.color;
+  bp.specular_color = c.specular;
+  bp.k_a = c.k_a;
+  bp.k_d = c.k_d;
+  bp.k_s = c.k_s;
+  bp.shininess = c.shininess;
+  return bp;
+}
+
+void set_material_uniforms(const ShaderProgram& program, const MaterialShading& shading) {
+  CHECK(model_of(program.variant()) == model_of(shading));
+  if (const auto* ct = std::get_if<brdf::CookTorrance>(&shading)) {
+    program.set("u_ct_albedo", ct->albedo);
+    program.set("u_ct_f0", ct->f0);
+    program.set("u_ct_roughness", ct->perceptual_roughness);
+  } else if (const auto* kk = std::get_if<brdf::KajiyaKay>(&shading)) {
+    program.set("u_kk_color", kk->color);
+    program.set("u_kk_specular_color", kk->specular_color);
+    program.set("u_kk_ka", kk->k_a);
+    program.set("u_kk_kd", kk->k_d);
+    program.set("u_kk_ks", kk->k_s);
+    program.set("u_kk_p", kk->p);
+  } else {
+    const auto& bp = std::get<brdf::BlinnPhong>(shading);
+    program.set("u_bp_color", bp.color);
+    program.set("u_bp_specular_color", bp.specular_color);
+    program.set("u_bp_ka", bp.k_a);
+    program.set("u_bp_kd", bp.k_d);
+    program.set("u_bp_ks", bp.k_s);
+    program.set("u_bp_shininess", bp.shininess);
+  }
+}
+
+void set_light_uniforms(const ShaderProgram& program, const LightSetup& light) {
+  program.set("u_light_direction_world", light.direction_world);
+  program.set("u_light_color", light.color);
+  program.set("u_ambient_color", light.ambient);
+}
+
+}  // namespace heritage::render

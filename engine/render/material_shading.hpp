@@ -1,0 +1,36 @@
+// A material's shading parameters as a closed set (std::variant over the
+// three models of brdf_reference.hpp), how they are handed to a compiled
+// program's uniforms, and how one model's parameters are carried over to
+// another when `heritage render --shader` overrides a scene's choice.
+#pragma once
+
+#include <variant>
+
+#include "engine/render/brdf_reference.hpp"
+#include "engine/render/shader_program.hpp"
+#include "engine/render/shader_variant.hpp"
+
+namespace heritage::render {
+
+using MaterialShading = std::variant<brdf::CookTorrance, brdf::KajiyaKay, brdf::BlinnPhong>;
+
+ShadingModel model_of(const MaterialShading& shading);
+
+// The same material seen through another model. Colours carry over; the
+// highlight sharpness maps by the usual Blinn-Phong/GGX equivalence
+// s = 2 / alpha^2 - 2 (and p = s for Kajiya-Kay). Identity when the model
+// already matches.
+MaterialShading convert_shading(const MaterialShading& shading, ShadingModel target);
+
+// One directional light and the ambient term.
+struct LightSetup {
+  glm::vec3 direction_world{0.0f, 0.0f, 1.0f};  // unit, towards the light
+  glm::vec3 color{1.0f};                        // linear RGB radiance scale
+  glm::vec3 ambient{0.0f};                      // linear RGB (Cook-Torrance's ambient)
+};
+
+// Sets the u_ct_*/u_kk_*/u_bp_* uniforms; CHECKs that the program's model matches.
+void set_material_uniforms(const ShaderProgram& program, const MaterialShading& shading);
+void set_light_uniforms(const ShaderProgram& program, const LightSetup& light);
+
+}  // namespace heritage::render

@@ -1,0 +1,83 @@
+#include "engine/render/shader_sources.hpp"
+
+#include <utility>
+
+#include "common/check.hpp"
+
+namespace heritage::render {
+namespace detail {
+extern const std::pair<std::string_view, std::string_view> kEmbeddedShaders[];
+extern const std::size_t kEmbeddedShaderCount;
+}  // namespace detail
+
+const char* to_string(ShadingModel model) {
+  switch (model) {
+    case ShadingModel::cook_torrance: return "cook_torrance";
+    case ShadingModel::kajiya_kay: return "kajiya_kay";
+    case ShadingModel::blinn_phong: return "blinn_phong";
+  }
+  return "unknown";
+}
+
+bool parse_shading_model(std::string_view text, ShadingModel& out) {
+  for (ShadingModel m : {ShadingModel::cook_torrance, ShadingModel::kajiya_kay, ShadingModel::blinn_phong}) {
+    if (text == to_string(m)) {
+      out = m;
+      return true;
+    }
+  }
+  return false;
+}
+
+std::string variant_defines(ShaderVariant v) {
+  CHECK(is_valid(v));
+  std::string out;
+  out += std::string("#define ") + (model_of(v) == ShadingModel::cook_torrance ? "COOK_TORRANCE"
+                                    : model_of(v) == ShadingModel::kajiya_kay  ? "KAJIYA_KAY"
+                                                                               : "BLINN_PHONG") + "\n";
+  if (v.has(ShaderVariant::kAlbedoMap)) out += "#define ALBEDO_MAP\n";
+  if (v.has(ShaderVariant::kTangentMap)) out += "#define TANGENT_MAP\n";
+  if (v.has(ShaderVariant::kLinearOutput)) out += "#define LINEAR_OUTPUT\n";
+  if (v.has(ShaderVariant::kProbe)) out += "#define PROBE\n";
+  return out;
+}
+
+std::string variant_name(ShaderVariant v) {
+  std::string out = to_string(model_of(v));
+  if (v.has(ShaderVariant::kAlbedoMap)) out += "+albedo_map";
+  if (v.has(ShaderVariant::kTangentMap)) out += "+tangent_map";
+  if (v.has(ShaderVariant::kLinearOutput)) out += "+linear_output";
+  if (v.has(ShaderVariant::kProbe)) out += "+probe";
+  return out;
+}
+
+std::string_view shader_source(std::string_view file_name) {
+  for (std::size_t i = 0; i < detail::kEmbeddedShaderCount; ++i) {
+    if (detail::kEmbeddedShaders[i].first == file_name) return detail::kEmbeddedShaders[i].second;
+  }
+  CHECK(false && "unknown embedded shader");
+  return {};
+}
+
+std::vector<std::string_view> shader_file_names() {
+  std::vector<std::string_view> out;
+  for (std::size_t i = 0; i < detail::kEmbeddedShaderCount; ++i) out.push_back(detail::kEmbeddedShaders[i].first);
+  return out;
+}
+
+AssembledProgram assemble_program(ShaderVariant variant) {
+  CHECK(is_valid(variant));
+  const char* brdf = model_of(variant) == ShadingModel::cook_torrance ? "brdf_cook_torrance.glsl"
+                     : model_of(variant) == ShadingModel::kajiya_kay  ? "brdf_kajiya_kay.glsl"
+                                                                      : "brdf_blinn_phong.glsl";
+  const bool probe = variant.has(ShaderVariant::kProbe);
+  const std::string header = "#version 450 core\n" + variant_defines(variant);
+  AssembledProgram out;
+  out.vertex = header + "#line 1 1\n" + std::string(shader_source(probe ? "probe.vert.glsl" : "surface.vert.glsl"));
+  out.fragment = header + "#line 1 2\n" + std::string(shader_source("lighting.glsl")) + "#line 1 3\n" +
+                 std::string(shader_source(brdf)) + "#line 1 4\n" +
+                 std::string(shader_source(probe ? "probe.frag.glsl" : "surface.frag.glsl"));
+  return out;
+}
+
+}  // namespace heritage::render

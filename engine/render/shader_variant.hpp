@@ -1,0 +1,91 @@
+// The shader variant key: a small bitmask naming the shading model and the
+// optional features of one compiled program, with pure constexpr filters in
+// the manner of Filament's Variant.h. Only the variants a scene's materials
+// use are ever compiled; a feature a material lacks is filtered out of its key
+// before lookup, so it costs no program.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+namespace heritage::render {
+
+enum class ShadingModel : std::uint8_t { cook_torrance, kajiya_kay, blinn_phong };
+
+const char* to_string(ShadingModel model);
+// "cook_torrance" etc. (the scene files' and --shader's spelling); false if unknown.
+bool parse_shading_model(std::string_view text, ShadingModel& out);
+
+struct ShaderVariant {
+  static constexpr std::uint8_t kCookTorrance = 1u << 0;
+  static constexpr std::uint8_t kKajiyaKay = 1u << 1;
+  static constexpr std::uint8_t kBlinnPhong = 1u << 2;
+  static constexpr std::uint8_t kModelMask = kCookTorrance | kKajiyaKay | kBlinnPhong;
+  static constexpr std::uint8_t kAlbedoMap = 1u << 3;     // sample an sRGB albedo texture
+  static constexpr std::uint8_t kTangentMap = 1u << 4;    // sample the per-texel thread map
+  static constexpr std::uint8_t kLinearOutput = 1u << 5;  // float target: no clamp, no sRGB
+  static constexpr std::uint8_t kProbe = 1u << 6;         // the per-pixel-vector test pass
+  static constexpr std::uint8_t kAllBits = 0x7f;
+
+  std::uint8_t key = 0;
+
+  constexpr bool has(std::uint8_t bits) const { return (key & bits) == bits; }
+  friend constexpr bool operator==(ShaderVariant, ShaderVariant) = default;
+};
+
+constexpr std::uint8_t model_bit(ShadingModel model) {
+  switch (model) {
+    case ShadingModel::cook_torrance: return ShaderVariant::kCookTorrance;
+    case ShadingModel::kajiya_kay: return ShaderVariant::kKajiyaKay;
+    case ShadingModel::blinn_phong: return ShaderVariant::kBlinnPhong;
+  }
+  return 0;
+}
+
+// Exactly one model bit, and nothing outside the defined bits.
+constexpr bool is_valid(ShaderVariant v) {
+  const std::uint8_t m = v.key & ShaderVariant::kModelMask;
+  return (v.key & ~ShaderVariant::kAllBits) == 0 &&
+         (m == ShaderVariant::kCookTorrance || m == ShaderVariant::kKajiyaKay || m == ShaderVariant::kBlinnPhong);
+}
+
+constexpr ShadingModel model_of(ShaderVariant v) {
+  if (v.key & ShaderVariant::kKajiyaKay) return ShadingModel::kajiya_kay;
+  if (v.key & ShaderVariant::kBlinnPhong) return ShadingModel::blinn_phong;
+  return ShadingModel::cook_torrance;
+}
+
+// What a material actually has; features it lacks are filtered out.
+struct MaterialFeatures {
+  bool albedo_map = false;
+  bool thread_map = false;
+};
+
+// Drops the bits a material does not use. The probe pass reads its inputs
+// from textures of its own and never samples the material's maps. Pure and
+// constexpr, so the filtering itself is tested at compile time.
+constexpr ShaderVariant filter_variant(ShaderVariant v, MaterialFeatures features) {
+  std::uint8_t key = v.key;
+  if (!features.albedo_map || (key & ShaderVariant::kProbe)) key &= ~ShaderVariant::kAlbedoMap;
+  if (!features.thread_map || (key & ShaderVariant::kProbe)) key &= ~ShaderVariant::kTangentMap;
+  return ShaderVariant{key};
+}
+
+constexpr ShaderVariant make_variant(ShadingModel model, MaterialFeatures features, bool linear_output = false) {
+  std::uint8_t key = model_bit(model) | ShaderVariant::kAlbedoMap | ShaderVariant::kTangentMap;
+  if (linear_output) key |= ShaderVariant::kLinearOutput;
+  return filter_variant(ShaderVariant{key}, features);
+}
+
+constexpr ShaderVariant make_probe_variant(ShadingModel model, bool linear_output) {
+  return ShaderVariant{static_cast<std::uint8_t>(model_bit(model) | ShaderVariant::kProbe |
+                                                 (linear_output ? ShaderVariant::kLinearOutput : 0))};
+}
+
+// The GLSL #define lines for a variant, e.g. "#define KAJIYA_KAY\n#define TANGENT_MAP\n".
+std::string variant_defines(ShaderVariant v);
+// A short readable name, e.g. "kajiya_kay+tangent_map".
+std::string variant_name(ShaderVariant v);
+
+}  // namespace heritage::render

@@ -1,0 +1,19 @@
+// Blinn-Phong, the ablation baseline: I = k_a + k_d (n.l) + k_s (n.h)^s.
+// It sees only the normal, so its highlight cannot follow the threads.
+
+uniform vec3 u_bp_color;           // linear RGB diffuse and ambient colour (times the albedo map)
+uniform vec3 u_bp_specular_color;  // linear RGB highlight colour
+uniform float u_bp_ka;             // ambient coefficient
+uniform float u_bp_kd;             // diffuse coefficient
+uniform float u_bp_ks;             // specular coefficient
+uniform float u_bp_shininess;      // exponent s (> 0)
+
+vec3 shade_blinn_phong(vec3 n, vec3 v, vec3 l, vec3 albedo, vec3 light_color) {
+  vec3 h = safe_normalize(l + v, n);  // l = -v has no half vector
+  // Clamp: below the horizon a negative n.l must not subtract light, and
+  // pow() of a negative base is undefined (s >= 1 keeps a zero base defined).
+  float n_dot_l = saturate(dot(n, l));
+  float n_dot_h = saturate(dot(n, h));
+  float specular = pow(n_dot_h, max(u_bp_shininess, 1.0)) * terminator(dot(n, l));
+  return light_color * (u_bp_color * albedo * (u_bp_ka + u_bp_kd * n_dot_l) + u_bp_specular_color * (u_bp_ks * specular));
+}

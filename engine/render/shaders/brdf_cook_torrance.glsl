@@ -1,0 +1,51 @@
+// Cook-Torrance, Eq. (1): f_s = D F G / (4 (n.l)(n.v)) with GGX D, the
+// height-correlated Smith visibility V = G / (4 (n.l)(n.v)) and Schlick F,
+// over a Lambertian body seen through the glaze (weighted by 1 - F).
+
+uniform vec3 u_ct_albedo;        // linear RGB body colour (times the albedo map)
+uniform vec3 u_ct_f0;            // reflectance at normal incidence; 0.04 for a glaze
+uniform float u_ct_roughness;    // perceptual roughness r; alpha = r^2
+
+float ggx_distribution(float alpha, float n_dot_h, vec3 n, vec3 h) {
+  // 1 - (n.h)^2 as |n x h|^2: the subtraction cancels near the highlight in
+  // fp32. That identity holds for the unclamped n.h only: where n.h was
+  // clamped up to 0 (h below the horizon) sin^2 must be 1, else D blows up.
+  vec3 n_cross_h = cross(n, h);
+  float sin2 = n_dot_h > 0.0 ? dot(n_cross_h, n_cross_h) : 1.0;
+  float a = n_dot_h * alpha;
+  float k = alpha / (sin2 + a * a);
+  return k * k * (1.0 / PI);
+}
+
+float smith_ggx_correlated_visibility(float alpha, float n_dot_v, float n_dot_l) {
+  float a2 = alpha * alpha;
+  float ggx_v = n_dot_l * sqrt(n_dot_v * n_dot_v * (1.0 - a2) + a2);
+  float ggx_l = n_dot_v * sqrt(n_dot_l * n_dot_l * (1.0 - a2) + a2);
+  return 0.5 / (ggx_v + ggx_l);
+}
+
+vec3 schlick_fresnel(vec3 f0, float v_dot_h) {
+  return f0 + (vec3(1.0) - f0) * pow5(1.0 - v_dot_h);
+}
+
+// Reflected radiance for a directional light of radiance light_color and an
+// ambient term; n, v, l are unit vectors (l towards the light).
+vec3 shade_cook_torrance(vec3 n, vec3 v, vec3 l, vec3 albedo, vec3 light_color, vec3 ambient) {
+  vec3 h = safe_normalize(l + v, n);  // l = -v has no half vector
+  // |n.v| keeps back-facing interpolated normals from zeroing the lobe; the
+  // offset keeps V finite at grazing view.
+  float n_dot_v = abs(dot(n, v)) + MIN_N_DOT_V;
+  // Clamp: rounding can put these a hair outside [0, 1], and below the
+  // horizon they must contribute nothing.
+  float n_dot_l = saturate(dot(n, l));
+  float n_dot_h = saturate(dot(n, h));
+  float v_dot_h = saturate(dot(v, h));
+  float r = max(u_ct_roughness, MIN_PERCEPTUAL_ROUGHNESS);
+  float alpha = r * r;
+  float d = ggx_distribution(alpha, n_dot_h, n, h);
+  float vis = smith_ggx_correlated_visibility(alpha, n_dot_v, n_dot_l);
+  vec3 f = schlick_fresnel(u_ct_f0, v_dot_h);
+  vec3 specular = d * vis * f;
+  vec3 diffuse = (vec3(1.0) - f) * albedo * (1.0 / PI);
+  return (diffuse + specular) * light_color * n_dot_l + ambient * albedo;
+}

@@ -1,0 +1,86 @@
+// Shared constants, numeric guards and the sRGB output of every surface
+// shader. Mirrored term by term in engine/render/brdf_reference.hpp.
+
+const float PI = 3.14159265358979;
+// Filament's fp32 floor on perceptual roughness: below it alpha^2 = r^4
+// underflows in D and the highlight becomes a single NaN-prone texel.
+const float MIN_PERCEPTUAL_ROUGHNESS = 0.045;
+// Added to |n.v|: at grazing view the visibility term divides by n.v.
+const float MIN_N_DOT_V = 1e-5;
+// A vector shorter than this (squared) has no usable direction.
+const float MIN_LENGTH_SQ = 1e-12;
+// Width in n.l of the soft terminator on the Kajiya-Kay terms and the
+// Blinn-Phong highlight: Eq. (2) has no n.l factor of its own and would light
+// the front of the fabric from behind, and a hard n.l > 0 cut-off would be a
+// discontinuity at the horizon.
+const float TERMINATOR_WIDTH = 0.1;
+
+
+float saturate(float x) { return clamp(x, 0.0, 1.0); }
+
+// 0 below the horizon, 1 from n.l = TERMINATOR_WIDTH up, linear between.
+float terminator(float n_dot_l_raw) { return saturate(n_dot_l_raw / TERMINATOR_WIDTH); }
+
+// sin from cos. Rounding can leave |c| slightly above 1, and sqrt of the then
+// negative 1 - c^2 is NaN; a max() after the sqrt would not stop that.
+float sin_from_cos(float c) { return sqrt(max(0.0, 1.0 - c * c)); }
+
+// normalize() of a zero vector is NaN: fall back to a known direction.
+vec3 safe_normalize(vec3 v, vec3 fallback) {
+  float len_sq = dot(v, v);
+  return len_sq > MIN_LENGTH_SQ ? v * inversesqrt(len_sq) : fallback;
+}
+
+// A unit vector orthogonal to unit n (Duff et al. 2017, branch on the sign of
+// n.z only), the tangent of last resort.
+vec3 any_orthogonal(vec3 n) {
+  float s = n.z >= 0.0 ? 1.0 : -1.0;
+  float a = -1.0 / (s + n.z);
+  float b = n.x * n.y * a;
+  return vec3(1.0 + s * n.x * n.x * a, s * b, -s * n.x);
+}
+
+// x^5 by multiplication: pow(0, 5) is undefined in GLSL.
+float pow5(float x) {
+  float x2 = x * x;
+  return x2 * x2 * x;
+}
+
+// Thread tangent from the tangent map's doubled-angle encoding (cos 2t, sin 2t):
+// a thread is a line, not an arrow, so t and -t must filter to the same value.
+// Returns (0, 0) where the filtered code cancels (crossing threads).
+vec2 decode_thread_tangent(vec2 code) {
+  if (dot(code, code) < MIN_LENGTH_SQ) return vec2(0.0);
+  float theta = 0.5 * atan(code.y, code.x);
+  return vec2(cos(theta), sin(theta));
+}
+
+// The thread tangent in world space: the map's direction in the (tangent,
+// bitangent) frame, else the mesh tangent, else any vector orthogonal to n.
+// A zero-length tangent would make every T.x term 0 and the fibre invisible.
+vec3 thread_tangent(vec3 n, vec3 geometric_tangent, vec2 tangent_space_dir) {
+  vec3 tg = safe_normalize(geometric_tangent - n * dot(n, geometric_tangent), vec3(0.0));
+  if (dot(tg, tg) == 0.0) tg = any_orthogonal(n);
+  vec3 bt = cross(n, tg);
+  vec3 t = tangent_space_dir.x * tg + tangent_space_dir.y * bt;
+  return safe_normalize(t, tg);
+}
+
+float srgb_encode_channel(float c) {
+  c = saturate(c);
+  return c <= 0.0031308 ? 12.92 * c : 1.055 * pow(c, 1.0 / 2.4) - 0.055;
+}
+
+vec3 srgb_encode(vec3 linear) {
+  return vec3(srgb_encode_channel(linear.r), srgb_encode_channel(linear.g), srgb_encode_channel(linear.b));
+}
+
+// Linear radiance to what the framebuffer stores: float framebuffers keep it
+// linear and unclamped (the tests check bounds on it), 8-bit ones get sRGB.
+vec4 encode_output(vec3 radiance) {
+#ifdef LINEAR_OUTPUT
+  return vec4(radiance, 1.0);
+#else
+  return vec4(srgb_encode(radiance), 1.0);
+#endif
+}

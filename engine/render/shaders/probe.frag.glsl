@@ -1,0 +1,31 @@
+// Probe fragment stage: evaluates the variant's shading model on vectors read
+// per pixel from float textures, so a test can sweep n.l, n.v, n.h, T.L and
+// T.H densely and compare each pixel with brdf_reference.hpp.
+
+uniform sampler2D u_probe_n;     // xyz: normal
+uniform sampler2D u_probe_v;     // xyz: towards the viewer
+uniform sampler2D u_probe_l;     // xyz: towards the light
+uniform sampler2D u_probe_t;     // xyz: geometric tangent
+uniform sampler2D u_probe_code;  // xy: thread-map code (cos 2t, sin 2t); z: thread shade
+uniform vec3 u_light_color;
+uniform vec3 u_ambient_color;
+
+layout(location = 0) out vec4 o_color;
+
+void main() {
+  ivec2 p = ivec2(gl_FragCoord.xy);
+  vec3 n = texelFetch(u_probe_n, p, 0).xyz;
+  vec3 v = texelFetch(u_probe_v, p, 0).xyz;
+  vec3 l = texelFetch(u_probe_l, p, 0).xyz;
+  vec3 tg = texelFetch(u_probe_t, p, 0).xyz;
+  vec3 code = texelFetch(u_probe_code, p, 0).xyz;
+#if defined(COOK_TORRANCE)
+  vec3 radiance = shade_cook_torrance(n, v, l, u_ct_albedo * code.z, u_light_color, u_ambient_color);
+#elif defined(KAJIYA_KAY)
+  vec3 t = thread_tangent(n, tg, decode_thread_tangent(code.xy));
+  vec3 radiance = shade_kajiya_kay(n, v, l, t, code.z, u_light_color);
+#else
+  vec3 radiance = shade_blinn_phong(n, v, l, vec3(code.z), u_light_color);
+#endif
+  o_color = encode_output(radiance);
+}

@@ -1,0 +1,47 @@
+// Surface fragment stage: one shading model per variant (COOK_TORRANCE,
+// KAJIYA_KAY or BLINN_PHONG), optional albedo and thread maps.
+
+in vec3 v_position_world;
+in vec3 v_normal_world;
+in vec3 v_tangent_world;
+in vec2 v_uv;
+
+uniform vec3 u_camera_position_world;  // [m]
+uniform vec3 u_light_direction_world;  // unit, towards the light
+uniform vec3 u_light_color;            // linear RGB radiance scale
+uniform vec3 u_ambient_color;          // linear RGB, Cook-Torrance's ambient
+#ifdef ALBEDO_MAP
+uniform sampler2D u_albedo_map;        // sRGB texture, sampled linear
+#endif
+#ifdef TANGENT_MAP
+uniform sampler2D u_thread_map;        // rg: (cos 2t, sin 2t) of the thread angle t in uv; b: thread shade
+#endif
+
+layout(location = 0) out vec4 o_color;
+
+void main() {
+  vec3 n = safe_normalize(v_normal_world, vec3(0.0, 0.0, 1.0));
+  if (!gl_FrontFacing) n = -n;  // fabric and the vase's mouth are seen from both sides
+  vec3 v = safe_normalize(u_camera_position_world - v_position_world, n);
+  vec3 l = u_light_direction_world;
+  vec3 albedo = vec3(1.0);
+#ifdef ALBEDO_MAP
+  albedo = texture(u_albedo_map, v_uv).rgb;
+#endif
+  vec2 thread_dir = vec2(1.0, 0.0);
+  float thread_shade = 1.0;
+#ifdef TANGENT_MAP
+  vec4 thread = texture(u_thread_map, v_uv);
+  thread_dir = decode_thread_tangent(thread.rg);
+  thread_shade = thread.b;
+#endif
+#if defined(COOK_TORRANCE)
+  vec3 radiance = shade_cook_torrance(n, v, l, u_ct_albedo * albedo * thread_shade, u_light_color, u_ambient_color);
+#elif defined(KAJIYA_KAY)
+  vec3 t = thread_tangent(n, v_tangent_world, thread_dir);
+  vec3 radiance = shade_kajiya_kay(n, v, l, t, thread_shade, u_light_color);
+#else
+  vec3 radiance = shade_blinn_phong(n, v, l, albedo * thread_shade, u_light_color);
+#endif
+  o_color = encode_output(radiance);
+}

@@ -1,0 +1,7 @@
+heritage_add_test_suite(heritage_render_tests
+  SOURCES
+    brdf_reference_test.cpp
+    ggx_integrals_test.cpp
+    shader_variant_test.cpp
+    gpu_vs_cpu_test.cpp
+  LIBS heritage_render)
