@@ -1,1 +1,1 @@
-target_sources(heritage_study PRIVATE loader.cpp)
+target_sources(heritage_study PRIVATE loader.cpp scene_overrides.cpp)

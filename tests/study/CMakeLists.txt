@@ -1,2 +1,3 @@
 file(GLOB heritage_study_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 heritage_add_test_suite(heritage_study_tests SOURCES ${heritage_study_test_sources} LIBS heritage_study SQLite::SQLite3)
+add_subdirectory(participants)

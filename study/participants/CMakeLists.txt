@@ -1,0 +1,5 @@
+target_sources(heritage_study PRIVATE
+  population.cpp
+  trial_runner.cpp
+  response_model.cpp
+)

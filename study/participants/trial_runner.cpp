@@ -1,0 +1,447 @@
+#include "study/participants/trial_runner.hpp"
+
+#include <boost/random/normal_distribution.hpp>
+#include <boost/random/uniform_01.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include <glm/geometric.hpp>
+
+#include "engine/haptics/passivity.hpp"
+#include "engine/haptics/simulated_touch.hpp"
+#include "engine/step.hpp"
+
+namespace heritage::study::participants {
+
+namespace {
+
+using glm::dvec2;
+using glm::dvec3;
+
+double gauss(Rng& rng, double sd) {
+  if (sd <= 0) return 0.0;
+  boost::random::normal_distribution<double> n(0.0, sd);
+  return n(rng);
+}
+
+// The visual arm's input: the mouse (x, y on screen -> the tool's plane
+// position; the wheel -> depth) moves the tool directly, with the mouse's
+// resolution, and displays no force.
+class MouseMapping {
+ public:
+  static constexpr double kPlaneResolution_m = 0.1e-3;  // one pixel at the working distance
+  static constexpr double kWheelStep_m = 0.25e-3;       // one wheel notch of depth
+
+  engine::DeviceSample sample(const dvec3& hand_m, double time_s, std::uint64_t tick, std::uint32_t buttons,
+                              double dt_s) {
+    const dvec3 q{std::round(hand_m.x / kPlaneResolution_m) * kPlaneResolution_m,
+                  std::round(hand_m.y / kWheelStep_m) * kWheelStep_m,
+                  std::round(hand_m.z / kPlaneResolution_m) * kPlaneResolution_m};
+    engine::DeviceSample s;
+    s.position_m = q;
+    s.velocity_m_per_s = have_last_ ? (q - last_m_) / dt_s : dvec3(0.0);
+    s.time_s = time_s;
+    s.tick = tick;
+    s.buttons = buttons;
+    last_m_ = q;
+    have_last_ = true;
+    return s;
+  }
+
+ private:
+  dvec3 last_m_{0.0};
+  bool have_last_ = false;
+};
+
+// An Ornstein-Uhlenbeck error: stationary SD `sd`, correlation time `tau_s`.
+struct OuNoise {
+  double sd = 0, tau_s = 0.6, value = 0;
+  void step(Rng& rng, double dt_s) {
+    const double a = std::exp(-dt_s / tau_s);
+    value = a * value + gauss(rng, sd * std::sqrt(1.0 - a * a));
+  }
+};
+
+struct Observation {
+  double t_s = 0;
+  dvec3 tool_m{0.0};
+  double felt_force_N = 0;  // magnitude at the stylus (0 in the visual arm)
+  const engine::State* state = nullptr;
+};
+
+struct Command {
+  dvec3 hand_m{0.0};
+  dvec3 hand_velocity_m_per_s{0.0};
+  std::uint32_t buttons = 0;
+};
+
+// ---- Embroidery: aim, move, push through, withdraw, for each stencil target.
+class EmbroideryController {
+ public:
+  EmbroideryController(const engine::Model& model, const ArmConditions& arm, const Traits& traits, Rng& rng)
+      : model_(model), arm_(arm), t_(traits), rng_(rng) {
+    const auto& hoop = *model.scene().hoop;
+    plane_y_m_ = hoop.center_m.y;
+    center_m_ = hoop.center_m;
+    tolerance_m_ = model.scene().embroidery->tolerance_m;
+  }
+
+  dvec3 start_position() const { return center_m_ + dvec3(0.0, kHover_m + 0.01, -0.02); }
+
+  Command update(const Observation& o, double dt_s, Experience& exp) {
+    const auto& stencil = *model_.stencil();
+    const auto& emb = *o.state->embroidery;
+    if (!started_) {
+      hand_m_ = o.tool_m;
+      started_ = true;
+      begin_aim(o, 0);
+    }
+    switch (phase_) {
+      case Phase::aim:
+        if (o.t_s >= phase_end_s_) begin_move(o);
+        break;
+      case Phase::move:
+        hand_m_ = move_.position_m(o.t_s - phase_start_s_);
+        velocity_ = move_.velocity_m_per_s(o.t_s - phase_start_s_);
+        if (o.t_s >= phase_end_s_) begin_descend(o);
+        break;
+      case Phase::descend: descend(o, dt_s, exp); break;
+      case Phase::withdraw:
+        hand_m_ = move_.position_m(o.t_s - phase_start_s_);
+        velocity_ = move_.velocity_m_per_s(o.t_s - phase_start_s_);
+        if (o.t_s >= phase_end_s_) after_withdraw(o, exp, stencil.size(), emb.next_target);
+        break;
+      case Phase::idle: velocity_ = dvec3(0.0); break;
+    }
+    Command c;
+    c.hand_m = hand_m_ + t_.tremor.offset_m(o.t_s);
+    c.hand_velocity_m_per_s = velocity_;
+    return c;
+  }
+
+ private:
+  enum class Phase { aim, move, descend, withdraw, idle };
+  static constexpr double kHover_m = 5e-3;            // [m] above the fabric between stitches
+  static constexpr double kMaxDepth_m = 9e-3;          // [m] nobody pushes deeper than this
+  static constexpr double kVisualDepthGoal_m = 3.5e-3; // [m] "clearly through" for a viewer
+  static constexpr double kCheckThreshold_m = 0.45e-3; // [m] lateral uncertainty that prompts a camera check
+  static constexpr double kViewFactor = 0.7;           // depth error projected on the fabric (45 deg view)
+
+  double depth_sd() const {
+    return arm_.stereo ? t_.perception.depth_sd_stereo_m : t_.perception.depth_sd_mono_m;
+  }
+  bool feels_pop() const { return arm_.haptics && t_.haptic_detection; }
+
+  void begin_aim(const Observation& o, int target) {
+    target_ = target;
+    phase_ = Phase::aim;
+    phase_start_s_ = o.t_s;
+    double lateral_sd = depth_sd() * kViewFactor;
+    double duration = (t_.perception.visual_reaction_time_s + t_.stitch_dwell_s) * t_.pace_factor;
+    // Unsure where the point is in depth, a viewer rotates the camera to look again.
+    if (lateral_sd * t_.check_propensity > kCheckThreshold_m) {
+      duration += t_.camera_check_time_s * t_.pace_factor;
+      lateral_sd /= std::sqrt(2.0);
+      ++pending_checks_;
+    }
+    const auto& tgt = (*model_.stencil())[static_cast<size_t>(std::min<int>(target, static_cast<int>(model_.stencil()->size()) - 1))];
+    aim_plane_m_ = tgt.plane_m + dvec2(gauss(rng_, lateral_sd), gauss(rng_, lateral_sd));
+    phase_end_s_ = o.t_s + duration;
+  }
+
+  void begin_move(const Observation& o) {
+    const dvec3 to = center_m_ + dvec3(aim_plane_m_.x, kHover_m, aim_plane_m_.y);
+    const double distance = glm::length(to - hand_m_);
+    double mt = t_.fitts.movement_time_s(distance, 2.0 * tolerance_m_) * t_.pace_factor;
+    mt = std::max(mt, 0.1);
+    const double sd = t_.endpoint.sd_m(distance, mt);
+    const dvec3 end = to + dvec3(gauss(rng_, sd), 0.0, gauss(rng_, sd));
+    move_ = MinimumJerk{hand_m_, end, mt};
+    phase_ = Phase::move;
+    phase_start_s_ = o.t_s;
+    phase_end_s_ = o.t_s + mt;
+  }
+
+  void begin_descend(const Observation& o) {
+    phase_ = Phase::descend;
+    phase_start_s_ = o.t_s;
+    peak_force_N_ = 0;
+    withdraw_at_s_.reset();
+    depth_bias_m_ = gauss(rng_, depth_sd());
+    (void)o;
+  }
+
+  void descend(const Observation& o, double dt_s, Experience& exp) {
+    const double v = t_.push_speed_m_per_s / t_.pace_factor;
+    hand_m_.y -= v * dt_s;
+    velocity_ = dvec3(0.0, -v, 0.0);
+    // Lateral drift of the hand; a force on the needle anchors it.
+    const bool anchored = arm_.haptics && o.felt_force_N > 0.05;
+    const double drift = t_.lateral_drift_m_per_sqrt_s * std::sqrt(dt_s) * (anchored ? 1.0 - t_.contact_anchoring : 1.0);
+    hand_m_.x += gauss(rng_, drift);
+    hand_m_.z += gauss(rng_, drift);
+    exp.peak_force_N = std::max(exp.peak_force_N, o.felt_force_N);
+
+    const double depth = plane_y_m_ - o.tool_m.y;
+    if (!withdraw_at_s_) {
+      if (feels_pop()) {
+        peak_force_N_ = std::max(peak_force_N_, o.felt_force_N);
+        if (peak_force_N_ > 0.2 && o.felt_force_N < peak_force_N_ &&
+            force_change_detected(t_.perception, peak_force_N_, o.felt_force_N))
+          withdraw_at_s_ = o.t_s + t_.perception.haptic_reaction_time_s;
+      } else if (depth + depth_bias_m_ >= kVisualDepthGoal_m) {
+        withdraw_at_s_ = o.t_s + t_.perception.visual_reaction_time_s;
+      }
+      if (depth >= kMaxDepth_m) withdraw_at_s_ = o.t_s;
+    }
+    if (withdraw_at_s_ && o.t_s >= *withdraw_at_s_) {
+      const dvec3 to{hand_m_.x, plane_y_m_ + kHover_m, hand_m_.z};
+      const double mt = 0.3 * t_.pace_factor;
+      move_ = MinimumJerk{hand_m_, to, mt};
+      phase_ = Phase::withdraw;
+      phase_start_s_ = o.t_s;
+      phase_end_s_ = o.t_s + mt;
+      stitched_before_ = o.state->embroidery->next_target;
+    }
+  }
+
+  void after_withdraw(const Observation& o, Experience& exp, size_t targets, int next_target) {
+    exp.camera_checks += pending_checks_;
+    pending_checks_ = 0;
+    const bool went_through = next_target > stitched_before_;
+    if (!went_through && !feels_pop()) {
+      // A viewer who is unsure looks again; one who looks sees the miss and repeats the push.
+      if (depth_sd() * t_.check_propensity > kCheckThreshold_m) {
+        ++exp.camera_checks;
+        ++exp.retries;
+        phase_ = Phase::aim;
+        phase_start_s_ = o.t_s;
+        phase_end_s_ = o.t_s + t_.camera_check_time_s * t_.pace_factor;
+        retry_ = true;
+        return;
+      }
+    } else if (!went_through) {
+      ++exp.retries;  // a felt push that did not pop: push again at the same place
+      retry_ = true;
+      begin_descend(o);
+      return;
+    }
+    retry_ = false;
+    const int next = target_ + 1;
+    if (next >= static_cast<int>(targets)) {
+      phase_ = Phase::idle;
+      return;
+    }
+    begin_aim(o, next);
+  }
+
+  const engine::Model& model_;
+  ArmConditions arm_;
+  const Traits& t_;
+  Rng& rng_;
+  double plane_y_m_ = 0;
+  dvec3 center_m_{0.0};
+  double tolerance_m_ = 1e-3;
+  bool started_ = false;
+  Phase phase_ = Phase::aim;
+  double phase_start_s_ = 0, phase_end_s_ = 0;
+  int target_ = 0;
+  int pending_checks_ = 0;
+  dvec2 aim_plane_m_{0.0};
+  dvec3 hand_m_{0.0};
+  dvec3 velocity_{0.0};
+  MinimumJerk move_;
+  double peak_force_N_ = 0;
+  double depth_bias_m_ = 0;
+  std::optional<double> withdraw_at_s_;
+  int stitched_before_ = 0;
+  bool retry_ = false;
+};
+
+// ---- Glazing: reach the band, then sweep up the profile while the vase turns,
+// holding the target distance against a perceptual error.
+class GlazingController {
+ public:
+  GlazingController(const engine::Model& model, const ArmConditions& arm, const Traits& traits, Rng& rng)
+      : model_(model), arm_(arm), t_(traits), rng_(rng) {
+    const auto& surface = *model.vase_surface();
+    const auto& task = *model.scene().glazing;
+    arc_begin_m_ = task.target_band_begin * surface.side_length_m();
+    arc_end_m_ = task.target_band_end * surface.side_length_m();
+    distance_m_ = task.target_distance_m;
+    // The specular highlight gives a distance cue in both arms; stereo sharpens it.
+    const double depth = arm.stereo ? t_.perception.depth_sd_stereo_m : t_.perception.depth_sd_mono_m;
+    error_.sd = kDistanceSdPerDepthSd * depth * t_.glaze_distance_sd_factor;
+    error_.value = gauss(rng_, error_.sd);
+  }
+
+  dvec3 start_position() const { return surface_point(arc_begin_m_, distance_m_ + 0.01); }
+
+  Command update(const Observation& o, double dt_s, Experience&) {
+    if (!started_) {
+      started_ = true;
+      const dvec3 to = surface_point(arc_begin_m_, distance_m_ + error_.value);
+      const double mt = std::max(0.1, t_.fitts.movement_time_s(glm::length(to - o.tool_m), 2e-3) * t_.pace_factor);
+      reach_ = MinimumJerk{o.tool_m, to, mt};
+      reach_end_s_ = o.t_s + mt + t_.perception.visual_reaction_time_s;
+    }
+    Command c;
+    if (o.t_s < reach_end_s_) {
+      c.hand_m = reach_.position_m(o.t_s);
+      c.hand_velocity_m_per_s = reach_.velocity_m_per_s(o.t_s);
+      return c;
+    }
+    error_.step(rng_, dt_s);
+    // Contact in the haptic arm tells the hand where the surface is: touching
+    // resets the distance error toward zero (a force anchor).
+    if (arm_.haptics && o.felt_force_N > 0.05) error_.value *= 1.0 - t_.contact_anchoring;
+    arc_m_ = std::min(arc_end_m_ + kOvershoot_m, arc_m_ + t_.glaze_sweep_speed_m_per_s / t_.pace_factor * dt_s);
+    if (arc_m_ < arc_begin_m_) arc_m_ = arc_begin_m_;
+    c.hand_m = surface_point(arc_m_, distance_m_ + error_.value) + t_.tremor.offset_m(o.t_s);
+    c.hand_velocity_m_per_s = dvec3(0.0, t_.glaze_sweep_speed_m_per_s / t_.pace_factor, 0.0);
+    if (arc_m_ >= arc_end_m_ + kOvershoot_m) c.buttons = engine::button_done;
+    return c;
+  }
+
+ private:
+  static constexpr double kDistanceSdPerDepthSd = 1.0;
+  static constexpr double kOvershoot_m = 2e-3;
+
+  // A point at `offset` along the outward normal from the side at arc length `arc`, on the +x meridian.
+  dvec3 surface_point(double arc_m, double offset_m) const {
+    const auto& s = *model_.vase_surface();
+    const double h = 1e-4;
+    const dvec2 p = s.side_point_at_arc(arc_m);
+    const dvec2 a = s.side_point_at_arc(std::max(0.0, arc_m - h));
+    const dvec2 b = s.side_point_at_arc(std::min(s.side_length_m(), arc_m + h));
+    dvec2 tangent = b - a;
+    const double len = glm::length(tangent);
+    tangent = len > 0 ? tangent / len : dvec2(0.0, 1.0);
+    const dvec2 normal{tangent.y, -tangent.x};  // outward for a profile running base -> rim
+    const dvec2 q = p + normal * offset_m;
+    return s.base_center_m() + dvec3(q.x, q.y, 0.0);
+  }
+
+  const engine::Model& model_;
+  ArmConditions arm_;
+  const Traits& t_;
+  Rng& rng_;
+  double arc_begin_m_ = 0, arc_end_m_ = 0, arc_m_ = 0, distance_m_ = 0;
+  OuNoise error_;
+  bool started_ = false;
+  MinimumJerk reach_;
+  double reach_end_s_ = 0;
+};
+
+template <typename Controller>
+TrialOutcome run(const TrialSetup& setup, Controller& controller, Rng& rng, double time_limit_s) {
+  (void)rng;
+  const engine::Model& model = *setup.model;
+  TrialOutcome out;
+  engine::State state = engine::make_state(model);
+  const double dt = setup.servo_period_s;
+
+  engine::haptics::SimulatedTouchParams touch_params;
+  touch_params.home_position_m = controller.start_position();
+  engine::haptics::SimulatedTouch touch(touch_params);
+  touch.set_hand_target(touch_params.home_position_m);
+  engine::haptics::Safety safety(engine::haptics::SafetyParams::for_device(touch.limits()));
+  engine::haptics::PassivityController passivity(
+      engine::haptics::PassivityParams::for_device(touch.limits(), setup.arm.passivity_control));
+  MouseMapping mouse;
+  Command command;
+  command.hand_m = touch_params.home_position_m;
+
+  const auto telemetry_every = static_cast<std::uint64_t>(std::max(1.0, std::round(1.0 / (setup.telemetry_rate_Hz * dt))));
+  const auto max_ticks = static_cast<std::uint64_t>((time_limit_s + 5.0) / dt);
+  double felt_N = 0, contact_force_sum = 0;
+  std::uint64_t contact_ticks = 0;
+  bool done = false;
+  for (std::uint64_t tick = 0; tick < max_ticks && !done; ++tick) {
+    const double t = static_cast<double>(tick) * dt;
+    engine::DeviceSample sample;
+    if (setup.arm.haptics) {
+      touch.set_hand_target(command.hand_m, command.hand_velocity_m_per_s);
+      touch.set_buttons(command.buttons);
+      sample = touch.begin_tick();
+    } else {
+      sample = mouse.sample(command.hand_m, t, tick, command.buttons, dt);
+    }
+    const engine::ForceCommand env = engine::step(model, state, sample, dt);
+    engine::ForceCommand sent;
+    if (setup.arm.haptics) {
+      const engine::ForceCommand damped = passivity.apply(sample, env);
+      sent = safety.apply(sample, damped, t);
+      passivity.sent(sent);
+      touch.end_tick(sent);
+      felt_N = glm::length(sent.force_N);
+      if (felt_N > 0.01) {
+        contact_force_sum += felt_N;
+        ++contact_ticks;
+      }
+    }
+    for (const auto& e : state.events) {
+      out.events.push_back(e);
+      if (e.kind == engine::EventKind::task_done) {
+        done = true;
+        out.completed = e.flag;
+      }
+    }
+    state.events.clear();
+    if (tick % telemetry_every == 0) {
+      TelemetrySample s;
+      s.t_s = t;
+      s.tool_m = sample.position_m;
+      s.force_N = sent.force_N;
+      if (state.puncture) s.phase = static_cast<std::uint8_t>(state.puncture->phase);
+      else if (state.contact) s.phase = state.contact->in_contact ? 1 : 0;
+      out.telemetry.push_back(s);
+    }
+    Observation o{t + dt, sample.position_m, felt_N, &state};
+    command = controller.update(o, dt, out.experience);
+    out.ticks = tick + 1;
+  }
+  out.telemetry_dropped = state.events.dropped();
+  out.safety = safety.counters();
+  out.experience.mean_force_N = contact_ticks ? contact_force_sum / static_cast<double>(contact_ticks) : 0.0;
+  out.experience.time_pressure = static_cast<double>(out.ticks) * dt / time_limit_s;
+  if (model.scene().embroidery) {
+    const auto m = engine::embroidery_metrics(model, state);
+    out.metrics = {{"tct_s", m.tct_s},
+                   {"error_rate_percent", m.error_rate_percent},
+                   {"mean_error_mm", m.mean_error_mm},
+                   {"max_error_mm", m.max_error_mm},
+                   {"stitched", static_cast<double>(m.stitched)},
+                   {"targets", static_cast<double>(m.targets)},
+                   {"camera_checks", static_cast<double>(out.experience.camera_checks)},
+                   {"retries", static_cast<double>(out.experience.retries)}};
+    out.experience.error_fraction = m.error_rate_percent / 100.0;
+  } else {
+    const auto m = engine::glazing_metrics(model, state);
+    out.metrics = {{"tct_s", m.tct_s},
+                   {"error_rate_percent", m.uneven_percent},
+                   {"glaze_cv", m.cv},
+                   {"coverage_percent", 100.0 * m.coverage_fraction},
+                   {"mean_thickness_um", m.mean_thickness_m * 1e6}};
+    out.experience.error_fraction = m.uneven_percent / 100.0;
+  }
+  return out;
+}
+
+}  // namespace
+
+TrialOutcome run_trial(const TrialSetup& setup, Rng& rng) {
+  CHECK(setup.model != nullptr);
+  const auto& scene = setup.model->scene();
+  if (scene.embroidery) {
+    EmbroideryController c(*setup.model, setup.arm, setup.traits, rng);
+    return run(setup, c, rng, scene.embroidery->time_limit_s);
+  }
+  CHECK(scene.glazing.has_value());
+  GlazingController c(*setup.model, setup.arm, setup.traits, rng);
+  return run(setup, c, rng, scene.glazing->time_limit_s);
+}
+
+}  // namespace heritage::study::participants
