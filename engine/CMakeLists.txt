@@ -6,6 +6,13 @@ target_include_directories(heritage_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(heritage_engine
   PUBLIC heritage_common nlohmann_json::nlohmann_json glm::glm Threads::Threads
   PRIVATE PkgConfig::LIBUSB ${CMAKE_DL_LIBS})
+target_sources(heritage_engine PRIVATE
+  event.cpp
+  model.cpp
+  state.cpp
+  step.cpp
+  snapshot.cpp
+)
 foreach(sub haptics scene physics tasks)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})

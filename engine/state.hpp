@@ -7,6 +7,8 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <string_view>
+#include <vector>
 
 #include <glm/vec3.hpp>
 
@@ -56,6 +58,13 @@ State make_state(const Model& model);
 
 // Bytes the State occupies: the struct itself and every buffer its effects own.
 std::size_t memory_bytes(const State& state);
+
+// The same total, item by item ("core", "events", "contact", ...); absent effects are not listed.
+struct MemoryItem {
+  std::string_view name;
+  std::size_t bytes = 0;
+};
+std::vector<MemoryItem> memory_breakdown(const State& state);
 
 // Task metrics in the terms of the seed (nullopt-like: .done false while running).
 // Only meaningful when the model has the task; CHECKs otherwise.

@@ -55,8 +55,10 @@ struct PunctureStep {
   glm::dvec3 exit_point_m{0.0};
 };
 
-// Sizes the hole list (the only allocation) and sets the phase for the first sample.
-PunctureState make_puncture_state(const HoopSpec& hoop, const glm::dvec3& tool_m);
+// Sizes the hole list (the only allocation).
+PunctureState make_puncture_state(const HoopSpec& hoop);
+// Sets the phase for the first sample (a needle that starts below the fabric is `under`).
+void puncture_init(const HoopSpec& hoop, PunctureState& state, const glm::dvec3& tool_m);
 
 // One tick; previous_tool_m is the last sample (the crossing is searched between them).
 PunctureStep puncture_step(const HoopSpec& hoop, PunctureState& state, const glm::dvec3& previous_tool_m,

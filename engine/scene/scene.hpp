@@ -89,7 +89,7 @@ struct VaseSpec {
   std::vector<ProfilePoint> profile;   // base to rim; >= 2 points
   ProfileInterpolation interpolation = ProfileInterpolation::smooth;
   int profile_samples = 64;            // segments of the sampled contact profile (accuracy knob)
-  double angular_velocity_rad_per_s = 1.5;  // [rad/s] turntable speed, about +y
+  double angular_velocity_rad_per_s = 1.5;  // [rad/s] turntable speed about the axis; > 0 turns +x toward +z
   ContactParams contact;
 };
 
@@ -191,6 +191,10 @@ struct Scene {
 // The error's file is scene.source_file and its field a JSON pointer such as
 // "/objects/vase/contact/stiffness_N_per_m".
 common::Status validate_scene(const Scene& scene);
+
+// Sets the scene's shading effects to exactly those its materials use (call it
+// after changing a material's shading in code, e.g. the Blinn-Phong ablation).
+void sync_shading_effects(Scene& scene);
 
 // Parses and validates a scene document. `file` names it in errors.
 common::Result<Scene> parse_scene(const nlohmann::json& document, const std::string& file);

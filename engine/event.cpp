@@ -1,0 +1,17 @@
+#include "engine/event.hpp"
+
+namespace heritage::engine {
+
+std::string_view event_kind_name(EventKind kind) {
+  switch (kind) {
+    case EventKind::contact_begin: return "contact_begin";
+    case EventKind::contact_end: return "contact_end";
+    case EventKind::puncture: return "puncture";
+    case EventKind::hole_exit: return "hole_exit";
+    case EventKind::stitch_completed: return "stitch_completed";
+    case EventKind::task_done: return "task_done";
+  }
+  return "?";
+}
+
+}  // namespace heritage::engine

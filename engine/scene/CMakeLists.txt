@@ -1,0 +1,4 @@
+target_sources(heritage_engine PRIVATE
+  scene_loader.cpp
+  scene_validation.cpp
+)
