@@ -1,5 +1,6 @@
 #include "analysis/csv.hpp"
 
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
@@ -27,12 +28,30 @@ common::Result<CsvTable> parse_csv(std::string text, std::string file_name) {
   table.file_ = std::move(file_name);
   table.buffer_ = std::make_unique<std::string>(std::move(text));
   const std::string& s = *table.buffer_;
+  if (s.size() >= CsvTable::kInArena)
+    return common::bad_input(table.file_, "", "the file is larger than 2 GiB, which this reader does not support");
+  using Span = CsvTable::Span;
+  auto view = [&](const Span& c) {
+    return (c.begin & CsvTable::kInArena)
+               ? std::string_view(table.unescaped_.data() + (c.begin & ~CsvTable::kInArena), c.size)
+               : std::string_view(s.data() + c.begin, c.size);
+  };
   size_t pos = 0;
   if (s.size() >= 3 && static_cast<unsigned char>(s[0]) == 0xEF && static_cast<unsigned char>(s[1]) == 0xBB &&
       static_cast<unsigned char>(s[2]) == 0xBF)
     pos = 3;
+  {
+    // Reserve from the line count, so that a large file is not re-copied as it grows.
+    size_t lines = 0;
+    for (const char* q = s.data(); (q = static_cast<const char*>(std::memchr(q, '\n', static_cast<size_t>(s.data() + s.size() - q)))); ++q)
+      ++lines;
+    table.lines_.reserve(lines + 1);
+  }
+  bool special[256] = {};
+  special[static_cast<unsigned char>(',')] = special[static_cast<unsigned char>('\n')] =
+      special[static_cast<unsigned char>('\r')] = true;
   std::uint32_t line = 1;
-  std::vector<std::string_view> row;
+  std::vector<Span> row;
   size_t expected = 0;
   bool have_header = false;
   const size_t n = s.size();
@@ -66,26 +85,26 @@ common::Result<CsvTable> parse_csv(std::string text, std::string file_name) {
           if (s[pos] == '\n') ++line;
           ++pos;
         }
-        std::string_view raw(s.data() + start, pos - start);
+        const std::string_view raw(s.data() + start, pos - start);
         ++pos;  // closing quote
         if (escaped) {
-          std::string un;
-          un.reserve(raw.size());
+          const size_t at = table.unescaped_.size();
           for (size_t i = 0; i < raw.size(); ++i) {
-            un.push_back(raw[i]);
+            table.unescaped_.push_back(raw[i]);
             if (raw[i] == '"') ++i;
           }
-          table.unescaped_.push_back(std::move(un));
-          raw = table.unescaped_.back();
+          row.push_back(Span{static_cast<std::uint32_t>(at) | CsvTable::kInArena,
+                             static_cast<std::uint32_t>(table.unescaped_.size() - at)});
+        } else {
+          row.push_back(Span{static_cast<std::uint32_t>(start), static_cast<std::uint32_t>(raw.size())});
         }
-        row.push_back(raw);
         if (pos < n && s[pos] != ',' && s[pos] != '\n' && s[pos] != '\r')
           return common::bad_input(table.file_, std::to_string(line) + ":" + std::to_string(row.size()),
                                    "text after a closing quote");
       } else {
         const size_t start = pos;
-        while (pos < n && s[pos] != ',' && s[pos] != '\n' && s[pos] != '\r') ++pos;
-        row.emplace_back(s.data() + start, pos - start);
+        while (pos < n && !special[static_cast<unsigned char>(s[pos])]) ++pos;
+        row.push_back(Span{static_cast<std::uint32_t>(start), static_cast<std::uint32_t>(pos - start)});
       }
       if (pos < n && s[pos] == ',') {
         ++pos;
@@ -97,8 +116,9 @@ common::Result<CsvTable> parse_csv(std::string text, std::string file_name) {
       break;
     }
     if (!have_header) {
-      for (auto v : row) table.header_.emplace_back(trim_cell(v));
+      for (const auto& v : row) table.header_.emplace_back(trim_cell(view(v)));
       expected = row.size();
+      table.cells_.reserve(table.lines_.capacity() * expected);
       have_header = true;
       continue;
     }

@@ -4,7 +4,7 @@
 // can name file:line:column. It does not interpret cells (see dataset.hpp).
 #pragma once
 
-#include <deque>
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -22,7 +22,11 @@ class CsvTable {
   const std::vector<std::string>& header() const { return header_; }
   size_t rows() const { return lines_.size(); }
   size_t columns() const { return header_.size(); }
-  std::string_view cell(size_t row, size_t col) const { return cells_[row * header_.size() + col]; }
+  std::string_view cell(size_t row, size_t col) const {
+    const Span& c = cells_[row * header_.size() + col];
+    return (c.begin & kInArena) ? std::string_view(unescaped_.data() + (c.begin & ~kInArena), c.size)
+                                : std::string_view(buffer_->data() + c.begin, c.size);
+  }
   std::uint32_t line(size_t row) const { return lines_[row]; }  // 1-based source line of the row
   std::optional<size_t> column(std::string_view name) const;    // index of a header name
 
@@ -31,10 +35,18 @@ class CsvTable {
  private:
   std::string file_;
   std::vector<std::string> header_;
-  std::vector<std::string_view> cells_;  // row-major
+  // A cell as an offset into the buffer, or (top bit set) into unescaped_:
+  // 8 bytes a cell, so that a million-row file stays small.
+  struct Span {
+    std::uint32_t begin = 0;
+    std::uint32_t size = 0;
+  };
+  static constexpr std::uint32_t kInArena = 0x80000000u;
+
+  std::vector<Span> cells_;  // row-major
   std::vector<std::uint32_t> lines_;
-  std::unique_ptr<std::string> buffer_;  // owns the text the views point into
-  std::deque<std::string> unescaped_;    // owns quoted fields that contained ""
+  std::unique_ptr<std::string> buffer_;  // the file's text
+  std::string unescaped_;                // quoted fields that contained "", unescaped, back to back
 };
 
 // Parses text (file_name is only used in messages). Bad input: a ragged row,

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <numeric>
 #include <string_view>
-#include <unordered_map>
 
 #include "analysis/decimal.hpp"
 
@@ -14,35 +13,101 @@ namespace heritage::analysis {
 namespace {
 
 // Codes by first appearance, then renumbered so that levels are sorted.
-struct FactorBuilder {
-  std::unordered_map<std::string_view, std::uint32_t> index;
-  std::vector<std::string_view> levels;
-  std::vector<std::uint32_t> codes;
+// Few levels (a design factor) are found by a linear scan; many (a subject
+// column of a million rows) by an open-addressing hash table.
+class FactorBuilder {
+ public:
+  explicit FactorBuilder(size_t rows) { codes_.reserve(rows); }
 
-  explicit FactorBuilder(size_t rows) {
-    codes.reserve(rows);
-    index.reserve(64);
-  }
   void add(std::string_view v) {
-    auto [it, inserted] = index.try_emplace(v, static_cast<std::uint32_t>(levels.size()));
-    if (inserted) levels.push_back(v);
-    codes.push_back(it->second);
+    if (slots_.empty()) {
+      for (std::uint32_t i = 0; i < levels_.size(); ++i)
+        if (levels_[i] == v) {
+          codes_.push_back(i);
+          return;
+        }
+      levels_.push_back(v);
+      codes_.push_back(static_cast<std::uint32_t>(levels_.size() - 1));
+      if (levels_.size() > kLinearLimit) {
+        for (auto l : levels_) hashes_.push_back(hash(l));
+        rehash(1u << 10);
+      }
+      return;
+    }
+    const std::uint64_t h = hash(v);
+    const std::uint32_t tag = static_cast<std::uint32_t>(h >> 32);
+    const std::uint64_t mask = slots_.size() - 1;
+    for (std::uint64_t i = h & mask;; i = (i + 1) & mask) {
+      const std::uint64_t slot = slots_[i];
+      if (slot == kEmpty) {
+        const auto index = static_cast<std::uint32_t>(levels_.size());
+        levels_.push_back(v);
+        hashes_.push_back(h);
+        slots_[i] = (static_cast<std::uint64_t>(tag) << 32) | index;
+        codes_.push_back(index);
+        if (2 * levels_.size() > slots_.size()) rehash(slots_.size() * 2);
+        return;
+      }
+      // Compare strings only when the stored hash tag matches.
+      const auto index = static_cast<std::uint32_t>(slot);
+      if (static_cast<std::uint32_t>(slot >> 32) == tag && levels_[index] == v) {
+        codes_.push_back(index);
+        return;
+      }
+    }
   }
-  Factor finish(std::string name) {
-    std::vector<std::uint32_t> order(levels.size());
-    std::iota(order.begin(), order.end(), 0u);
-    std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return levels[a] < levels[b]; });
-    std::vector<std::uint32_t> remap(levels.size());
+
+  // sorted: levels in lexicographic order (as R's factor()); otherwise in
+  // order of first appearance (cheaper, used for subject identifiers).
+  Factor finish(std::string name, bool sorted = true) {
     Factor f;
     f.name = std::move(name);
+    f.levels.reserve(levels_.size());
+    if (!sorted) {
+      for (auto l : levels_) f.levels.emplace_back(l);
+      f.codes = std::move(codes_);
+      return f;
+    }
+    std::vector<std::uint32_t> order(levels_.size());
+    std::iota(order.begin(), order.end(), 0u);
+    std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return levels_[a] < levels_[b]; });
+    std::vector<std::uint32_t> remap(levels_.size());
     for (std::uint32_t i = 0; i < order.size(); ++i) {
       remap[order[i]] = i;
-      f.levels.emplace_back(levels[order[i]]);
+      f.levels.emplace_back(levels_[order[i]]);
     }
-    f.codes.resize(codes.size());
-    for (size_t i = 0; i < codes.size(); ++i) f.codes[i] = remap[codes[i]];
+    f.codes.resize(codes_.size());
+    for (size_t i = 0; i < codes_.size(); ++i) f.codes[i] = remap[codes_[i]];
     return f;
   }
+
+ private:
+  static constexpr size_t kLinearLimit = 16;
+  static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};  // (tag << 32 | index) never reaches it
+
+  static std::uint64_t hash(std::string_view v) {
+    std::uint64_t h = 0xcbf29ce484222325ull;  // FNV-1a, then a final mix
+    for (char c : v) h = (h ^ static_cast<unsigned char>(c)) * 0x100000001b3ull;
+    h ^= h >> 33;
+    h *= 0xff51afd7ed558ccdull;
+    h ^= h >> 33;
+    return h;
+  }
+
+  void rehash(size_t n) {
+    slots_.assign(n, kEmpty);
+    const std::uint64_t mask = n - 1;
+    for (std::uint32_t i = 0; i < levels_.size(); ++i) {
+      std::uint64_t k = hashes_[i] & mask;
+      while (slots_[k] != kEmpty) k = (k + 1) & mask;
+      slots_[k] = ((hashes_[i] >> 32) << 32) | i;
+    }
+  }
+
+  std::vector<std::string_view> levels_;
+  std::vector<std::uint32_t> codes_;
+  std::vector<std::uint64_t> hashes_;
+  std::vector<std::uint64_t> slots_;  // hash tag << 32 | level index
 };
 
 }  // namespace
@@ -101,13 +166,14 @@ common::Result<Dataset> dataset_from_csv(const CsvTable& table, const DatasetSpe
   ds.lines.resize(keep.size());
   for (size_t i = 0; i < keep.size(); ++i) ds.lines[i] = table.line(keep[i]);
   if (spec.input == NumericInput::exact_decimal) {
-    std::vector<std::optional<Decimal>> parsed(keep.size());
+    std::vector<Decimal> parsed(keep.size());
     for (size_t i = 0; i < keep.size(); ++i) {
       const std::string_view cell = trim_cell(table.cell(keep[i], *dv_col));
-      parsed[i] = parse_decimal(cell);
-      if (!parsed[i]) return not_number(keep[i], cell);
+      auto d = parse_decimal(cell);
+      if (!d) return not_number(keep[i], cell);
+      parsed[i] = *d;
     }
-    CentredColumn centred = centre_exactly(parsed);
+    CentredColumn centred = centre_exactly(std::span<const Decimal>(parsed));
     ds.dv = std::move(centred.values);
     ds.dv_offset = centred.offset_value;
     ds.dv_offset_text = centred.offset.to_string();
@@ -123,18 +189,17 @@ common::Result<Dataset> dataset_from_csv(const CsvTable& table, const DatasetSpe
         return not_number(keep[i], table.cell(keep[i], *dv_col));
       ds.dv[i] = v;
     }
-    ds.dv_offset_text = "0";
   }
 
-  auto build = [&](size_t col, const std::string& name) {
+  auto build = [&](size_t col, const std::string& name, bool sorted) {
     FactorBuilder b(keep.size());
     for (std::uint32_t r : keep) b.add(trim_cell(table.cell(r, col)));
-    return b.finish(name);
+    return b.finish(name, sorted);
   };
   size_t k = 0;
-  for (const auto& b : spec.between) ds.between.push_back(build(factor_cols[k++], b));
-  if (spec.within) ds.within = build(factor_cols[k++], *spec.within);
-  if (spec.subject) ds.subject = build(factor_cols[k++], *spec.subject);
+  for (const auto& b : spec.between) ds.between.push_back(build(factor_cols[k++], b, true));
+  if (spec.within) ds.within = build(factor_cols[k++], *spec.within, true);
+  if (spec.subject) ds.subject = build(factor_cols[k++], *spec.subject, false);
   return ds;
 }
 

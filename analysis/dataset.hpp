@@ -20,8 +20,9 @@ enum class NumericInput {
   plain_double,   // std::from_chars straight to double
 };
 
-// A categorical column. Levels are sorted (as R sorts factor levels);
-// codes[i] indexes levels.
+// A categorical column; codes[i] indexes levels. Design factors have their
+// levels sorted (as R sorts factor levels); a subject factor keeps the order
+// of first appearance.
 struct Factor {
   std::string name;
   std::vector<std::string> levels;
@@ -33,7 +34,7 @@ struct Dataset {
   std::string dv_name;
   std::vector<double> dv;              // value - dv_offset for every row (never NaN: missing rows are dropped)
   double dv_offset = 0.0;              // add back to recover the data (means)
-  std::string dv_offset_text;          // the offset as exact decimal text ("0" for plain input)
+  std::string dv_offset_text = "0";    // the offset as exact decimal text ("0" for plain input)
   bool dv_exact = false;               // true when every value went through exact centring without rounding
   NumericInput input = NumericInput::exact_decimal;
   std::vector<Factor> between;         // 0, 1 or 2 factors

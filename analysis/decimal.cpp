@@ -160,13 +160,18 @@ std::optional<Decimal> parse_decimal(std::string_view text) {
   return out;
 }
 
-CentredColumn centre_exactly(std::span<const std::optional<Decimal>> column) {
+namespace {
+
+// column(i): a pointer to value i, or nullptr where it is missing.
+template <typename Get>
+CentredColumn centre_impl(size_t size, Get column) {
   CentredColumn out;
-  out.values.assign(column.size(), std::numeric_limits<double>::quiet_NaN());
+  out.values.assign(size, std::numeric_limits<double>::quiet_NaN());
   int e_min = std::numeric_limits<int>::max();
   int e_max = std::numeric_limits<int>::min();
   size_t present = 0;
-  for (const auto& d : column) {
+  for (size_t i = 0; i < size; ++i) {
+    const Decimal* d = column(i);
     if (!d) continue;
     ++present;
     if (d->rounded) out.exact = false;
@@ -176,15 +181,15 @@ CentredColumn centre_exactly(std::span<const std::optional<Decimal>> column) {
   }
   if (present == 0) return out;
   if (e_min == std::numeric_limits<int>::max()) {  // every value is zero
-    for (size_t i = 0; i < column.size(); ++i)
-      if (column[i]) out.values[i] = 0.0;
+    for (size_t i = 0; i < size; ++i)
+      if (column(i)) out.values[i] = 0.0;
     return out;
   }
   // 18 digits + 20 shifts stays below 2^127.
   if (e_max - e_min > 19) {
     out.exact = false;
-    for (size_t i = 0; i < column.size(); ++i)
-      if (column[i]) out.values[i] = column[i]->to_double();
+    for (size_t i = 0; i < size; ++i)
+      if (const Decimal* d = column(i)) out.values[i] = d->to_double();
     return out;
   }
   i128 pow_table[21];
@@ -194,7 +199,8 @@ CentredColumn centre_exactly(std::span<const std::optional<Decimal>> column) {
   };
   bool first = true;
   i128 lo = 0, hi = 0;
-  for (const auto& d : column) {
+  for (size_t i = 0; i < size; ++i) {
+    const Decimal* d = column(i);
     if (!d) continue;
     const i128 v = aligned(*d);
     if (first || v < lo) lo = v;
@@ -212,11 +218,23 @@ CentredColumn centre_exactly(std::span<const std::optional<Decimal>> column) {
   out.offset.exponent = mid == 0 ? 0 : off_exp;
   out.offset_value = out.offset.to_double();
   const i128 off_aligned = mid * pow_table[off_exp - e_min];
-  for (size_t i = 0; i < column.size(); ++i) {
-    if (!column[i]) continue;
-    out.values[i] = scaled_to_double(aligned(*column[i]) - off_aligned, e_min, &out.exact);
+  for (size_t i = 0; i < size; ++i) {
+    const Decimal* d = column(i);
+    if (!d) continue;
+    out.values[i] = scaled_to_double(aligned(*d) - off_aligned, e_min, &out.exact);
   }
   return out;
 }
+
+}  // namespace
+
+CentredColumn centre_exactly(std::span<const std::optional<Decimal>> column) {
+  return centre_impl(column.size(), [&](size_t i) { return column[i] ? &*column[i] : nullptr; });
+}
+
+CentredColumn centre_exactly(std::span<const Decimal> column) {
+  return centre_impl(column.size(), [&](size_t i) { return &column[i]; });
+}
+
 
 }  // namespace heritage::analysis

@@ -40,5 +40,6 @@ struct CentredColumn {
 // Centres the column on a decimal near the middle of its range. Missing
 // entries (nullopt) become NaN.
 CentredColumn centre_exactly(std::span<const std::optional<Decimal>> column);
+CentredColumn centre_exactly(std::span<const Decimal> column);  // no missing entries
 
 }  // namespace heritage::analysis

@@ -131,7 +131,6 @@ common::Result<Dataset> study_dataset(const StudyData& data, const std::string& 
   ds.source = data.db_file;
   ds.dv_name = metric;
   ds.input = NumericInput::plain_double;
-  ds.dv_offset_text = "0";
   for (const auto& r : data.rows) {
     if (r.metric != metric) continue;
     subj.push_back(r.participant);

@@ -5,6 +5,7 @@
 #include <sqlite3.h>
 
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "analysis/mixed_anova.hpp"
@@ -14,7 +15,7 @@
 namespace heritage::analysis {
 namespace {
 
-class StudyDatasetTest : public testing::HeritageTest {
+class StudyDatasetTestBase : public testing::HeritageTest {
  protected:
   void exec(sqlite3* db, const std::string& sql) {
     char* err = nullptr;
@@ -63,6 +64,8 @@ class StudyDatasetTest : public testing::HeritageTest {
   }
 };
 
+class StudyDatasetTest : public StudyDatasetTestBase {};
+
 TEST_F(StudyDatasetTest, LoadsTheDesignAndCompletedNonPracticeTrials) {
   const auto path = make_db(5, true);
   auto data = load_study_data(path);
@@ -105,6 +108,36 @@ TEST_F(StudyDatasetTest, MissingDatabaseIsAFailure) {
   auto data = load_study_data(scratch() / "nope.db");
   ASSERT_FALSE(data.ok());
   EXPECT_EQ(data.error().exit_code(), 1);
+}
+
+}  // namespace
+}  // namespace heritage::analysis
+
+namespace heritage::analysis {
+namespace {
+
+class AnalyzeCliTest : public StudyDatasetTestBase {};
+
+TEST_F(AnalyzeCliTest, AnalyzeRunsTheProtocolDesign) {
+  const auto db = make_db(5, true);
+  auto r = testing::run_command(testing::heritage_bin().string() + " analyze --db " + db.string() + " --dv tct_s --format json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
+  EXPECT_EQ(j["design"], "mixed");
+  EXPECT_EQ(j["effects"][0]["effect"], "mode");
+  EXPECT_EQ(j["effects"][1]["effect"], "material");
+  EXPECT_EQ(j["n_subjects"], 10);
+  auto all = testing::run_command(testing::heritage_bin().string() + " analyze --db " + db.string());
+  ASSERT_EQ(all.exit_code, 0) << all.output;
+  EXPECT_NE(all.output.find("Mixed ANOVA of tct_s"), std::string::npos);
+  EXPECT_NE(all.output.find("Mixed ANOVA of error_rate_percent"), std::string::npos);
+}
+
+TEST_F(AnalyzeCliTest, AnalyzeWithoutCompletedTrialsSaysSoAndExitsOne) {
+  const auto db = make_db(3, false);
+  auto r = testing::run_command(testing::heritage_bin().string() + " analyze --db " + db.string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("no completed trials"), std::string::npos) << r.output;
 }
 
 }  // namespace
