@@ -1,34 +1,280 @@
 // Registers the study subcommands: study init|enroll|status|withdraw|verify|export.
+// Each opens the database, does one thing through the study API (no SQL
+// beyond read-only status queries), and prints a short human report.
 #include <nlohmann/json.hpp>
 
+#include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <map>
+#include <set>
 
 #include "common/clock.hpp"
 #include "study/cli/commands.hpp"
+#include "study/enrollment/allocation.hpp"
+#include "study/enrollment/enrollment.hpp"
+#include "study/export/export.hpp"
 #include "study/protocol/loader.hpp"
+#include "study/session/session.hpp"
+#include "study/store/audit.hpp"
+#include "study/store/migrations.hpp"
 #include "study/store/study_store.hpp"
+#ifdef HERITAGE_HAVE_ANALYSIS
+#include "analysis/r_script.hpp"
+#endif
 
 namespace heritage::cli {
 
 namespace {
+
+using study::store::Database;
 
 struct InitArgs {
   std::string protocol;
   std::string db;
 };
 
+struct EnrollArgs {
+  std::string db;
+  std::string gender;
+  std::optional<int> age;
+};
+
+struct DbArgs {
+  std::string db;
+};
+
+struct WithdrawArgs {
+  std::string db;
+  std::string participant;
+  std::string reason;
+};
+
+struct ExportArgs {
+  std::string db;
+  std::string format;
+  std::string out;
+};
+
 int run_init(const InitArgs& args, Context& ctx) {
   auto protocol = study::load_protocol(args.protocol);
   if (!protocol.ok()) return ctx.fail(protocol.error());
+  // The snapshot records where the protocol came from, so later commands can
+  // find its scenes from any working directory.
+  protocol->source_path = std::filesystem::absolute(protocol->source_path).lexically_normal();
+  auto rows = study::generate_allocation(*protocol);
+  if (!rows.ok()) return ctx.fail(rows.error());
   study::store::CreateOptions options;
   options.at_utc = common::system_utc_now();
+  options.populate = [&rows](Database& db, const study::Protocol&) { return study::write_allocation(db, *rows); };
   if (auto s = study::store::create_study(args.db, *protocol, options); !s.ok()) return ctx.fail(s.error());
   const auto& wall = protocol->haptics.wall_check;
   ctx.out << "created study '" << protocol->id << "' in " << args.db << " (target N = " << protocol->target_n << ")\n";
+  std::map<std::string, int> per_stratum;
+  for (const auto& r : *rows) ++per_stratum[r.stratum];
+  ctx.out << "sealed allocation sequence: " << rows->size() << " slots in " << per_stratum.size() << " strata (";
+  bool first = true;
+  for (const auto& [s, n] : per_stratum) {
+    ctx.out << (first ? "" : ", ") << s << " " << n;
+    first = false;
+  }
+  ctx.out << "), stratified permuted blocks of sizes";
+  for (int b : protocol->stratification.block_sizes) ctx.out << ' ' << b;
+  ctx.out << ", seed " << protocol->seed << "\n";
   if (!wall.ok())
     ctx.out << "note: " << wall.explanation << "; the protocol "
             << (protocol->haptics.passivity_control ? "enables passivity control" : "overrides the device limit")
             << ", so it runs\n";
+  return 0;
+}
+
+int run_enroll(const EnrollArgs& args, Context& ctx) {
+  if (args.gender.size() != 1 || std::string("FMX").find(args.gender[0]) == std::string::npos)
+    return ctx.fail(common::bad_input("--gender", "", "must be F, M or X"));
+  auto db = study::store::open_study(args.db);
+  if (!db.ok()) return ctx.fail(db.error());
+  auto protocol = study::study_protocol(*db);
+  if (!protocol.ok()) return ctx.fail(protocol.error());
+  study::EnrollRequest request;
+  request.gender = args.gender[0];
+  request.age_years = args.age;
+  auto e = study::enroll(*db, *protocol, request, {common::system_utc_now(), "cli", study::system_code_source()});
+  if (!e.ok()) return ctx.fail(e.error());
+  ctx.out << "participant " << e->code << "\n";
+  ctx.out << "arm: " << study::arm_label(e->allocation.arm) << "\n";
+  if (e->allocation.sub_arm) ctx.out << "sub-arm: " << *e->allocation.sub_arm << "\n";
+  ctx.out << "order:";
+  for (size_t i = 0; i < e->allocation.within_order.size(); ++i)
+    ctx.out << (i ? ", " : " ") << e->allocation.within_order[i];
+  ctx.out << "\n";
+  return 0;
+}
+
+// Read-only summary queries for the CONSORT flow (CONSORT 2010 item 13).
+int run_status(const DbArgs& args, Context& ctx) {
+  auto db = study::store::open_study(args.db, /*read_only=*/true);
+  if (!db.ok()) return ctx.fail(db.error());
+  auto data = study::load_export_data(*db);
+  if (!data.ok()) return ctx.fail(data.error());
+  int target_n = 0;
+  if (auto snap = study::store::protocol_snapshot(*db); snap.ok()) {
+    const auto j = nlohmann::json::parse(*snap, nullptr, false);
+    if (!j.is_discarded()) target_n = j.value("/design/target_n"_json_pointer, 0);
+  }
+  std::map<std::string, int> table;
+  {
+    auto q = db->prepare("SELECT stratum, count(*) FROM allocation GROUP BY stratum ORDER BY stratum");
+    if (!q.ok()) return ctx.fail(q.error());
+    for (;;) {
+      auto r = q->step();
+      if (!r.ok()) return ctx.fail(r.error());
+      if (!*r) break;
+      table[q->column_text(0)] = static_cast<int>(q->column_int(1));
+    }
+  }
+  struct ArmFlow {
+    int allocated = 0, in_progress = 0, completed = 0, withdrawn = 0, aborted = 0, analysable = 0;
+    std::map<std::string, int> per_stratum;
+  };
+  std::map<std::string, ArmFlow> arms;
+  std::vector<std::string> arm_order;
+  for (const auto& p : data->participants) {
+    const std::string arm = study::arm_label(p.allocation.arm);
+    if (!arms.count(arm)) arm_order.push_back(arm);
+    ArmFlow& f = arms[arm];
+    ++f.allocated;
+    ++f.per_stratum[p.allocation.stratum];
+    if (p.withdrawal_reason) ++f.withdrawn;
+    else if (p.session_state == "complete") ++f.completed;
+    else if (p.session_state == "aborted") ++f.aborted;
+    else ++f.in_progress;
+    f.analysable += p.analysable;
+  }
+  int slots = 0;
+  for (const auto& [s, n] : table) slots += n;
+  ctx.out << "study '" << data->protocol_id << "': " << data->participants.size() << " enrolled of target N = " << target_n
+          << "; sealed allocation table " << slots << " slots (";
+  bool first = true;
+  for (const auto& [s, n] : table) {
+    ctx.out << (first ? "" : ", ") << s << " " << n;
+    first = false;
+  }
+  ctx.out << ")\n\n";
+  ctx.out << "CONSORT flow per arm\n";
+  for (const auto& arm : arm_order) {
+    const ArmFlow& f = arms[arm];
+    ctx.out << "  " << arm << "\n";
+    ctx.out << "    allocated   " << f.allocated << " (";
+    first = true;
+    for (const auto& [s, n] : f.per_stratum) {
+      ctx.out << (first ? "" : ", ") << s << " " << n;
+      first = false;
+    }
+    ctx.out << ")\n";
+    ctx.out << "    in progress " << f.in_progress << "\n";
+    ctx.out << "    completed   " << f.completed << "\n";
+    ctx.out << "    withdrawn   " << f.withdrawn << "\n";
+    ctx.out << "    aborted     " << f.aborted << "\n";
+    ctx.out << "    analysable  " << f.analysable << "\n";
+  }
+  bool any_withdrawn = false;
+  for (const auto& p : data->participants)
+    if (p.withdrawal_reason) {
+      if (!any_withdrawn) ctx.out << "\nwithdrawn, with reasons\n";
+      any_withdrawn = true;
+      ctx.out << "  " << p.code << " (" << study::arm_label(p.allocation.arm) << "): " << *p.withdrawal_reason << "\n";
+    }
+  // Sessions with a trial still `running` (the process stopped mid-trial or is
+  // running it now) and trials already marked interrupted on resume.
+  auto q = db->prepare(
+      "SELECT p.code, t.task, t.trial_index, t.attempt, t.status, t.started_utc FROM trial t "
+      "JOIN session s ON s.id = t.session_id JOIN participant p ON p.id = s.participant_id "
+      "WHERE t.status IN ('running', 'interrupted') ORDER BY p.id, t.id");
+  if (!q.ok()) return ctx.fail(q.error());
+  bool header = false;
+  for (;;) {
+    auto r = q->step();
+    if (!r.ok()) return ctx.fail(r.error());
+    if (!*r) break;
+    if (!header) ctx.out << "\ninterrupted sessions (running: resume to mark it interrupted and continue)\n";
+    header = true;
+    ctx.out << "  " << q->column_text(0) << ": " << q->column_text(1) << " trial " << q->column_int(2) << " attempt "
+            << q->column_int(3) << " " << q->column_text(4) << " (started " << q->column_text(5) << ")\n";
+  }
+  if (!header) ctx.out << "\nno interrupted sessions\n";
+  return 0;
+}
+
+int run_withdraw(const WithdrawArgs& args, Context& ctx) {
+  auto db = study::store::open_study(args.db);
+  if (!db.ok()) return ctx.fail(db.error());
+  if (auto s = study::withdraw_participant(*db, args.participant, args.reason, common::system_utc_now(), "cli"); !s.ok())
+    return ctx.fail(s.error());
+  ctx.out << "withdrew " << args.participant << "; their data stays in the study and the withdrawal is audited\n";
+  return 0;
+}
+
+int run_verify(const DbArgs& args, Context& ctx) {
+  auto db = Database::open(args.db, study::store::OpenOptions{.read_only = true, .integrity_check = false});
+  if (!db.ok()) return ctx.fail(db.error());
+  auto version = study::store::schema_version(*db);
+  if (!version.ok()) return ctx.fail(version.error());
+  if (*version == 0) return ctx.fail(common::bad_input(args.db, "", "is not a Heritage study database (no schema_version)"));
+  if (*version > study::store::latest_schema_version())
+    return ctx.fail(common::bad_input(args.db, "schema_version",
+                                      "database schema version " + std::to_string(*version) +
+                                          " is newer than this build of heritage knows (" +
+                                          std::to_string(study::store::latest_schema_version()) + "); use a newer heritage"));
+  bool ok = true;
+  if (auto s = db->check_integrity(); s.ok()) {
+    ctx.out << "integrity: ok\n";
+  } else {
+    ok = false;
+    ctx.out << "integrity: FAILED: " << s.error().reason << "\n";
+  }
+  auto audit = study::store::verify_audit(*db);
+  if (!audit.ok()) return ctx.fail(audit.error());
+  if (audit->ok()) {
+    ctx.out << "audit chain: ok (" << audit->rows << " rows)\n";
+  } else {
+    ok = false;
+    ctx.out << "audit chain: BROKEN at row " << *audit->first_broken_seq << ": " << audit->problem << "\n";
+  }
+  if (!ok) {
+    ctx.exit_code = 1;
+    return 1;
+  }
+  return 0;
+}
+
+int run_export(const ExportArgs& args, Context& ctx) {
+  auto format = study::parse_export_format(args.format);
+  if (!format.ok()) return ctx.fail(format.error());
+  auto db = study::store::open_study(args.db);
+  if (!db.ok()) return ctx.fail(db.error());
+  auto bytes = study::export_study(*db, *format, args.out, common::system_utc_now(), "cli");
+  if (!bytes.ok()) return ctx.fail(bytes.error());
+  ctx.out << "wrote " << args.out << " (" << study::to_string(*format) << ", " << bytes->size() << " bytes)\n";
+#ifdef HERITAGE_HAVE_ANALYSIS
+  if (*format == study::ExportFormat::csv) {
+    auto data = study::load_export_data(*db);
+    if (!data.ok()) return ctx.fail(data.error());
+    analysis::RScriptSpec spec;
+    const std::filesystem::path out(args.out);
+    spec.csv_path = out.filename().string();
+    spec.dv = data->metric_units.count("tct_s") || data->metric_units.empty() ? "tct_s" : data->metric_units.begin()->first;
+    spec.subject = "participant";
+    for (const auto& [factor, levels] : data->between) spec.between.push_back(factor);
+    spec.within = data->within_factor;
+    spec.filter_column = "analysable";
+    spec.filter_value = "1";
+    const auto script = (out.has_parent_path() ? out.parent_path() : std::filesystem::path(".")) / "analysis.R";
+    std::ofstream f(script);
+    analysis::write_r_script(f, spec);
+    if (!f) return ctx.fail(common::failure(script.string(), "", "cannot write the R script"));
+    ctx.out << "wrote " << script.string() << " (R cross-check of the " << spec.dv << " ANOVA)\n";
+  }
+#endif
   return 0;
 }
 
@@ -39,10 +285,41 @@ void add_study_commands(CLI::App& app, Context& ctx) {
   study->require_subcommand(1);
 
   auto init_args = std::make_shared<InitArgs>();
-  auto* init = study->add_subcommand("init", "Create a study database from a validated protocol");
+  auto* init = study->add_subcommand("init", "Create a study database and its sealed allocation sequence from a protocol");
   init->add_option("--protocol", init_args->protocol, "Protocol JSON file")->required();
   init->add_option("--db", init_args->db, "Database file to create (must not exist)")->required();
   init->callback([init_args, &ctx] { run_init(*init_args, ctx); });
+
+  auto enroll_args = std::make_shared<EnrollArgs>();
+  auto* enroll = study->add_subcommand("enroll", "Enroll a participant: prints a random code and the revealed arm");
+  enroll->add_option("--db", enroll_args->db, "Study database")->required();
+  enroll->add_option("--gender", enroll_args->gender, "F, M or X")->required();
+  enroll->add_option("--age", enroll_args->age, "Age in years (required when the protocol stratifies by age band)");
+  enroll->callback([enroll_args, &ctx] { run_enroll(*enroll_args, ctx); });
+
+  auto status_args = std::make_shared<DbArgs>();
+  auto* status = study->add_subcommand("status", "CONSORT-style flow per arm, withdrawals and interrupted sessions");
+  status->add_option("--db", status_args->db, "Study database")->required();
+  status->callback([status_args, &ctx] { run_status(*status_args, ctx); });
+
+  auto withdraw_args = std::make_shared<WithdrawArgs>();
+  auto* withdraw = study->add_subcommand("withdraw", "Record a participant's withdrawal (their data stays)");
+  withdraw->add_option("--db", withdraw_args->db, "Study database")->required();
+  withdraw->add_option("--participant", withdraw_args->participant, "Participant code")->required();
+  withdraw->add_option("--reason", withdraw_args->reason, "Reason, stored verbatim")->required();
+  withdraw->callback([withdraw_args, &ctx] { run_withdraw(*withdraw_args, ctx); });
+
+  auto verify_args = std::make_shared<DbArgs>();
+  auto* verify = study->add_subcommand("verify", "Check the database's integrity and its audit hash chain");
+  verify->add_option("--db", verify_args->db, "Study database")->required();
+  verify->callback([verify_args, &ctx] { run_verify(*verify_args, ctx); });
+
+  auto export_args = std::make_shared<ExportArgs>();
+  auto* exp = study->add_subcommand("export", "Export the study data (csv, csv-wide, json, sav)");
+  exp->add_option("--db", export_args->db, "Study database")->required();
+  exp->add_option("--format", export_args->format, "csv | csv-wide | json | sav")->required();
+  exp->add_option("--out", export_args->out, "Output file (replaced atomically)")->required();
+  exp->callback([export_args, &ctx] { run_export(*export_args, ctx); });
 }
 
 }  // namespace heritage::cli

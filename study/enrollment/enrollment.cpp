@@ -195,6 +195,19 @@ common::Result<Enrollment> find_enrollment(Database& db, const std::string& code
   return e;
 }
 
+common::Result<std::vector<std::string>> enrolled_codes(Database& db) {
+  auto q = db.prepare("SELECT code FROM participant ORDER BY id");
+  HERITAGE_TRY(q);
+  std::vector<std::string> out;
+  for (;;) {
+    auto row = q->step();
+    HERITAGE_TRY(row);
+    if (!*row) break;
+    out.push_back(q->column_text(0));
+  }
+  return out;
+}
+
 common::Status populate_allocation(Database& db, const Protocol& protocol) {
   auto rows = generate_allocation(protocol);
   HERITAGE_TRY(rows);

@@ -11,6 +11,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "common/result.hpp"
 #include "study/enrollment/allocation.hpp"
@@ -57,6 +58,9 @@ common::Result<Enrollment> enroll(store::Database& db, const Protocol& protocol,
 
 // The revealed allocation of an enrolled participant (bad input when the code is unknown).
 common::Result<Enrollment> find_enrollment(store::Database& db, const std::string& code);
+
+// The codes of all enrolled participants, in enrollment order.
+common::Result<std::vector<std::string>> enrolled_codes(store::Database& db);
 
 // Generates the allocation sequence inside study creation (the populate hook of store::create_study).
 common::Status populate_allocation(store::Database& db, const Protocol& protocol);

@@ -51,6 +51,11 @@ class LoggerChannels {
     if (!telemetry_.push(s)) samples_dropped_.fetch_add(1, std::memory_order_relaxed);
   }
 
+  // Producer only, for producers that may wait (simulated time, benchmarks):
+  // false when full, and nothing is counted.
+  bool try_offer_sample(const TrialSample& s) noexcept { return telemetry_.push(s); }
+  bool try_offer_event(const TrialEvent& e) noexcept { return events_.push(e); }
+
   std::uint64_t events_dropped() const noexcept { return events_dropped_.load(std::memory_order_relaxed); }
   std::uint64_t samples_dropped() const noexcept { return samples_dropped_.load(std::memory_order_relaxed); }
 

@@ -289,41 +289,44 @@ Result<ResumeReport> Session::resume(const std::string& at_utc) {
 }
 
 Result<TrialRef> Session::begin_trial(const std::string& at_utc) {
-  auto tx = store::Transaction::begin(*db_);
-  HERITAGE_TRY(tx);
-  auto next = this->next();
-  HERITAGE_TRY(next);
-  if (next->kind != NextStep::Kind::trial)
-    return failure(db_->path(), "session", "participant '" + code() + "' has no trial to run (state " +
-                                               std::string(to_string(state_)) + ")");
-  if (state_ == SessionState::created) HERITAGE_TRY(transition(SessionState::task, 0, at_utc, "first trial"));
-  const TaskCondition& t = condition_.tasks[static_cast<size_t>(next->task_position)];
   TrialRef ref;
-  ref.task_position = next->task_position;
-  ref.task_id = t.task_id;
-  ref.trial_index = next->trial_index;
-  ref.practice = t.is_practice(next->trial_index);
-  auto att = db_->prepare("SELECT coalesce(max(attempt), 0) FROM trial WHERE session_id = ?1 AND task = ?2 AND trial_index = ?3");
-  HERITAGE_TRY(att);
-  att->bind(1, session_id_).bind(2, t.task_id).bind(3, ref.trial_index);
-  HERITAGE_TRY(att->step());
-  ref.attempt = static_cast<int>(att->column_int(0)) + 1;
-  att->reset();
-  auto ins = db_->prepare(
-      "INSERT INTO trial (session_id, task, within_level, trial_index, attempt, practice, status, condition_json, started_utc) "
-      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, 'running', ?7, ?8)");
-  HERITAGE_TRY(ins);
-  ins->bind(1, session_id_)
-      .bind(2, t.task_id)
-      .bind(3, t.within_level)
-      .bind(4, ref.trial_index)
-      .bind(5, ref.attempt)
-      .bind(6, ref.practice ? 1 : 0)
-      .bind(7, condition_.task_json(t))
-      .bind(8, at_utc);
-  HERITAGE_TRY(ins->run());
-  ref.trial_id = db_->last_insert_rowid();
-  if (auto s = tx->commit(); !s.ok()) {
+  Status s = [&]() -> Status {
+    auto tx = store::Transaction::begin(*db_);
+    HERITAGE_TRY(tx);
+    auto next = this->next();
+    HERITAGE_TRY(next);
+    if (next->kind != NextStep::Kind::trial)
+      return failure(db_->path(), "session", "participant '" + code() + "' has no trial to run (state " +
+                                                 std::string(to_string(state_)) + ")");
+    if (state_ == SessionState::created) HERITAGE_TRY(transition(SessionState::task, 0, at_utc, "first trial"));
+    const TaskCondition& t = condition_.tasks[static_cast<size_t>(next->task_position)];
+    ref.task_position = next->task_position;
+    ref.task_id = t.task_id;
+    ref.trial_index = next->trial_index;
+    ref.practice = t.is_practice(next->trial_index);
+    auto att = db_->prepare("SELECT coalesce(max(attempt), 0) FROM trial WHERE session_id = ?1 AND task = ?2 AND trial_index = ?3");
+    HERITAGE_TRY(att);
+    att->bind(1, session_id_).bind(2, t.task_id).bind(3, ref.trial_index);
+    HERITAGE_TRY(att->step());
+    ref.attempt = static_cast<int>(att->column_int(0)) + 1;
+    att->reset();
+    auto ins = db_->prepare(
+        "INSERT INTO trial (session_id, task, within_level, trial_index, attempt, practice, status, condition_json, started_utc) "
+        "VALUES (?1, ?2, ?3, ?4, ?5, ?6, 'running', ?7, ?8)");
+    HERITAGE_TRY(ins);
+    ins->bind(1, session_id_)
+        .bind(2, t.task_id)
+        .bind(3, t.within_level)
+        .bind(4, ref.trial_index)
+        .bind(5, ref.attempt)
+        .bind(6, ref.practice ? 1 : 0)
+        .bind(7, condition_.task_json(t))
+        .bind(8, at_utc);
+    HERITAGE_TRY(ins->run());
+    ref.trial_id = db_->last_insert_rowid();
+    return tx->commit();
+  }();
+  if (!s.ok()) {
     (void)reload();
     return s.error();
   }
