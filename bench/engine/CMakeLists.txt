@@ -1,0 +1,1 @@
+heritage_add_benchmark(bench_engine_step SOURCES step_bench.cpp LIBS heritage_engine)

@@ -1,0 +1,134 @@
+// The glazing task: the uniformity metric on analytic maps, a perfectly
+// uniform pass giving 0 % uneven, coverage-based completion and the TCT.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "engine/physics/glaze_map.hpp"
+#include "engine/tasks/glazing_task.hpp"
+#include "tests/engine/physics/test_scenes.hpp"
+#include "tests/support/fixture.hpp"
+
+namespace heritage::engine {
+namespace {
+
+using namespace testing_scenes;
+
+class GlazingTaskTest : public testing::HeritageTest {
+ protected:
+  // The cylinder, turning, with a glaze band from 40 % to 60 % of its height.
+  static Scene scene() {
+    Scene s = cylinder_scene();
+    s.effects = s.effects.with(Effect::glaze_deposition);
+    s.materials.push_back(Material{"glaze", MaterialKind::rigid, CookTorranceShading{}});
+    s.vase->angular_velocity_rad_per_s = 2.0;
+    GlazingTaskSpec g;
+    g.glaze_material = "glaze";
+    g.map_width = 64;
+    g.map_height = 40;
+    g.target_band_begin = 0.45;
+    g.target_band_end = 0.55;
+    g.target_distance_m = 0.0;
+    g.time_limit_s = 100;
+    g.completion_coverage_fraction = 0.99;
+    s.glazing = g;
+    s.tool.tip_radius_m = 0.02;  // a wide brush: sigma 10 mm over a 10 mm band
+    return s;
+  }
+};
+
+TEST_F(GlazingTaskTest, MetricsOnAnalyticMaps) {
+  const Model model = build(scene());
+  State state = make_state(model);
+  const auto& map = *model.glaze_map();
+  auto& t = state.glaze->thickness_m;
+  auto metrics = [&] { return tasks::glazing_metrics(map, *state.glaze, *state.glazing, 0.0); };
+  // Unglazed: wholly uneven, no coverage.
+  EXPECT_DOUBLE_EQ(metrics().uneven_percent, 100.0);
+  EXPECT_DOUBLE_EQ(metrics().coverage_fraction, 0.0);
+  // Uniform: 0 % uneven, CV 0 (outside the band does not count).
+  std::fill(t.begin(), t.end(), 1e-4);
+  for (int i = 0; i < map.width(); ++i) t[static_cast<std::size_t>(i)] = 5e-4;  // row 0, outside the target
+  auto m = metrics();
+  EXPECT_DOUBLE_EQ(m.uneven_percent, 0.0);
+  EXPECT_NEAR(m.cv, 0.0, 1e-12);
+  EXPECT_DOUBLE_EQ(m.coverage_fraction, 1.0);
+  EXPECT_NEAR(m.mean_thickness_m, 1e-4, 1e-18);
+  // A cylinder's texels are equal in area: 1 texel in 8 at twice the thickness
+  // (mean 1.125, deviations +0.875 and -0.125 against a tolerance of 0.28) is 12.5 % uneven.
+  const int rows = map.target_row_end() - map.target_row_begin();
+  int k = 0;
+  for (int j = map.target_row_begin(); j < map.target_row_end(); ++j)
+    for (int i = 0; i < map.width(); ++i, ++k) t[static_cast<std::size_t>(j * map.width() + i)] = k % 8 == 0 ? 2e-4 : 1e-4;
+  ASSERT_EQ(rows * map.width() % 8, 0);
+  m = metrics();
+  EXPECT_NEAR(m.mean_thickness_m, 1.125e-4, 1e-16);
+  EXPECT_NEAR(m.uneven_percent, 12.5, 1e-9);
+  EXPECT_NEAR(m.cv, std::sqrt(0.125 * 0.875 * 0.875 + 0.875 * 0.125 * 0.125) / 1.125, 1e-12);
+}
+
+TEST_F(GlazingTaskTest, PerfectlyUniformPassIsZeroPercentUneven) {
+  Scene never_done = scene();
+  never_done.glazing->target_thickness_m = 1e-2;  // so that completion does not freeze the map mid-turn
+  const Model model = build(never_done);
+  State state = make_state(model);
+  // Brush held on the surface at mid height for exactly five turns of the vase.
+  const double period = 2 * M_PI / 2.0;
+  const int ticks = static_cast<int>(std::lround(5 * period / 1e-3));
+  for (int i = 0; i < ticks; ++i) step(model, state, sample({0.04, 0.05, 0.0}), 1e-3);
+  const auto m = glazing_metrics(model, state);
+  EXPECT_DOUBLE_EQ(m.uneven_percent, 0.0);
+  EXPECT_LT(m.cv, 0.05);
+  EXPECT_GT(m.mean_thickness_m, 0.0);
+  // Holding the brush 3 sigma away deposits nothing.
+  State away = make_state(model);
+  for (int i = 0; i < 1000; ++i) step(model, away, sample({0.04 + 0.0061, 0.05, 0.0}), 1e-3);
+  for (double t : away.glaze->thickness_m) EXPECT_EQ(t, 0.0);
+}
+
+TEST_F(GlazingTaskTest, UnevenDistanceGivesUnevenGlaze) {
+  Scene never_done = scene();
+  never_done.glazing->target_thickness_m = 1e-2;
+  const Model model = build(never_done);
+  State state = make_state(model);
+  // Wobbling toward and away from the surface while the vase turns.
+  for (int i = 0; i < 10000; ++i) {
+    const double wobble = 0.003 * (0.5 + 0.5 * std::sin(i * 1e-3 * 7.0));
+    step(model, state, sample({0.04 + wobble, 0.05, 0.0}), 1e-3);
+  }
+  const auto m = glazing_metrics(model, state);
+  EXPECT_GT(m.uneven_percent, 5.0);
+  EXPECT_GT(m.cv, 0.1);
+}
+
+TEST_F(GlazingTaskTest, DoneAtCoverageOrByTheParticipant) {
+  const Model model = build(scene());
+  State state = make_state(model);
+  std::vector<Event> events;
+  for (int i = 0; i < 20000 && !state.glazing->done; ++i) {
+    step(model, state, sample({0.04, 0.05, 0.0}), 1e-3);
+    events.insert(events.end(), state.events.begin(), state.events.end());
+    state.events.clear();
+  }
+  ASSERT_TRUE(state.glazing->done);
+  EXPECT_TRUE(state.glazing->completed);
+  const auto m = glazing_metrics(model, state);
+  EXPECT_GE(m.coverage_fraction, 0.99);
+  EXPECT_DOUBLE_EQ(m.tct_s, state.time_s);
+  int done = 0;
+  for (const auto& e : events) done += e.kind == EventKind::task_done && e.index == glazing_task_index;
+  EXPECT_EQ(done, 1);
+  // The map is frozen once done.
+  const auto before = state.glaze->thickness_m;
+  for (int i = 0; i < 100; ++i) step(model, state, sample({0.04, 0.05, 0.0}), 1e-3);
+  EXPECT_EQ(state.glaze->thickness_m, before);
+
+  State quit = make_state(model);
+  step(model, quit, sample({0.1, 0.05, 0.0}), 1e-3);
+  step(model, quit, sample({0.1, 0.05, 0.0}, glm::dvec3(0.0), button_done), 1e-3);
+  EXPECT_TRUE(quit.glazing->done);
+  EXPECT_DOUBLE_EQ(glazing_metrics(model, quit).tct_s, 0.002);
+}
+
+}  // namespace
+}  // namespace heritage::engine
