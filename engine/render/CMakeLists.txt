@@ -28,6 +28,15 @@ add_library(heritage_render STATIC
   frame_time_log.cpp
   mesh.cpp
   gpu_mesh.cpp
+  textures.cpp
+  vase_mesh.cpp
+  embroidery_mesh.cpp
+  tool_mesh.cpp
+  render_scene.cpp
+  orbit_camera.cpp
+  stereo.cpp
+  renderer.cpp
+  offscreen_render.cpp
 )
 target_include_directories(heritage_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(heritage_render

@@ -69,7 +69,8 @@ common::Result<std::vector<glm::vec3>> run_probe(ShaderCache& cache, const Mater
 
 glm::vec3 reference_probe(const MaterialShading& shading, const LightSetup& light, const ProbeInput& in) {
   if (const auto* ct = std::get_if<brdf::CookTorrance>(&shading))
-    return brdf::shade_cook_torrance(in.n, in.v, in.l, *ct, ct->albedo * in.shade, light.color, light.ambient);
+    return brdf::shade_cook_torrance(in.n, in.v, in.l, *ct, ct->albedo * in.shade, light.color, light.ambient,
+                                     light.env_sky, light.env_ground);
   if (const auto* kk = std::get_if<brdf::KajiyaKay>(&shading)) {
     const glm::vec3 t = brdf::thread_tangent(in.n, in.tangent, brdf::decode_thread_tangent(in.code));
     return brdf::shade_kajiya_kay(in.n, in.v, in.l, t, *kk, in.shade, light.color);

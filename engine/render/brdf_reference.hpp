@@ -133,9 +133,16 @@ inline glm::vec3 schlick_fresnel(const glm::vec3& f0, float v_dot_h) {
   return f0 + (glm::vec3(1.0f) - f0) * pow5(1.0f - v_dot_h);
 }
 
+inline glm::vec3 environment(const glm::vec3& r, const glm::vec3& sky, const glm::vec3& ground) {
+  return glm::mix(ground, sky, saturate(0.5f + r.y));
+}
+
+// light_color: the radiance a white Lambertian surface facing the light reflects.
 inline glm::vec3 shade_cook_torrance(const glm::vec3& n, const glm::vec3& v, const glm::vec3& l,
                                      const CookTorrance& m, const glm::vec3& albedo,
-                                     const glm::vec3& light_color, const glm::vec3& ambient) {
+                                     const glm::vec3& light_color, const glm::vec3& ambient,
+                                     const glm::vec3& env_sky = glm::vec3(0.0f),
+                                     const glm::vec3& env_ground = glm::vec3(0.0f)) {
   const glm::vec3 h = safe_normalize(l + v, n);
   const float n_dot_v = std::abs(glm::dot(n, v)) + kMinNDotV;
   const float n_dot_l = saturate(glm::dot(n, l));
@@ -148,16 +155,20 @@ inline glm::vec3 shade_cook_torrance(const glm::vec3& n, const glm::vec3& v, con
   const glm::vec3 f = schlick_fresnel(m.f0, v_dot_h);
   const glm::vec3 specular = d * vis * f;
   const glm::vec3 diffuse = (glm::vec3(1.0f) - f) * albedo * (1.0f / kPi);
-  return (diffuse + specular) * light_color * n_dot_l + ambient * albedo;
+  const glm::vec3 reflection = schlick_fresnel(m.f0, saturate(glm::dot(n, v))) *
+                               environment(glm::reflect(-v, n), env_sky, env_ground) * (1.0f - std::min(r, 1.0f));
+  return (diffuse + specular) * (kPi * light_color) * n_dot_l + ambient * albedo + reflection;
 }
 
 // An upper bound on shade_cook_torrance over all unit n, v, l: D <= 1/(pi alpha^2),
-// V n.l <= 0.5/alpha (the sqrt is >= alpha), F <= 1, plus diffuse and ambient.
-inline float cook_torrance_bound(const CookTorrance& m, float albedo_max, float light_max, float ambient_max) {
+// V n.l <= 0.5/alpha (the sqrt is >= alpha), F <= 1, plus diffuse and ambient
+// (light_max is the light's radiance scale, see shade_cook_torrance).
+inline float cook_torrance_bound(const CookTorrance& m, float albedo_max, float light_max, float ambient_max,
+                                 float environment_max = 0.0f) {
   const float r = std::max(m.perceptual_roughness, kMinPerceptualRoughness);
   const float alpha = r * r;
   const float spec = (1.0f / (kPi * alpha * alpha)) * (0.5f / alpha);
-  return (albedo_max / kPi + spec) * light_max + ambient_max * albedo_max;
+  return (albedo_max / kPi + spec) * kPi * light_max + ambient_max * albedo_max + environment_max;
 }
 
 // --- Kajiya-Kay, Eq. (2) ----------------------------------------------------

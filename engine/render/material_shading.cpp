@@ -108,6 +108,8 @@ void set_light_uniforms(const ShaderProgram& program, const LightSetup& light) {
   program.set("u_light_direction_world", light.direction_world);
   program.set("u_light_color", light.color);
   program.set("u_ambient_color", light.ambient);
+  program.set("u_env_sky", light.env_sky);
+  program.set("u_env_ground", light.env_ground);
 }
 
 }  // namespace heritage::render

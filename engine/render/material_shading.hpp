@@ -27,6 +27,8 @@ struct LightSetup {
   glm::vec3 direction_world{0.0f, 0.0f, 1.0f};  // unit, towards the light
   glm::vec3 color{1.0f};                        // linear RGB radiance scale
   glm::vec3 ambient{0.0f};                      // linear RGB (Cook-Torrance's ambient)
+  glm::vec3 env_sky{0.0f};                      // linear RGB, reflected by glazes from above
+  glm::vec3 env_ground{0.0f};                   // linear RGB, reflected from below
 };
 
 // Sets the u_ct_*/u_kk_*/u_bp_* uniforms; CHECKs that the program's model matches.

@@ -28,9 +28,18 @@ vec3 schlick_fresnel(vec3 f0, float v_dot_h) {
   return f0 + (vec3(1.0) - f0) * pow5(1.0 - v_dot_h);
 }
 
-// Reflected radiance for a directional light of radiance light_color and an
-// ambient term; n, v, l are unit vectors (l towards the light).
-vec3 shade_cook_torrance(vec3 n, vec3 v, vec3 l, vec3 albedo, vec3 light_color, vec3 ambient) {
+// A two-tone room seen in direction r (sky above, floor below, +y up): the
+// glaze's mirror image of its surroundings, which is what makes a dielectric
+// read as glassy where a single light's highlight is only a few pixels.
+vec3 environment(vec3 r, vec3 sky, vec3 ground) { return mix(ground, sky, saturate(0.5 + r.y)); }
+
+// Reflected radiance for a directional light, an ambient term and the
+// environment's Fresnel-weighted reflection (blurred away with roughness); n, v, l are
+// unit vectors (l towards the light). light_color is the radiance a white
+// Lambertian surface facing the light reflects (irradiance / pi), the scale
+// Eq. (2) and Blinn-Phong use too, hence the factor pi on the BRDF.
+vec3 shade_cook_torrance(vec3 n, vec3 v, vec3 l, vec3 albedo, vec3 light_color, vec3 ambient, vec3 env_sky,
+                         vec3 env_ground) {
   vec3 h = safe_normalize(l + v, n);  // l = -v has no half vector
   // |n.v| keeps back-facing interpolated normals from zeroing the lobe; the
   // offset keeps V finite at grazing view.
@@ -47,5 +56,7 @@ vec3 shade_cook_torrance(vec3 n, vec3 v, vec3 l, vec3 albedo, vec3 light_color, 
   vec3 f = schlick_fresnel(u_ct_f0, v_dot_h);
   vec3 specular = d * vis * f;
   vec3 diffuse = (vec3(1.0) - f) * albedo * (1.0 / PI);
-  return (diffuse + specular) * light_color * n_dot_l + ambient * albedo;
+  vec3 reflection = schlick_fresnel(u_ct_f0, saturate(dot(n, v))) * environment(reflect(-v, n), env_sky, env_ground) *
+                    (1.0 - min(r, 1.0));
+  return (diffuse + specular) * (PI * light_color) * n_dot_l + ambient * albedo + reflection;
 }

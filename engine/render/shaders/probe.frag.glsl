@@ -9,6 +9,8 @@ uniform sampler2D u_probe_t;     // xyz: geometric tangent
 uniform sampler2D u_probe_code;  // xy: thread-map code (cos 2t, sin 2t); z: thread shade
 uniform vec3 u_light_color;
 uniform vec3 u_ambient_color;
+uniform vec3 u_env_sky;     // linear RGB, the environment above the horizon
+uniform vec3 u_env_ground;  // linear RGB, below it
 
 layout(location = 0) out vec4 o_color;
 
@@ -20,7 +22,8 @@ void main() {
   vec3 tg = texelFetch(u_probe_t, p, 0).xyz;
   vec3 code = texelFetch(u_probe_code, p, 0).xyz;
 #if defined(COOK_TORRANCE)
-  vec3 radiance = shade_cook_torrance(n, v, l, u_ct_albedo * code.z, u_light_color, u_ambient_color);
+  vec3 radiance = shade_cook_torrance(n, v, l, u_ct_albedo * code.z, u_light_color, u_ambient_color, u_env_sky,
+                                         u_env_ground);
 #elif defined(KAJIYA_KAY)
   vec3 t = thread_tangent(n, tg, decode_thread_tangent(code.xy));
   vec3 radiance = shade_kajiya_kay(n, v, l, t, code.z, u_light_color);

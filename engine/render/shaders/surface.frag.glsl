@@ -10,6 +10,8 @@ uniform vec3 u_camera_position_world;  // [m]
 uniform vec3 u_light_direction_world;  // unit, towards the light
 uniform vec3 u_light_color;            // linear RGB radiance scale
 uniform vec3 u_ambient_color;          // linear RGB, Cook-Torrance's ambient
+uniform vec3 u_env_sky;     // linear RGB, the environment above the horizon
+uniform vec3 u_env_ground;  // linear RGB, below it
 #ifdef ALBEDO_MAP
 uniform sampler2D u_albedo_map;        // sRGB texture, sampled linear
 #endif
@@ -36,7 +38,8 @@ void main() {
   thread_shade = thread.b;
 #endif
 #if defined(COOK_TORRANCE)
-  vec3 radiance = shade_cook_torrance(n, v, l, u_ct_albedo * albedo * thread_shade, u_light_color, u_ambient_color);
+  vec3 radiance = shade_cook_torrance(n, v, l, u_ct_albedo * albedo * thread_shade, u_light_color, u_ambient_color, u_env_sky,
+                                         u_env_ground);
 #elif defined(KAJIYA_KAY)
   vec3 t = thread_tangent(n, v_tangent_world, thread_dir);
   vec3 radiance = shade_kajiya_kay(n, v, l, t, thread_shade, u_light_color);

@@ -1,0 +1,2 @@
+heritage_add_benchmark(render_shader_cost_bench SOURCES shader_cost_bench.cpp LIBS heritage_render)
+heritage_add_benchmark(render_tangent_map_bench SOURCES tangent_map_bench.cpp LIBS heritage_render)

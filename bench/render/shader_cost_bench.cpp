@@ -1,0 +1,101 @@
+// Frame time of Kajiya-Kay and Cook-Torrance against the Blinn-Phong
+// baseline on the same pixels: the silk patch of silk_embroidery.json, seen
+// from the default camera, drawn with each model in turn (same mesh, same
+// thread map, same framebuffer). Each benchmark interleaves frames of its
+// model with Blinn-Phong frames and reports the ratio, so drift in machine
+// load cancels. The seed saw a 14 % frame-rate drop (ratio about 1.16); our
+// goal is <= 1.05. On llvmpipe this measures the CPU rasterizer.
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+
+#include "bench/render/bench_context.hpp"
+#include "engine/render/offscreen_render.hpp"
+#include "engine/render/offscreen_target.hpp"
+#include "engine/render/renderer.hpp"
+#include "engine/scene/scene.hpp"
+
+namespace heritage::render {
+namespace {
+
+struct Setup {
+  std::unique_ptr<Renderer> renderer;
+  CameraView camera;
+  LightSetup light;
+};
+
+Setup make(ShadingModel model, int width, int height) {
+  auto scene = engine::load_scene(std::string(HERITAGE_SOURCE_DIR) + "/protocols/scenes/silk_embroidery.json");
+  if (!scene.ok()) {
+    std::fprintf(stderr, "%s\n", scene.error().message().c_str());
+    std::exit(1);
+  }
+  RenderSceneOptions opts;
+  opts.shader_override = model;
+  RenderScene rs = build_render_scene(*scene, {}, opts);
+  // Only the fabric: the pixels all three models shade.
+  std::erase_if(rs.objects, [](const RenderObject& o) { return o.role != ObjectRole::fabric; });
+  RenderRequest req;
+  req.width_px = width;
+  req.height_px = height;
+  const auto view = resolve_view(rs, req);
+  Setup s;
+  auto r = Renderer::create(rs);
+  if (!r.ok()) {
+    std::fprintf(stderr, "%s\n", r.error().message().c_str());
+    std::exit(1);
+  }
+  s.renderer = std::move(r).value();
+  s.camera = {view.camera.view(), view.camera.projection(static_cast<float>(width) / static_cast<float>(height)),
+              view.camera.eye_position_m()};
+  s.light = view.light;
+  return s;
+}
+
+double frame_ms(Setup& s, OffscreenTarget& target) {
+  target.bind();
+  const auto t0 = std::chrono::steady_clock::now();
+  (void)s.renderer->draw(s.camera, s.light);
+  glFinish();
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void BM_ShaderFrameTime(benchmark::State& state) {
+  bench::bench_context().make_current();
+  const auto model = static_cast<ShadingModel>(state.range(0));
+  const int w = static_cast<int>(state.range(1)), h = w * 3 / 4;
+  Setup subject = make(model, w, h);
+  Setup baseline = make(ShadingModel::blinn_phong, w, h);
+  OffscreenTarget target(w, h, ColorFormat::rgba8);
+  for (int i = 0; i < 3; ++i) {  // warm-up: shader JIT, texture upload
+    frame_ms(subject, target);
+    frame_ms(baseline, target);
+  }
+  double subject_ms = 0, baseline_ms = 0;
+  for (auto _ : state) {
+    subject_ms += frame_ms(subject, target);
+    state.PauseTiming();
+    baseline_ms += frame_ms(baseline, target);
+    state.ResumeTiming();
+  }
+  subject.renderer->surface_timer().collect(true);
+  baseline.renderer->surface_timer().collect(true);
+  const double n = static_cast<double>(state.iterations());
+  state.counters["frame_ms"] = subject_ms / n;
+  state.counters["blinn_phong_ms"] = baseline_ms / n;
+  state.counters["ratio_vs_blinn_phong"] = subject_ms / baseline_ms;
+  state.counters["gpu_timer_ratio"] =
+      subject.renderer->surface_timer().median_ms().value_or(0.0) /
+      std::max(1e-9, baseline.renderer->surface_timer().median_ms().value_or(0.0));
+  state.SetLabel(std::string(to_string(model)) + (bench::bench_context().is_software() ? " (llvmpipe: CPU)" : ""));
+}
+
+BENCHMARK(BM_ShaderFrameTime)
+    ->ArgsProduct({{static_cast<int>(ShadingModel::kajiya_kay), static_cast<int>(ShadingModel::cook_torrance),
+                    static_cast<int>(ShadingModel::blinn_phong)},
+                   {320, 960}})
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0);
+
+}  // namespace
+}  // namespace heritage::render

@@ -1,0 +1,49 @@
+// CPU images the renderer samples, their procedural makers, and their GL
+// upload: the blue-and-white porcelain albedo (8-bit sRGB) and the satin
+// thread map (float RGBA: the doubled-angle thread code, the thread shade and
+// the stitch coverage). The thread map's content comes from
+// embroidery_mesh.hpp; this header only stores and uploads it.
+#pragma once
+
+#include <glm/glm.hpp>
+
+#include <cstdint>
+#include <vector>
+
+#include "engine/render/gl_handle.hpp"
+
+namespace heritage::render {
+
+struct RgbaImage {
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint8_t> rgba;  // row 0 is v = 0, sRGB encoded
+};
+
+struct ThreadMap {
+  int width = 0;
+  int height = 0;
+  // Per texel, row 0 at v = 0: (cos 2t, sin 2t) of the thread angle t in uv
+  // (from +u toward +v), the thread shade in [0, 1], the stitch coverage in [0, 1].
+  std::vector<glm::vec4> texels;
+  std::size_t memory_bytes() const { return texels.size() * sizeof(glm::vec4); }
+};
+
+// Cobalt-blue decoration on white porcelain for a lathed vase's uv chart
+// (u around the axis, v along the profile from the foot): bands at foot,
+// shoulder and lip, a lotus-petal band and a scrolling vine in the belly.
+// Colours are linear RGB, encoded to sRGB here.
+RgbaImage blue_and_white_pattern(int width, int height, const glm::vec3& porcelain_linear,
+                                 const glm::vec3& cobalt_linear);
+
+// A 1x1 image of one linear colour (materials without a pattern).
+RgbaImage solid_image(const glm::vec3& linear);
+
+// Uploads with mipmaps and trilinear, repeat-in-u filtering.
+GlTexture upload_srgb_texture(const RgbaImage& image);
+// Uploads as RGBA16F with bilinear filtering (no mipmaps: averaging the code
+// over large footprints is what cancels crossing threads to zero length,
+// which the shader handles, but a mip chain would do it everywhere).
+GlTexture upload_thread_map(const ThreadMap& map);
+
+}  // namespace heritage::render
