@@ -5,7 +5,9 @@
 // level are excluded and listed (as afex does); replicate rows of a subject
 // and level are averaged. With more than two within levels it adds Mauchly's
 // test and the Greenhouse-Geisser and Huynh-Feldt (Lecoutre form, as car)
-// corrections.
+// corrections. With unequal group sizes the within effect under Type III
+// tests the unweighted mean of the group means (sum-to-zero coding, as afex
+// and SPSS); under Types I and II the weighted (grand) mean.
 #pragma once
 
 #include "analysis/anova_table.hpp"

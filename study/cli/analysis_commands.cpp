@@ -66,6 +66,8 @@ common::Status write_file(const std::string& path, const std::string& text) {
 // Everything one analysis of one dv produces.
 struct AnalysisOutput {
   AnovaTable anova;
+  std::string input;        // exact_decimal | double
+  std::string offset_text;  // the decimal offset removed before rounding (exact input)
   Descriptives descriptives;
   std::optional<std::vector<ArmTaskRow>> arm_table;
   std::optional<std::vector<SimpleEffect>> simple;
@@ -77,6 +79,8 @@ common::Result<AnalysisOutput> analyse(const Dataset& data, SsType type) {
   if (!table) return table.error();
   AnalysisOutput out;
   out.anova = std::move(*table);
+  out.input = data.input == NumericInput::exact_decimal ? "exact_decimal" : "double";
+  out.offset_text = data.dv_offset_text;
   const CellData cells = cell_data(data);
   out.descriptives = describe(cells);
   const bool two_level_arm = !data.between.empty() && data.between[0].levels.size() == 2 &&
@@ -97,6 +101,7 @@ common::Result<AnalysisOutput> analyse(const Dataset& data, SsType type) {
 
 nlohmann::json to_json(const AnalysisOutput& a) {
   nlohmann::json j = analysis::to_json(a.anova);
+  j["input"] = {{"numbers", a.input}, {"dv_offset", a.offset_text}};
   j["descriptives"] = analysis::to_json(a.descriptives);
   if (a.arm_table) j["arm_task_table"] = analysis::to_json(*a.arm_table);
   if (a.simple) j["simple_effects"] = analysis::to_json(*a.simple);
