@@ -64,7 +64,7 @@ std::string_view explanation(HDerror code) noexcept {
     case kInvalidPriority: return "the scheduler priority is invalid";
     case kSchedulerFull: return "the HD scheduler cannot take another callback";
     case kInvalidLicense: return "the OpenHaptics license is missing or invalid";
-    default: return "the runtime returned an error code Heritage does not know";
+    default: return "the runtime returned an error code that Heritage has no description for";
   }
 }
 }  // namespace

@@ -50,10 +50,9 @@ double growth_rate_per_s(const std::vector<double>& deviation_m, double period_s
 }  // namespace
 
 bool is_sustained_oscillation(double rms_m, double growth_per_s, double encoder_resolution_m) {
-  // A few encoder counts of RMS motion that is not clearly dying out. Below
-  // that, the "motion" is quantization noise that no hand feels as a buzz.
+  // Below a few encoder counts of RMS the "motion" is quantization noise.
   const double floor_m = std::max(3.0 * encoder_resolution_m, 20e-6);
-  return rms_m > floor_m && growth_per_s > -0.5;
+  return rms_m > floor_m && (growth_per_s > -0.3 || rms_m > 1e-3);
 }
 
 WallExperimentResult run_wall_experiment(const WallExperimentParams& p) {
@@ -89,6 +88,12 @@ WallExperimentResult run_wall_experiment(const WallExperimentParams& p) {
   window_z.reserve(static_cast<std::size_t>((withdraw_start_s - window_start_s) / T) + 2);
   const double z_out = p.approach_from_m, z_in = p.press_to_m;
   const double approach_s = p.approach_seconds;
+  double window_work_start_J = 0.0, window_stored_start_J = 0.0, window_work_end_J = 0.0, window_stored_end_J = 0.0;
+  bool window_started = false;
+  auto stored_J = [&](const PlantState& ps) {
+    const double d = std::max(0.0, -ps.position_m.z);
+    return 0.5 * p.stiffness_N_per_m * d * d;
+  };
   auto hand = [&](std::uint64_t, double now_s) {
     double z = z_out, vz = 0.0;
     if (now_s >= press_start_s && now_s < withdraw_start_s) {
@@ -110,7 +115,16 @@ WallExperimentResult run_wall_experiment(const WallExperimentParams& p) {
     const PlantState& plant = touch.plant();
     r.peak_force_N = std::max(r.peak_force_N, glm::length(core.last().sent_force_N));
     r.max_penetration_m = std::max(r.max_penetration_m, -plant.position_m.z);
-    if (now_s >= window_start_s && now_s < withdraw_start_s) window_z.push_back(plant.position_m.z);
+    if (now_s >= window_start_s && now_s < withdraw_start_s) {
+      if (!window_started) {
+        window_started = true;
+        window_work_start_J = plant.motor_work_J;
+        window_stored_start_J = stored_J(plant);
+      }
+      window_z.push_back(plant.position_m.z);
+      window_work_end_J = plant.motor_work_J;
+      window_stored_end_J = stored_J(plant);
+    }
   }
   const PlantState& plant = touch.plant();
   const double depth_end_m = std::max(0.0, -plant.position_m.z);
@@ -133,6 +147,8 @@ WallExperimentResult run_wall_experiment(const WallExperimentParams& p) {
     }
     r.oscillation_rms_m = std::sqrt(ss / static_cast<double>(dev.size()));
     r.oscillation_growth_per_s = growth_rate_per_s(dev, T, 4);
+    r.window_energy_generated_J =
+        (window_work_end_J - window_work_start_J) + (window_stored_end_J - window_stored_start_J);
     r.sustained_oscillation =
         is_sustained_oscillation(r.oscillation_rms_m, r.oscillation_growth_per_s, touch_params.encoder_resolution_m);
   }

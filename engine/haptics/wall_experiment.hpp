@@ -36,6 +36,9 @@ struct WallExperimentResult {
   bool sustained_oscillation = false;
   double oscillation_rms_m = 0.0;     // [m] RMS of the tip's deviation in the last half of the hold
   double oscillation_growth_per_s = 0.0;  // [1/s] fitted growth rate of that deviation (< 0: decaying)
+  // [J] energy the wall generated during that window (motor work plus the
+  // change of the spring's stored energy): what feeds a sustained oscillation.
+  double window_energy_generated_J = 0.0;
   SafetyCounters safety{};
   PassivityState passivity{};
   std::uint64_t ticks = 0;
@@ -45,7 +48,9 @@ struct WallExperimentResult {
 WallExperimentResult run_wall_experiment(const WallExperimentParams& params);
 
 // Whether a recorded oscillation is sustained: its RMS deviation exceeds a few
-// encoder counts and it is not dying out. Exposed for the tests.
+// encoder counts and its envelope is not dying out (decaying slower than
+// 0.3 /s), or it still exceeds 1 mm RMS a second after contact, which any
+// hand feels as a buzz. Exposed for the tests.
 bool is_sustained_oscillation(double rms_m, double growth_per_s, double encoder_resolution_m);
 
 }  // namespace heritage::engine::haptics

@@ -1,0 +1,1 @@
+heritage_add_benchmark(bench_haptics SOURCES haptics_bench.cpp LIBS heritage_engine)
