@@ -27,5 +27,6 @@ void add_haptics_commands(CLI::App& app, Context& ctx);   // devices, haptics wa
 void add_scene_commands(CLI::App& app, Context& ctx);     // scene check
 void add_render_commands(CLI::App& app, Context& ctx);    // render
 void add_bench_commands(CLI::App& app, Context& ctx);     // bench
+void add_simulate_commands(CLI::App& app, Context& ctx);  // simulate
 
 }  // namespace heritage::cli

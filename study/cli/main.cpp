@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   cli::add_haptics_commands(app, ctx);
   cli::add_scene_commands(app, ctx);
   cli::add_render_commands(app, ctx);
+  cli::add_simulate_commands(app, ctx);
   cli::add_bench_commands(app, ctx);
 
   try {

@@ -55,12 +55,14 @@ common::Result<Population> parse_population(const nlohmann::json& simulation, co
         {"haptic_reaction_time_s", &p.haptic_reaction_time_s},
         {"pace_factor", &p.pace_factor},
         {"push_speed_mm_per_s", &p.push_speed_m_per_s},
+        {"wheel_notch_rate_per_s", &p.wheel_notch_rate_per_s},
         {"lateral_drift_mm_per_sqrt_s", &p.lateral_drift_m_per_sqrt_s},
         {"contact_anchoring", &p.contact_anchoring},
         {"camera_check_time_s", &p.camera_check_time_s},
         {"check_propensity", &p.check_propensity},
         {"stitch_dwell_s", &p.stitch_dwell_s},
-        {"glaze_distance_sd_factor", &p.glaze_distance_sd_factor},
+        {"glaze_gap_sd_mono_mm", &p.glaze_gap_sd_mono_m},
+        {"glaze_gap_sd_stereo_mm", &p.glaze_gap_sd_stereo_m},
         {"glaze_sweep_speed_mm_per_s", &p.glaze_sweep_speed_m_per_s},
         {"tlx_bias", &p.tlx_bias},
         {"tlx_noise", &p.tlx_noise},
@@ -116,12 +118,14 @@ Traits draw_traits(const Population& p, Rng& rng) {
   t.perception.haptic_reaction_time_s = draw(p.haptic_reaction_time_s, rng);
   t.pace_factor = draw(p.pace_factor, rng);
   t.push_speed_m_per_s = draw(p.push_speed_m_per_s, rng);
+  t.wheel_notch_rate_per_s = draw(p.wheel_notch_rate_per_s, rng);
   t.lateral_drift_m_per_sqrt_s = draw(p.lateral_drift_m_per_sqrt_s, rng);
   t.contact_anchoring = std::min(1.0, draw(p.contact_anchoring, rng));
   t.camera_check_time_s = draw(p.camera_check_time_s, rng);
   t.check_propensity = draw(p.check_propensity, rng);
   t.stitch_dwell_s = draw(p.stitch_dwell_s, rng);
-  t.glaze_distance_sd_factor = draw(p.glaze_distance_sd_factor, rng);
+  t.glaze_gap_sd_mono_m = draw(p.glaze_gap_sd_mono_m, rng) * p.depth_noise_scale;
+  t.glaze_gap_sd_stereo_m = draw(p.glaze_gap_sd_stereo_m, rng) * p.depth_noise_scale;
   t.glaze_sweep_speed_m_per_s = draw(p.glaze_sweep_speed_m_per_s, rng);
   t.tlx_bias = draw(p.tlx_bias, rng);
   t.tlx_noise = draw(p.tlx_noise, rng);

@@ -41,13 +41,17 @@ struct Population {
   Trait haptic_reaction_time_s{0.15, 0.025, 0.08};
   // Strategy and pace (assumptions of this model, calibrated in protocols/).
   Trait pace_factor{1.0, 0.12, 0.5};               // multiplies every deliberate duration
-  Trait push_speed_m_per_s{6e-3, 1e-3, 1e-3};      // needle descent speed
+  Trait push_speed_m_per_s{6e-3, 1e-3, 1e-3};      // needle descent speed with a stylus
+  Trait wheel_notch_rate_per_s{20.0, 4.0, 4.0};    // mouse-wheel scrolling rate (needle depth in the visual arm)
   Trait lateral_drift_m_per_sqrt_s{0.5e-3, 0.1e-3, 0.0};  // hand drift during a push (random walk)
   Trait contact_anchoring{0.7, 0.1, 0.0};          // fraction of drift removed while a force constrains the hand
   Trait camera_check_time_s{2.5, 0.5, 0.5};        // one camera rotation to check depth
   Trait check_propensity{1.0, 0.2, 0.1};           // scales the uncertainty at which one checks
   Trait stitch_dwell_s{0.6, 0.15, 0.0};            // deliberate pause per puncture (aiming, regrip)
-  Trait glaze_distance_sd_factor{1.0, 0.15, 0.3};  // scales how well the brush distance is held
+  // [m] SD of the judged brush-to-glaze gap. The cue is the highlight and the
+  // brush's reflection on the glaze, which both views show: stereo adds little.
+  Trait glaze_gap_sd_mono_m{0.66e-3, 0.1e-3, 0.1e-3};
+  Trait glaze_gap_sd_stereo_m{0.60e-3, 0.1e-3, 0.1e-3};
   Trait glaze_sweep_speed_m_per_s{2.4e-3, 0.3e-3, 0.8e-3};  // brush speed along the profile
   // Questionnaire response model (synthetic, see response_model.hpp).
   Trait tlx_bias{0.0, 8.0, -100.0};                // [TLX points] individual offset
@@ -68,12 +72,14 @@ struct Traits {
   PerceptionParams perception;
   double pace_factor = 1;
   double push_speed_m_per_s = 6e-3;
+  double wheel_notch_rate_per_s = 20;
   double lateral_drift_m_per_sqrt_s = 0.5e-3;
   double contact_anchoring = 0.7;
   double camera_check_time_s = 2.5;
   double check_propensity = 1;
   double stitch_dwell_s = 0.6;
-  double glaze_distance_sd_factor = 1;
+  double glaze_gap_sd_mono_m = 0.66e-3;
+  double glaze_gap_sd_stereo_m = 0.60e-3;
   double glaze_sweep_speed_m_per_s = 2.4e-3;
   double tlx_bias = 0;
   double tlx_noise = 6;

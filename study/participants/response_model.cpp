@@ -35,14 +35,10 @@ TlxAnswer answer_tlx(const ResponseContext& ctx, const Traits& t, Rng& rng) {
       12.0 + 40.0 * checks + 60.0 * retries + 60.0 * e.error_fraction,  // frustration
   };
   TlxAnswer a;
-  std::array<double, 6> importance{};
   for (size_t i = 0; i < 6; ++i) {
     a.ratings[i] = quantise_tlx(expected[i] + t.tlx_bias + gauss(rng, t.tlx_noise));
-    importance[i] = expected[i] + gauss(rng, 15.0);  // what matters is what loaded the person most
+    a.importance[i] = expected[i] + gauss(rng, 15.0);  // what matters is what loaded the person most
   }
-  size_t k = 0;
-  for (size_t i = 0; i < 6; ++i)
-    for (size_t j = i + 1; j < 6; ++j) a.choices[k++] = importance[i] >= importance[j] ? static_cast<int>(i) : static_cast<int>(j);
   return a;
 }
 

@@ -23,8 +23,10 @@ inline constexpr std::array<const char*, 6> kTlxScales = {"mental", "physical", 
 
 struct TlxAnswer {
   std::array<int, 6> ratings{};  // 0..100, multiples of 5
-  // The 15 pairwise comparisons, in the canonical pair order (i < j): the index chosen.
-  std::array<int, 15> choices{};
+  // How much each subscale loaded the person: in a pairwise comparison the
+  // more important one is chosen (choose()).
+  std::array<double, 6> importance{};
+  int choose(int a, int b) const { return importance[static_cast<size_t>(a)] >= importance[static_cast<size_t>(b)] ? a : b; }
 };
 
 struct ResponseContext {

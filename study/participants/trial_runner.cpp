@@ -126,13 +126,24 @@ class EmbroideryController {
   static constexpr double kHover_m = 5e-3;            // [m] above the fabric between stitches
   static constexpr double kMaxDepth_m = 9e-3;          // [m] nobody pushes deeper than this
   static constexpr double kVisualDepthGoal_m = 3.5e-3; // [m] "clearly through" for a viewer
-  static constexpr double kCheckThreshold_m = 0.45e-3; // [m] lateral uncertainty that prompts a camera check
+  static constexpr double kCheckThreshold_m = 0.45e-3; // [m] lateral uncertainty at which half the aims are checked
+  static constexpr double kCheckSlope_m = 0.1e-3;      // [m] logistic width of that choice
   static constexpr double kViewFactor = 0.7;           // depth error projected on the fabric (45 deg view)
+  static constexpr double kDropPersistence_s = 0.02;    // a felt drop must last this long to be a pop
+  static constexpr double kForceSenseTau_s = 0.03;      // time constant of the felt force (low-pass)
 
   double depth_sd() const {
     return arm_.stereo ? t_.perception.depth_sd_stereo_m : t_.perception.depth_sd_mono_m;
   }
   bool feels_pop() const { return arm_.haptics && t_.haptic_detection; }
+
+  // Whether an uncertainty (SD, m) prompts a camera check: a logistic choice
+  // around the threshold, so checking grows smoothly with uncertainty.
+  bool wants_check(double uncertainty_m) {
+    const double z = (uncertainty_m * t_.check_propensity - kCheckThreshold_m) / kCheckSlope_m;
+    boost::random::uniform_01<double> u;
+    return u(rng_) < 1.0 / (1.0 + std::exp(-z));
+  }
 
   void begin_aim(const Observation& o, int target) {
     target_ = target;
@@ -141,7 +152,7 @@ class EmbroideryController {
     double lateral_sd = depth_sd() * kViewFactor;
     double duration = (t_.perception.visual_reaction_time_s + t_.stitch_dwell_s) * t_.pace_factor;
     // Unsure where the point is in depth, a viewer rotates the camera to look again.
-    if (lateral_sd * t_.check_propensity > kCheckThreshold_m) {
+    if (wants_check(lateral_sd)) {
       duration += t_.camera_check_time_s * t_.pace_factor;
       lateral_sd /= std::sqrt(2.0);
       ++pending_checks_;
@@ -168,13 +179,17 @@ class EmbroideryController {
     phase_ = Phase::descend;
     phase_start_s_ = o.t_s;
     peak_force_N_ = 0;
+    felt_filtered_N_ = 0;
+    drop_time_s_ = 0;
     withdraw_at_s_.reset();
     depth_bias_m_ = gauss(rng_, depth_sd());
-    (void)o;
+    stitched_before_ = o.state->embroidery->next_target;
   }
 
   void descend(const Observation& o, double dt_s, Experience& exp) {
-    const double v = t_.push_speed_m_per_s / t_.pace_factor;
+    // A stylus pushes at the hand's speed; the mouse arm sets depth with the wheel, notch by notch.
+    const double v = (arm_.haptics ? t_.push_speed_m_per_s : t_.wheel_notch_rate_per_s * MouseMapping::kWheelStep_m) /
+                     t_.pace_factor;
     hand_m_.y -= v * dt_s;
     velocity_ = dvec3(0.0, -v, 0.0);
     // Lateral drift of the hand; a force on the needle anchors it.
@@ -187,10 +202,16 @@ class EmbroideryController {
     const double depth = plane_y_m_ - o.tool_m.y;
     if (!withdraw_at_s_) {
       if (feels_pop()) {
-        peak_force_N_ = std::max(peak_force_N_, o.felt_force_N);
-        if (peak_force_N_ > 0.2 && o.felt_force_N < peak_force_N_ &&
-            force_change_detected(t_.perception, peak_force_N_, o.felt_force_N))
-          withdraw_at_s_ = o.t_s + t_.perception.haptic_reaction_time_s;
+        // Kinaesthetic force sense is low-pass (tens of Hz); the encoder's
+        // force steps do not reach perception, the pop does.
+        felt_filtered_N_ += (o.felt_force_N - felt_filtered_N_) * std::min(1.0, dt_s / kForceSenseTau_s);
+        peak_force_N_ = std::max(peak_force_N_, felt_filtered_N_);
+        // A pop is a drop that stays: the force must remain noticeably below
+        // its peak for a moment.
+        const bool below = peak_force_N_ > 0.2 && felt_filtered_N_ < peak_force_N_ &&
+                           force_change_detected(t_.perception, peak_force_N_, felt_filtered_N_);
+        drop_time_s_ = below ? drop_time_s_ + dt_s : 0.0;
+        if (drop_time_s_ >= kDropPersistence_s) withdraw_at_s_ = o.t_s + t_.perception.haptic_reaction_time_s;
       } else if (depth + depth_bias_m_ >= kVisualDepthGoal_m) {
         withdraw_at_s_ = o.t_s + t_.perception.visual_reaction_time_s;
       }
@@ -203,7 +224,6 @@ class EmbroideryController {
       phase_ = Phase::withdraw;
       phase_start_s_ = o.t_s;
       phase_end_s_ = o.t_s + mt;
-      stitched_before_ = o.state->embroidery->next_target;
     }
   }
 
@@ -213,7 +233,7 @@ class EmbroideryController {
     const bool went_through = next_target > stitched_before_;
     if (!went_through && !feels_pop()) {
       // A viewer who is unsure looks again; one who looks sees the miss and repeats the push.
-      if (depth_sd() * t_.check_propensity > kCheckThreshold_m) {
+      if (wants_check(depth_sd())) {
         ++exp.camera_checks;
         ++exp.retries;
         phase_ = Phase::aim;
@@ -254,6 +274,8 @@ class EmbroideryController {
   dvec3 velocity_{0.0};
   MinimumJerk move_;
   double peak_force_N_ = 0;
+  double drop_time_s_ = 0;
+  double felt_filtered_N_ = 0;
   double depth_bias_m_ = 0;
   std::optional<double> withdraw_at_s_;
   int stitched_before_ = 0;
@@ -268,12 +290,15 @@ class GlazingController {
       : model_(model), arm_(arm), t_(traits), rng_(rng) {
     const auto& surface = *model.vase_surface();
     const auto& task = *model.scene().glazing;
-    arc_begin_m_ = task.target_band_begin * surface.side_length_m();
-    arc_end_m_ = task.target_band_end * surface.side_length_m();
+    // A careful glazer starts and stops a brush half-width beyond the band so
+    // its edges get the full layer.
+    const double margin = 0.5 * model.scene().tool.tip_radius_m;
+    arc_begin_m_ = std::max(0.0, task.target_band_begin * surface.side_length_m() - margin);
+    arc_end_m_ = std::min(surface.side_length_m(), task.target_band_end * surface.side_length_m() + margin);
     distance_m_ = task.target_distance_m;
-    // The specular highlight gives a distance cue in both arms; stereo sharpens it.
-    const double depth = arm.stereo ? t_.perception.depth_sd_stereo_m : t_.perception.depth_sd_mono_m;
-    error_.sd = kDistanceSdPerDepthSd * depth * t_.glaze_distance_sd_factor;
+    const double mid = 0.5 * (arc_begin_m_ + arc_end_m_);
+    reference_radius_m_ = surface.side_point_at_arc(mid).x;
+    error_.sd = arm.stereo ? t_.glaze_gap_sd_stereo_m : t_.glaze_gap_sd_mono_m;
     error_.value = gauss(rng_, error_.sd);
   }
 
@@ -297,7 +322,11 @@ class GlazingController {
     // Contact in the haptic arm tells the hand where the surface is: touching
     // resets the distance error toward zero (a force anchor).
     if (arm_.haptics && o.felt_force_N > 0.05) error_.value *= 1.0 - t_.contact_anchoring;
-    arc_m_ = std::min(arc_end_m_ + kOvershoot_m, arc_m_ + t_.glaze_sweep_speed_m_per_s / t_.pace_factor * dt_s);
+    // The layer laid per turn goes as 1 / (omega r): watching it build up,
+    // a glazer slows down where the vase is wide, so the sweep runs at r_ref / r.
+    const double rho = std::max(1e-3, model_.vase_surface()->side_point_at_arc(arc_m_).x);
+    const double sweep = t_.glaze_sweep_speed_m_per_s / t_.pace_factor * (reference_radius_m_ / rho);
+    arc_m_ = std::min(arc_end_m_ + kOvershoot_m, arc_m_ + sweep * dt_s);
     if (arc_m_ < arc_begin_m_) arc_m_ = arc_begin_m_;
     c.hand_m = surface_point(arc_m_, distance_m_ + error_.value) + t_.tremor.offset_m(o.t_s);
     c.hand_velocity_m_per_s = dvec3(0.0, t_.glaze_sweep_speed_m_per_s / t_.pace_factor, 0.0);
@@ -306,7 +335,6 @@ class GlazingController {
   }
 
  private:
-  static constexpr double kDistanceSdPerDepthSd = 1.0;
   static constexpr double kOvershoot_m = 2e-3;
 
   // A point at `offset` along the outward normal from the side at arc length `arc`, on the +x meridian.
@@ -328,7 +356,7 @@ class GlazingController {
   ArmConditions arm_;
   const Traits& t_;
   Rng& rng_;
-  double arc_begin_m_ = 0, arc_end_m_ = 0, arc_m_ = 0, distance_m_ = 0;
+  double arc_begin_m_ = 0, arc_end_m_ = 0, arc_m_ = 0, distance_m_ = 0, reference_radius_m_ = 0.04;
   OuNoise error_;
   bool started_ = false;
   MinimumJerk reach_;
@@ -391,19 +419,19 @@ TrialOutcome run(const TrialSetup& setup, Controller& controller, Rng& rng, doub
     }
     state.events.clear();
     if (tick % telemetry_every == 0) {
-      TelemetrySample s;
+      study::TelemetrySample s;
       s.t_s = t;
-      s.tool_m = sample.position_m;
+      s.position_m = sample.position_m;
+      s.velocity_m_per_s = sample.velocity_m_per_s;
       s.force_N = sent.force_N;
-      if (state.puncture) s.phase = static_cast<std::uint8_t>(state.puncture->phase);
-      else if (state.contact) s.phase = state.contact->in_contact ? 1 : 0;
+      s.buttons = sample.buttons;
       out.telemetry.push_back(s);
     }
     Observation o{t + dt, sample.position_m, felt_N, &state};
     command = controller.update(o, dt, out.experience);
     out.ticks = tick + 1;
   }
-  out.telemetry_dropped = state.events.dropped();
+  out.events_dropped = state.events.dropped();
   out.safety = safety.counters();
   out.experience.mean_force_N = contact_ticks ? contact_force_sum / static_cast<double>(contact_ticks) : 0.0;
   out.experience.time_pressure = static_cast<double>(out.ticks) * dt / time_limit_s;

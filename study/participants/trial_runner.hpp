@@ -17,6 +17,7 @@
 #include "engine/event.hpp"
 #include "engine/haptics/safety.hpp"
 #include "engine/model.hpp"
+#include "study/logger/telemetry.hpp"
 #include "study/participants/population.hpp"
 
 namespace heritage::study::participants {
@@ -26,13 +27,6 @@ struct ArmConditions {
   bool stereo = false;         // VR stereo view (else the monoscopic desktop view)
   bool passivity_control = true;
   std::string shader;          // the task material's shading model, for the response model
-};
-
-struct TelemetrySample {
-  double t_s = 0;
-  glm::dvec3 tool_m{0.0};
-  glm::dvec3 force_N{0.0};    // sent to the device (zero in the visual arm)
-  std::uint8_t phase = 0;     // puncture phase, or 1 when in vase contact
 };
 
 // What the participant lived through, for the questionnaire response model.
@@ -47,8 +41,8 @@ struct Experience {
 
 struct TrialOutcome {
   std::vector<engine::Event> events;
-  std::vector<TelemetrySample> telemetry;
-  std::uint64_t telemetry_dropped = 0;
+  std::vector<study::TelemetrySample> telemetry;  // at the protocol's rate
+  std::uint64_t events_dropped = 0;              // the engine's event buffer overflowed
   std::vector<std::pair<std::string, double>> metrics;  // name -> value (units in the name)
   Experience experience;
   engine::haptics::SafetyCounters safety;

@@ -128,6 +128,16 @@ class Parser {
       HERITAGE_TRY(d);
       t.target_distance_m = *d * kMetresPerMillimetre;
     }
+    if (o.has("brush_radius_mm")) {
+      auto r = o.positive("brush_radius_mm", 50);
+      HERITAGE_TRY(r);
+      t.brush_radius_m = *r * kMetresPerMillimetre;
+    }
+    if (o.has("completion_coverage_percent")) {
+      auto c = o.positive("completion_coverage_percent", 100);
+      HERITAGE_TRY(c);
+      t.completion_coverage_fraction = *c / 100.0;
+    }
     if (o.has("uniformity_tolerance_percent")) {
       auto u = o.positive("uniformity_tolerance_percent", 100);
       HERITAGE_TRY(u);

@@ -75,6 +75,8 @@ struct Task {
   std::string instructions;
   // Glazing
   std::optional<double> target_distance_m;         // [m] brush to surface
+  std::optional<double> brush_radius_m;            // [m] the brush's footprint radius
+  std::optional<double> completion_coverage_fraction;  // the task ends by itself at this covered fraction
   std::optional<double> uniformity_tolerance_fraction;  // |thickness - mean| / mean beyond which a texel is uneven
   // Embroidery
   std::optional<int> stitch_count;

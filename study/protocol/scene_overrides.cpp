@@ -54,6 +54,8 @@ common::Status apply_protocol(engine::Scene& scene, const Protocol& protocol, co
     auto& g = *scene.glazing;
     g.time_limit_s = task.time_limit_s;
     if (task.target_distance_m) g.target_distance_m = *task.target_distance_m;
+    if (task.brush_radius_m) scene.tool.tip_radius_m = *task.brush_radius_m;
+    if (task.completion_coverage_fraction) g.completion_coverage_fraction = *task.completion_coverage_fraction;
     if (task.uniformity_tolerance_fraction) g.uniformity_tolerance_fraction = *task.uniformity_tolerance_fraction;
   }
   if (scene.embroidery && task.within_level != "ceramic") {

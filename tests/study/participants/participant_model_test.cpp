@@ -122,7 +122,12 @@ TEST_F(ParticipantModelTest, TlxAnswersAreQuantisedAndWeightsSumTo15) {
   for (int i = 0; i < 100; ++i) {
     const TlxAnswer a = answer_tlx(ctx, t, rng);
     std::array<int, 6> weights{};
-    for (int c : a.choices) ++weights[static_cast<size_t>(c)];
+    for (int i = 0; i < 6; ++i)
+      for (int j = i + 1; j < 6; ++j) {
+        const int c = a.choose(i, j);
+        EXPECT_TRUE(c == i || c == j);
+        ++weights[static_cast<size_t>(c)];
+      }
     int total = 0;
     for (size_t k = 0; k < 6; ++k) {
       EXPECT_GE(a.ratings[k], 0);
