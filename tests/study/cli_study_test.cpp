@@ -1,0 +1,132 @@
+// `heritage study enroll|status|withdraw|verify|export` end to end through the
+// real executable: output, exit codes, one-line errors, tamper detection and
+// the refusal of a database from a newer schema.
+#include <sqlite3.h>
+
+#include <fstream>
+#include <regex>
+
+#include "study/session/session.hpp"
+#include "tests/study/study_protocol_fixture.hpp"
+
+namespace heritage {
+namespace {
+
+class CliStudyTest : public testing::HeritageTest {
+ protected:
+  void SetUp() override {
+    protocol_path_ = testing::write_protocol(scratch() / "p", testing::small_protocol_json());
+    db_ = (scratch() / "s.db").string();
+    auto r = run("study init --protocol " + protocol_path_.string() + " --db " + db_);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_TRUE(std::regex_search(r.output, std::regex("sealed allocation sequence: [0-9]+ slots in 3 strata \\(F [0-9]+, M [0-9]+, X [0-9]+\\)"))) << r.output;
+  }
+  testing::CommandResult run(const std::string& args) { return testing::run_command(testing::heritage_bin().string() + " " + args); }
+  std::string enroll(const std::string& gender, int age) {
+    auto r = run("study enroll --db " + db_ + " --gender " + gender + " --age " + std::to_string(age));
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    std::smatch m;
+    EXPECT_TRUE(std::regex_search(r.output, m, std::regex("participant (P-[0-9A-Z]{4}-[0-9A-Z]{4})"))) << r.output;
+    EXPECT_NE(r.output.find("arm: mode="), std::string::npos) << r.output;
+    return m.size() > 1 ? m[1].str() : std::string();
+  }
+  void raw_sql(const std::string& sql) {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(db_.c_str(), &db), SQLITE_OK);
+    char* err = nullptr;
+    EXPECT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &err), SQLITE_OK) << (err ? err : "");
+    sqlite3_free(err);
+    sqlite3_close(db);
+  }
+  std::filesystem::path protocol_path_;
+  std::string db_;
+};
+
+TEST_F(CliStudyTest, EnrollStatusWithdrawVerifyExport) {
+  const std::string a = enroll("F", 24), b = enroll("M", 31), c = enroll("X", 19);
+  EXPECT_NE(a, b);
+  auto w = run("study withdraw --db " + db_ + " --participant " + b + " --reason 'moved away'");
+  EXPECT_EQ(w.exit_code, 0) << w.output;
+  auto s = run("study status --db " + db_);
+  EXPECT_EQ(s.exit_code, 0) << s.output;
+  EXPECT_NE(s.output.find("3 enrolled of target N = 8"), std::string::npos) << s.output;
+  EXPECT_NE(s.output.find("CONSORT flow per arm"), std::string::npos);
+  EXPECT_NE(s.output.find(b + " (mode="), std::string::npos) << s.output;
+  EXPECT_NE(s.output.find("moved away"), std::string::npos);
+  EXPECT_NE(s.output.find("no interrupted sessions"), std::string::npos);
+  auto v = run("study verify --db " + db_);
+  EXPECT_EQ(v.exit_code, 0) << v.output;
+  EXPECT_NE(v.output.find("integrity: ok"), std::string::npos);
+  EXPECT_NE(v.output.find("audit chain: ok"), std::string::npos);
+  for (const char* f : {"csv", "csv-wide", "json", "sav"}) {
+    const auto out = scratch() / (std::string("out.") + f);
+    auto e = run("study export --db " + db_ + " --format " + f + " --out " + out.string());
+    EXPECT_EQ(e.exit_code, 0) << e.output;
+    EXPECT_TRUE(std::filesystem::exists(out)) << f;
+  }
+  EXPECT_TRUE(std::filesystem::exists(scratch() / "analysis.R"));
+  auto bad = run("study export --db " + db_ + " --format xlsx --out " + (scratch() / "x").string());
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.output.find("--format"), std::string::npos);
+}
+
+TEST_F(CliStudyTest, BadEnrollmentInputExits2AndEnrollsNobody) {
+  auto r = run("study enroll --db " + db_ + " --gender Q --age 20");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+  auto missing = run("study enroll --db " + (scratch() / "none.db").string() + " --gender F --age 20");
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_FALSE(std::filesystem::exists(scratch() / "none.db"));
+  auto s = run("study status --db " + db_);
+  EXPECT_NE(s.output.find("0 enrolled"), std::string::npos) << s.output;
+}
+
+TEST_F(CliStudyTest, WithdrawingAnUnknownCodeWithSqlInItChangesNothing) {
+  enroll("F", 22);
+  auto r = run("study withdraw --db " + db_ + " --participant \"x' OR '1'='1\" --reason \"'; DROP TABLE participant; --\"");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("no enrolled participant"), std::string::npos) << r.output;
+  auto s = run("study status --db " + db_);
+  EXPECT_NE(s.output.find("1 enrolled"), std::string::npos) << s.output;
+}
+
+TEST_F(CliStudyTest, VerifyReportsTheFirstBrokenLink) {
+  enroll("F", 22);
+  enroll("M", 22);
+  raw_sql("DROP TRIGGER audit_log_no_update; UPDATE audit_log SET details_json = '{\"gender\":\"M\"}' WHERE seq = 2;");
+  auto v = run("study verify --db " + db_);
+  EXPECT_EQ(v.exit_code, 1) << v.output;
+  EXPECT_NE(v.output.find("audit chain: BROKEN at row 2"), std::string::npos) << v.output;
+}
+
+TEST_F(CliStudyTest, ADatabaseFromANewerSchemaIsRefused) {
+  raw_sql("INSERT INTO schema_version (version, name) VALUES (99, 'from_the_future')");
+  for (const std::string cmd : {"status", "verify"}) {
+    auto r = run("study " + cmd + " --db " + db_);
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find("newer"), std::string::npos) << r.output;
+  }
+  auto e = run("study enroll --db " + db_ + " --gender F --age 20");
+  EXPECT_EQ(e.exit_code, 2) << e.output;
+}
+
+TEST_F(CliStudyTest, StatusListsInterruptedSessions) {
+  const std::string code = enroll("F", 22);
+  {
+    auto db = study::store::open_study(db_);
+    ASSERT_TRUE(db.ok());
+    auto protocol = study::study_protocol(*db);
+    ASSERT_TRUE(protocol.ok()) << protocol.error().message();
+    auto s = study::Session::open(*db, *protocol, code);
+    ASSERT_TRUE(s.ok());
+    ASSERT_TRUE(s->begin_trial(common::virtual_utc(3)).ok());
+  }  // "crash": the trial stays running
+  auto r = run("study status --db " + db_);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("interrupted sessions"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(code + ": "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("running"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace heritage

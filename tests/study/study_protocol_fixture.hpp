@@ -1,0 +1,63 @@
+// Test helpers for the study-management suites: a copy of the replication
+// protocol, changed by the test, written into the scratch folder with
+// placeholder scene files (the study module only checks that a scene exists;
+// it never reads one), and a study database created from it.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <functional>
+
+#include "common/clock.hpp"
+#include "study/enrollment/enrollment.hpp"
+#include "study/protocol/loader.hpp"
+#include "study/store/study_store.hpp"
+#include "tests/support/fixture.hpp"
+
+namespace heritage::testing {
+
+inline nlohmann::json replication_json() {
+  std::ifstream in(source_dir() / "protocols/paper-replication.json");
+  return nlohmann::json::parse(in);
+}
+
+// Writes `j` as dir/protocol.json with placeholder scenes under dir/scenes.
+inline std::filesystem::path write_protocol(const std::filesystem::path& dir, nlohmann::json j) {
+  std::filesystem::create_directories(dir / "scenes");
+  for (auto& t : j["tasks"]) {
+    const std::string name = std::filesystem::path(t["scene"].get<std::string>()).filename().string();
+    std::ofstream(dir / "scenes" / name) << "{}\n";
+    t["scene"] = "scenes/" + name;
+  }
+  const auto path = dir / "protocol.json";
+  std::ofstream(path) << j.dump(2);
+  return path;
+}
+
+inline study::Protocol load_or_die(const std::filesystem::path& path) {
+  auto p = study::load_protocol(path);
+  if (!p.ok()) ADD_FAILURE() << p.error().message();
+  return std::move(p).value();
+}
+
+// A small study: N = 8, 1:1, blocks 2 and 4, n = 2 Blinn-Phong subset, two trials per task.
+inline nlohmann::json small_protocol_json() {
+  auto j = replication_json();
+  j["design"]["target_n"] = 8;
+  j["design"]["stratification"]["block_sizes"] = {2, 4};
+  j["design"]["overrides"][0]["n"] = 2;
+  for (auto& t : j["tasks"]) t["trials"] = 2;
+  return j;
+}
+
+inline common::Status create_test_study(const std::filesystem::path& db, const study::Protocol& p) {
+  study::store::CreateOptions o;
+  o.at_utc = common::virtual_utc(0);
+  o.actor = "test";
+  o.populate = study::populate_allocation;
+  return study::store::create_study(db, p, o);
+}
+
+}  // namespace heritage::testing
