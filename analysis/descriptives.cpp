@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
-#include <unordered_map>
 
 #include "analysis/linear_model.hpp"
 
@@ -54,25 +53,27 @@ CellData cell_data(const Dataset& data) {
   };
   std::vector<std::vector<double>> values(n_cells);
   if (data.subject) {
-    // Per-subject means within each cell, in order of first appearance.
-    std::unordered_map<std::uint64_t, size_t> index;
-    std::vector<double> first, sum;
-    std::vector<size_t> count, cell;
+    // Per-subject means within each cell. Between factors are constant per
+    // subject (the ANOVA checks it), so a subject's cell is fixed by its
+    // within level: dense arrays over subject x within level, no hashing.
+    const size_t nw = data.within ? data.within->levels.size() : 1;
+    const size_t slots = data.subject->levels.size() * nw;
+    std::vector<double> first(slots, 0.0), sum(slots, 0.0);
+    std::vector<std::uint32_t> count(slots, 0);
+    std::vector<size_t> cell(slots, 0);
+    std::vector<size_t> order;  // slots in order of first appearance
     for (size_t r = 0; r < data.rows(); ++r) {
-      const std::uint64_t c = cell_of_row(r);
-      const std::uint64_t key = c * data.subject->levels.size() + data.subject->codes[r];
-      auto [it, inserted] = index.try_emplace(key, first.size());
-      if (inserted) {
-        first.push_back(data.dv[r]);
-        sum.push_back(0.0);
-        count.push_back(0);
-        cell.push_back(c);
+      const size_t k = data.subject->codes[r] * nw + (data.within ? data.within->codes[r] : 0);
+      if (count[k] == 0) {
+        first[k] = data.dv[r];
+        cell[k] = cell_of_row(r);
+        order.push_back(k);
       }
-      sum[it->second] += data.dv[r] - first[it->second];
-      ++count[it->second];
+      sum[k] += data.dv[r] - first[k];
+      ++count[k];
     }
-    for (size_t i = 0; i < first.size(); ++i)
-      values[cell[i]].push_back(data.dv_offset + (first[i] + sum[i] / static_cast<double>(count[i])));
+    for (size_t k : order)
+      values[cell[k]].push_back(data.dv_offset + (first[k] + sum[k] / static_cast<double>(count[k])));
   } else {
     for (size_t r = 0; r < data.rows(); ++r) values[cell_of_row(r)].push_back(data.dv_offset + data.dv[r]);
   }
@@ -214,7 +215,7 @@ struct TwoByK {
   Descriptives d;
 };
 
-common::Result<TwoByK> two_by_k(const Dataset& data) {
+common::Result<TwoByK> two_by_k(const Dataset& data, const Descriptives* precomputed) {
   TwoByK out;
   if (data.between.empty()) return common::bad_input(data.source, "--between", "simple effects need a between factor");
   out.arm = &data.between[0];
@@ -225,14 +226,12 @@ common::Result<TwoByK> two_by_k(const Dataset& data) {
     return common::bad_input(data.source, out.arm->name,
                              "simple effects compare two levels of '" + out.arm->name + "', it has " +
                                  std::to_string(out.arm->levels.size()));
-  Dataset reduced;  // only the two factors that matter
-  reduced.source = data.source;
-  reduced.dv = data.dv;
-  reduced.dv_offset = data.dv_offset;
-  reduced.between.push_back(*out.arm);
-  reduced.within = *out.by;
-  reduced.subject = data.subject;
-  out.d = describe(cell_data(reduced));
+  if (precomputed) out.d = *precomputed;
+  else out.d = describe(cell_data(data));
+  // Cells over (first between factor, second factor); with the designs the
+  // ANOVA accepts these are exactly the dataset's cells.
+  if (out.d.factors.size() != 2)
+    return common::bad_input(data.source, out.arm->name, "simple effects need exactly two factors");
   return out;
 }
 
@@ -244,8 +243,8 @@ const CellSummary* find_cell(const Descriptives& d, const std::string& a, const 
 
 }  // namespace
 
-common::Result<std::vector<SimpleEffect>> simple_effects(const Dataset& data) {
-  auto tk = two_by_k(data);
+common::Result<std::vector<SimpleEffect>> simple_effects(const Dataset& data, const Descriptives* cells) {
+  auto tk = two_by_k(data, cells);
   if (!tk) return tk.error();
   std::vector<SimpleEffect> out;
   for (const auto& level : tk->by->levels) {
@@ -269,8 +268,8 @@ common::Result<std::vector<SimpleEffect>> simple_effects(const Dataset& data) {
   return out;
 }
 
-common::Result<std::vector<ArmTaskRow>> arm_task_table(const Dataset& data) {
-  auto tk = two_by_k(data);
+common::Result<std::vector<ArmTaskRow>> arm_task_table(const Dataset& data, const Descriptives* cells) {
+  auto tk = two_by_k(data, cells);
   if (!tk) return tk.error();
   std::vector<ArmTaskRow> rows;
   for (const auto& level : tk->by->levels) {

@@ -83,7 +83,8 @@ struct SimpleEffect {
 };
 // Welch tests of the first between factor (exactly two levels) within each
 // level of the within factor (or the second between factor), Holm-corrected.
-common::Result<std::vector<SimpleEffect>> simple_effects(const Dataset& data);
+// cells: describe(cell_data(data)) when the caller has it already.
+common::Result<std::vector<SimpleEffect>> simple_effects(const Dataset& data, const Descriptives* cells = nullptr);
 
 // One row of the seed's Table 1/2: mean +- SD per arm within a task, the
 // improvement of arm 2 over arm 1 in %, and the Welch p of the difference.
@@ -94,6 +95,6 @@ struct ArmTaskRow {
   double improvement_percent = 0.0;  // (mean_1 - mean_2) / mean_1 * 100
   PValue p;
 };
-common::Result<std::vector<ArmTaskRow>> arm_task_table(const Dataset& data);
+common::Result<std::vector<ArmTaskRow>> arm_task_table(const Dataset& data, const Descriptives* cells = nullptr);
 
 }  // namespace heritage::analysis

@@ -22,18 +22,18 @@ using namespace heritage::analysis;
 const std::string& csv_path() {
   static const std::string path = [] {
     const std::string p = (std::filesystem::temp_directory_path() / "heritage-anova-1e6.csv").string();
-    if (std::filesystem::exists(p) && std::filesystem::file_size(p) > 30'000'000) return p;
+    if (std::filesystem::exists(p) && std::filesystem::file_size(p) > 32'000'000) return p;
     std::ofstream out(p, std::ios::binary);
     out << "id,mode,material,tct_s\n";
     std::mt19937_64 rng(7);
     std::normal_distribution<double> noise(0.0, 6.0);
     const char* modes[] = {"visual", "haptic"};
-    const char* materials[] = {"ceramic", "silk"};
+    const char* materials[] = {"ceramic", "textile"};
     char buf[96];
     for (int i = 0; i < 1'000'000; ++i) {
       const int m = i % 2, t = (i / 2) % 2;
       const double y = 45.0 + 40.0 * t - 3.0 * m - 20.0 * m * t + noise(rng);
-      const int n = std::snprintf(buf, sizeof buf, "s%06d,%s,%s,%.3f\n", i, modes[m], materials[t], y);
+      const int n = std::snprintf(buf, sizeof buf, "P%07d,%s,%s,%.4f\n", i, modes[m], materials[t], y);
       out.write(buf, n);
     }
     return p;

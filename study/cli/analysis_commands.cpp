@@ -86,9 +86,9 @@ common::Result<AnalysisOutput> analyse(const Dataset& data, SsType type) {
   const bool two_level_arm = !data.between.empty() && data.between[0].levels.size() == 2 &&
                              (data.within || data.between.size() == 2);
   if (two_level_arm) {
-    auto rows = arm_task_table(data);
+    auto rows = arm_task_table(data, &out.descriptives);
     if (rows) out.arm_table = std::move(*rows);
-    auto se = simple_effects(data);
+    auto se = simple_effects(data, &out.descriptives);
     if (se) out.simple = std::move(*se);
   }
   if (cells.values.size() >= 2) {
