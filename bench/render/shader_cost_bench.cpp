@@ -95,7 +95,7 @@ BENCHMARK(BM_ShaderFrameTime)
                     static_cast<int>(ShadingModel::blinn_phong)},
                    {320, 960}})
     ->Unit(benchmark::kMillisecond)
-    ->MinTime(2.0);
+    ->MinTime(0.5);
 
 }  // namespace
 }  // namespace heritage::render

@@ -97,12 +97,9 @@ ThreadSample satin_thread_at(const engine::HoopSpec& hoop, const std::vector<eng
   // The woven ground: fine warp threads along the hoop's thread direction.
   const glm::dvec3 warp(std::cos(hoop.thread_direction_rad), 0.0, std::sin(hoop.thread_direction_rad));
   best.angle_rad = uv_thread_angle(warp);
-  {
-    const float across = -plane_m.x * static_cast<float>(warp.z) + plane_m.y * static_cast<float>(warp.x);
-    const float pitch_m = 0.0008f;
-    const float phase = std::fmod(std::abs(across) / pitch_m, 1.0f) * 2.0f - 1.0f;
-    best.shade = options.ground_shade * (0.85f + 0.15f * brdf::sin_from_cos(phase));
-  }
+  // Uniform shade: the weave's own pitch (well under a millimetre) would only
+  // alias at viewing distance, since the map has no mip chain.
+  best.shade = options.ground_shade;
   const float half_width = 0.5f * options.ribbon_fill * static_cast<float>(spacing_m);
   float best_score = std::numeric_limits<float>::max();
   for (std::size_t k = 0; k + 1 < stencil.size(); ++k) {

@@ -46,7 +46,7 @@ float uv_thread_angle(glm::dvec3 direction);
 struct SatinStitchOptions {
   float ribbon_fill = 0.92f;  // thread width as a fraction of the stitch spacing
   int strands = 4;            // floss strands across one stitch
-  float ground_shade = 0.45f; // the woven ground under the stitches
+  float ground_shade = 0.6f; // the woven ground under the stitches
 };
 
 // The thread at a fabric-plane point: what the map stores before filtering.

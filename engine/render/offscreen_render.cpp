@@ -35,7 +35,7 @@ OrbitCameraAndLight resolve_view(const RenderScene& scene, const RenderRequest& 
   cam.far_m = 10.0f * cam.distance_m;
   // Silk: the light just off the camera's azimuth puts the fibre highlight
   // band across the patch. Porcelain: from the upper right.
-  const float light_az = request.light_azimuth_rad.value_or(hoop_only ? -20.0f * kDeg : 45.0f * kDeg);
+  const float light_az = request.light_azimuth_rad.value_or(hoop_only ? -35.0f * kDeg : 45.0f * kDeg);
   out.light.direction_world = direction_from_angles(light_az, request.light_elevation_rad);
   // Below 1 so white porcelain's diffuse stays under clipping and the glaze's
   // highlight still stands out from it.
