@@ -159,7 +159,9 @@ class Writer {
   Status write(const Work& w) {
     auto session = Session::open(db_, protocol_, w.code, "simulate");
     HERITAGE_TRY(session);
-    double clock_s = kParticipantSpacing_s * w.index + 60.0;
+    // Virtual time is a function of the participant and the step alone, so a
+    // resumed run stamps each row exactly as an uninterrupted one would.
+    double clock_s = session_start_s(w);
     auto at = [&] { return common::virtual_utc(clock_s); };
     auto resumed = session->resume(at());
     HERITAGE_TRY(resumed);
@@ -170,6 +172,7 @@ class Writer {
       if (next->kind == NextStep::Kind::trial) {
         const TrialOutcome& outcome =
             w.tasks.at(static_cast<size_t>(next->task_position)).trials.at(static_cast<size_t>(next->trial_index));
+        clock_s = trial_start_s(w, next->task_position, next->trial_index);
         auto ref = session->begin_trial(at());
         HERITAGE_TRY(ref);
         for (const auto& e : outcome.events) offer_event({ref->trial_id, e});
@@ -180,11 +183,11 @@ class Writer {
         HERITAGE_TRY(session->end_trial(*ref, metrics, at(), [this] { return logger_.flush(); }));
         report_.ticks += outcome.ticks;
         report_.simulated_s += static_cast<double>(outcome.ticks) * 1e-3;
-        clock_s += 30.0;  // the pause before the next task
       } else if (next->kind == NextStep::Kind::questionnaires) {
+        clock_s = questionnaire_start_s(w);
         for (const auto& [task_id, instrument] : next->pending) {
           const TaskResult& r = result_for(w, task_id);
-          clock_s += 45.0;
+          clock_s += 45.0 * (instrument == Questionnaire::nasa_tlx ? 1.0 : 0.5);
           if (instrument == Questionnaire::nasa_tlx) {
             HERITAGE_TRY(session->record_tlx(task_id, tlx_response(r.tlx), at()));
           } else {
@@ -192,12 +195,14 @@ class Writer {
           }
         }
         if (next->pending.empty()) {
+          clock_s = questionnaire_start_s(w) + 600.0;
           HERITAGE_TRY(session->complete(at()));
           ++report_.completed_now;
           return {};
         }
       } else {
         if (!is_terminal(session->state())) {
+          clock_s = questionnaire_start_s(w) + 600.0;
           HERITAGE_TRY(session->complete(at()));
           ++report_.completed_now;
         }
@@ -220,6 +225,21 @@ class Writer {
       r.weights = *w;
     }
     return r;
+  }
+  static constexpr double kBetweenTrials_s = 30.0;  // instructions and set-up before each trial
+  static double session_start_s(const Work& w) { return kParticipantSpacing_s * w.index + 60.0; }
+  // When trial (position, index) starts: after every earlier trial of the session.
+  static double trial_start_s(const Work& w, int position, int index) {
+    double t = session_start_s(w);
+    for (int p = 0; p < static_cast<int>(w.tasks.size()); ++p)
+      for (int i = 0; i < static_cast<int>(w.tasks[static_cast<size_t>(p)].trials.size()); ++i) {
+        if (p == position && i == index) return t + kBetweenTrials_s;
+        t += kBetweenTrials_s + static_cast<double>(w.tasks[static_cast<size_t>(p)].trials[static_cast<size_t>(i)].ticks) * 1e-3;
+      }
+    return t;
+  }
+  static double questionnaire_start_s(const Work& w) {
+    return trial_start_s(w, static_cast<int>(w.tasks.size()), 0) + kBetweenTrials_s;
   }
   static const TaskResult& result_for(const Work& w, const std::string& task_id) {
     for (const auto& t : w.condition.tasks)

@@ -1,0 +1,225 @@
+// `heritage simulate` end to end on the pilot protocol: a complete and
+// analysable database, exports that depend only on the seed (not on --jobs,
+// not on being killed and resumed), and the model's mechanisms (ablations).
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <boost/random/uniform_int_distribution.hpp>
+
+#include <fstream>
+#include <sstream>
+
+#include "engine/model.hpp"
+#include "study/export/export.hpp"
+#include "study/participants/simulate.hpp"
+#include "study/participants/trial_runner.hpp"
+#include "study/protocol/loader.hpp"
+#include "study/protocol/scene_overrides.hpp"
+#include "study/store/audit.hpp"
+#include "study/store/study_store.hpp"
+#include "tests/support/fixture.hpp"
+
+namespace heritage::study::participants {
+namespace {
+
+class SimulateTest : public testing::HeritageTest {
+ protected:
+  static std::filesystem::path pilot() { return testing::source_dir() / "protocols/pilot-small.json"; }
+
+  common::Result<SimulateReport> simulate(const std::filesystem::path& db, int participants, std::uint64_t seed,
+                                          int jobs) {
+    SimulateOptions o;
+    o.protocol_path = pilot();
+    o.db_path = db;
+    o.participants = participants;
+    o.seed = seed;
+    o.jobs = jobs;
+    return simulate_study(o, log());
+  }
+  // The long CSV export, rendered in memory (no audit row, nothing written).
+  static std::string export_csv(const std::filesystem::path& db_path) {
+    auto db = store::open_study(db_path, /*read_only=*/true);
+    EXPECT_TRUE(db.ok()) << (db.ok() ? "" : db.error().message());
+    auto data = load_export_data(*db);
+    EXPECT_TRUE(data.ok()) << (data.ok() ? "" : data.error().message());
+    return to_csv(long_table(*data));
+  }
+};
+
+TEST_F(SimulateTest, SmallStudyIsCompleteAndAnalysable) {
+  const auto db_path = scratch() / "s.db";
+  auto r = simulate(db_path, 12, 11, 2);
+  ASSERT_TRUE(r.ok()) << r.error().message();
+  EXPECT_EQ(r->total_participants, 12);
+  EXPECT_EQ(r->completed_now, 12);
+  EXPECT_GT(r->ticks, 12u * 20000u);
+  auto db = store::open_study(db_path, true);
+  ASSERT_TRUE(db.ok());
+  auto data = load_export_data(*db);
+  ASSERT_TRUE(data.ok());
+  ASSERT_EQ(data->participants.size(), 12u);
+  int visual = 0;
+  for (const auto& p : data->participants) {
+    EXPECT_TRUE(p.analysable) << p.code;
+    EXPECT_EQ(p.session_state, "complete");
+    ASSERT_EQ(p.tasks.size(), 2u);
+    for (const auto& t : p.tasks) {
+      ASSERT_EQ(t.trials.size(), 1u) << p.code << " " << t.task_id;
+      const auto& m = t.trials[0].metrics;
+      ASSERT_TRUE(m.count("tct_s")) << t.task_id;
+      ASSERT_TRUE(m.count("error_rate_percent"));
+      EXPECT_GT(m.at("tct_s").first, 5.0);
+      EXPECT_LE(m.at("tct_s").first, 125.0);  // within the pilot's 120 s limit plus the last tick
+      EXPECT_EQ(t.nasa_tlx.size(), 12u);      // six ratings and six weights
+      ASSERT_TRUE(t.realism.has_value());
+      EXPECT_GE(*t.realism, 1);
+      EXPECT_LE(*t.realism, 7);
+    }
+    for (const auto& [f, level] : p.allocation.arm) visual += level == "visual_only";
+  }
+  EXPECT_GT(visual, 0);
+  EXPECT_LT(visual, 12);
+  // Events and telemetry went through the logger.
+  auto q = db->prepare("SELECT (SELECT count(*) FROM event), (SELECT count(*) FROM telemetry_chunk), "
+                       "(SELECT coalesce(sum(dropped_count), 0) FROM telemetry_chunk)");
+  ASSERT_TRUE(q.ok());
+  ASSERT_TRUE(*q->step());
+  EXPECT_GT(q->column_int(0), 12 * 8);
+  EXPECT_GT(q->column_int(1), 12 * 2);
+  EXPECT_EQ(q->column_int(2), 0);
+  auto audit = store::verify_audit(*db);
+  ASSERT_TRUE(audit.ok());
+  EXPECT_TRUE(audit->ok());
+  EXPECT_TRUE(db->check_integrity().ok());
+}
+
+TEST_F(SimulateTest, ExportDependsOnTheSeedOnly) {
+  ASSERT_TRUE(simulate(scratch() / "a.db", 4, 5, 1).ok());
+  ASSERT_TRUE(simulate(scratch() / "b.db", 4, 5, 2).ok());
+  ASSERT_TRUE(simulate(scratch() / "c.db", 4, 6, 2).ok());
+  const std::string a = export_csv(scratch() / "a.db");
+  EXPECT_GT(a.size(), 200u);
+  EXPECT_EQ(a, export_csv(scratch() / "b.db"));  // --jobs 1 and --jobs 2
+  EXPECT_NE(a, export_csv(scratch() / "c.db"));  // another seed
+}
+
+TEST_F(SimulateTest, ResumeAfterSigkillGivesTheUninterruptedExport) {
+  ASSERT_TRUE(simulate(scratch() / "reference.db", 4, 9, 1).ok());
+  const std::string reference = export_csv(scratch() / "reference.db");
+  const auto db = scratch() / "killed.db";
+  Rng rng = participant_stream(123, 0, 0);
+  int kills = 0;
+  for (int round = 0; round < 40; ++round) {
+    const pid_t pid = ::fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      common::Log quiet([](const common::LogRecord&) {});
+      SimulateOptions o;
+      o.protocol_path = pilot();
+      o.db_path = db;
+      o.participants = 4;
+      o.seed = 9;
+      auto r = simulate_study(o, quiet);
+      ::_exit(r.ok() ? 0 : 3);
+    }
+    boost::random::uniform_int_distribution<int> delay_ms(5, 400);
+    ::usleep(static_cast<useconds_t>(delay_ms(rng)) * 1000);
+    ::kill(pid, SIGKILL);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    if (WIFEXITED(status)) {
+      ASSERT_EQ(WEXITSTATUS(status), 0) << "the simulation failed after a kill";
+      break;  // it finished before the kill
+    }
+    ++kills;
+  }
+  // Whatever state the kills left, a final resume completes the study.
+  auto r = simulate(db, 4, 9, 1);
+  ASSERT_TRUE(r.ok()) << r.error().message();
+  EXPECT_GE(kills, 1);
+  EXPECT_EQ(export_csv(db), reference);
+  auto open = store::open_study(db, true);
+  ASSERT_TRUE(open.ok());
+  EXPECT_TRUE(store::verify_audit(*open)->ok());
+}
+
+TEST_F(SimulateTest, ADifferentProtocolIsRefusedOnResume) {
+  const auto db = scratch() / "s.db";
+  ASSERT_TRUE(simulate(db, 2, 1, 1).ok());
+  SimulateOptions o;
+  o.protocol_path = testing::source_dir() / "protocols/paper-replication.json";
+  o.db_path = db;
+  auto r = simulate_study(o, log());
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().exit_code(), 2);
+  EXPECT_NE(r.error().reason.find("is not the protocol"), std::string::npos);
+}
+
+// ---- Mechanism, not tuning: switch a mechanism off and the effect follows.
+
+class MechanismTest : public testing::HeritageTest {
+ protected:
+  void SetUp() override {
+    auto p = load_protocol(testing::source_dir() / "protocols/pilot-small.json");
+    ASSERT_TRUE(p.ok());
+    protocol_ = std::move(p).value();
+    auto pop = parse_population(protocol_.simulation, "pilot");
+    ASSERT_TRUE(pop.ok());
+    population_ = *pop;
+    auto scene = scene_for_task(protocol_, *protocol_.find_task("embroidery"), std::nullopt);
+    ASSERT_TRUE(scene.ok());
+    auto model = engine::Model::build(*scene);
+    ASSERT_TRUE(model.ok());
+    model_ = std::make_unique<engine::Model>(std::move(model).value());
+  }
+  struct Means {
+    double error_percent = 0, tct_s = 0, mean_error_mm = 0;
+  };
+  Means run(const Population& pop, bool haptics, int n = 10) {
+    Means m;
+    for (int i = 0; i < n; ++i) {
+      Rng traits = participant_stream(77, static_cast<std::uint64_t>(i), 0);
+      TrialSetup setup;
+      setup.model = model_.get();
+      setup.arm.haptics = haptics;
+      setup.arm.stereo = haptics;
+      setup.traits = draw_traits(pop, traits);
+      Rng rng = participant_stream(77, static_cast<std::uint64_t>(i), 1);
+      const TrialOutcome out = run_trial(setup, rng);
+      for (const auto& [name, value] : out.metrics) {
+        if (name == "error_rate_percent") m.error_percent += value / n;
+        if (name == "tct_s") m.tct_s += value / n;
+        if (name == "mean_error_mm") m.mean_error_mm += value / n;
+      }
+    }
+    return m;
+  }
+  Protocol protocol_;
+  Population population_;
+  std::unique_ptr<engine::Model> model_;
+};
+
+TEST_F(MechanismTest, WithoutHapticDetectionTheMultimodalArmLosesItsAdvantage) {
+  const Means felt = run(population_, true);
+  Population numb = population_;
+  numb.haptic_detection = false;
+  const Means unfelt = run(numb, true);
+  const Means visual = run(population_, false);
+  EXPECT_LT(felt.tct_s, visual.tct_s);
+  // Without the felt pop they push to a visual depth goal: slower, toward the visual arm.
+  EXPECT_GT(unfelt.tct_s, felt.tct_s);
+  EXPECT_GE(unfelt.mean_error_mm, felt.mean_error_mm * 0.9);
+}
+
+TEST_F(MechanismTest, PerfectDepthPerceptionShrinksTheVisualArmsErrors) {
+  const Means noisy = run(population_, false);
+  Population sharp = population_;
+  sharp.depth_noise_scale = 0.0;
+  const Means clear = run(sharp, false);
+  EXPECT_LT(clear.mean_error_mm, noisy.mean_error_mm * 0.8);
+  EXPECT_LT(clear.tct_s, noisy.tct_s);  // and nobody needs to rotate the camera to check
+}
+
+}  // namespace
+}  // namespace heritage::study::participants
