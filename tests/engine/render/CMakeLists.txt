@@ -8,4 +8,5 @@ heritage_add_test_suite(heritage_render_tests
     render_scene_test.cpp
     anisotropy_test.cpp
     cli_render_test.cpp
+    timing_test.cpp
   LIBS heritage_render)
