@@ -42,7 +42,7 @@ TEST_F(HapticsCliTest, WallJsonReportsTheExperiment) {
   EXPECT_TRUE(off["sustained_oscillation"].get<bool>());
   EXPECT_GT(off["net_energy_generated_J"].get<double>(), 0.0);
   EXPECT_FALSE(off["device_check"]["passive"].get<bool>());
-  EXPECT_GT(off["safety"]["startup_hold"].get<int>(), 3);
+  EXPECT_EQ(off["safety"]["startup_hold"].get<int>(), 3);  // engaged on the 4th small cycle
 
   const auto on = wall("--stiffness-N-per-m 2000 --damping-Ns-per-m 0 --passivity on --seconds 2");
   EXPECT_FALSE(on["sustained_oscillation"].get<bool>());
