@@ -151,7 +151,7 @@ void BM_ContactProfileResolution(benchmark::State& bs) {
   const auto path = profile_press(s);
   Scene ref = s;
   ref.vase->profile_samples = 16384;
-  const auto f_ref = press_forces(ref, path);
+  static const std::vector<double> f_ref = press_forces(ref, path);  // computed once for all args
   s.vase->profile_samples = static_cast<int>(bs.range(0));
   const auto f = press_forces(s, path);
   double max_err = 0;
@@ -203,7 +203,7 @@ void BM_FabricGridResolution(benchmark::State& bs) {
   const int nodes = static_cast<int>(bs.range(0));
   Scene converged = s;
   converged.hoop->fabric.solver_sweeps = 100;
-  const auto ref = fabric_probe(converged, 129, 500);
+  static const std::vector<double> ref = fabric_probe(converged, 129, 500);  // computed once for all args
   const auto got = fabric_probe(s, nodes, 500);
   double max_err = 0;
   for (std::size_t i = 0; i < ref.size(); ++i) max_err = std::max(max_err, std::fabs(got[i] - ref[i]));

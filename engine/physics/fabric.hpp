@@ -34,6 +34,9 @@ class FabricGrid {
   double tension_N_per_m() const { return tension_N_per_m_; }
   double node_damping_Ns_per_m() const { return node_damping_Ns_per_m_; }
   int solver_sweeps() const { return sweeps_; }
+  // The free nodes of row j are i in [row_begin(j), row_end(j)).
+  int row_begin(int j) const { return row_begin_[static_cast<std::size_t>(j)]; }
+  int row_end(int j) const { return row_end_[static_cast<std::size_t>(j)]; }
   std::size_t memory_bytes() const;
 
  private:
@@ -44,11 +47,12 @@ class FabricGrid {
   double node_damping_Ns_per_m_ = 0;
   int sweeps_ = 0;
   std::vector<std::uint8_t> free_;  // 1 inside the ring
+  std::vector<int> row_begin_, row_end_;
 };
 
 struct FabricState {
   std::vector<double> displacement_m;  // [m] +y displacement per node (row-major, j * n + i)
-  std::vector<double> previous_m;      // scratch: the field at the start of the step
+  std::vector<double> previous_m;      // scratch: the field at the start of the step (sweeps > 1)
   int pinned_node = -1;                // node held at pinned_displacement_m, or -1
   double pinned_displacement_m = 0;    // [m]
   int load_node = -1;                  // node carrying load_N, or -1

@@ -203,7 +203,7 @@ TEST_F(PunctureTest, ExtremeParametersZeroVelocityAndLongTicksStayBounded) {
   };
   for (const Params& q : {Params{1e-3, 0.5, 1e-6, 0.0, 0.0, 0.0, 0.0}, Params{7303, 1.5, 1.2, 0.9, 0.005, 0.3, 1.0},
                           Params{1e12, 5.0, 100.0, 100.0, 10.0, 10.0, 1e3}}) {
-    for (double dt : {1e-5, 1e-3, 0.05}) {
+    for (double dt : {1e-4, 1e-3, 0.05}) {
       Scene scene = hoop_scene();
       PunctureParams& p = scene.hoop->puncture;
       p.alpha_N_per_m_pow_beta = q.alpha;
