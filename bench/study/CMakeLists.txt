@@ -1,0 +1,1 @@
+heritage_add_benchmark(study_bench SOURCES trial_commit_bench.cpp telemetry_bench.cpp LIBS heritage_study)
