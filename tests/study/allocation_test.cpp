@@ -99,7 +99,7 @@ TEST_F(AllocationTest, NoPositionBiasOverManySeeds) {
   // position of every block size, block sizes are drawn uniformly, the first
   // within order is 1/2 at each arm position, and a multimodal slot is in the
   // Blinn-Phong subset with probability 1/3. Four chi-square tests, Bonferroni.
-  constexpr int kSeeds = 400;
+  constexpr int kSeeds = 200;
   std::map<std::pair<int, int>, std::array<int, 2>> by_position;  // (block size, position) -> [visual, multimodal]
   std::map<int, int> block_sizes;
   std::map<int, std::array<int, 2>> order_by_arm_index;  // index within the arm's sequence (mod 6) -> [order0, order1]

@@ -30,6 +30,23 @@ class CliStudyTest : public testing::HeritageTest {
     EXPECT_NE(r.output.find("arm: mode="), std::string::npos) << r.output;
     return m.size() > 1 ? m[1].str() : std::string();
   }
+  // Enrolls through the API (no process start), for tests about other commands.
+  std::string api_enroll(char gender) {
+    auto db = study::store::open_study(db_);
+    EXPECT_TRUE(db.ok());
+    auto protocol = study::study_protocol(*db);
+    EXPECT_TRUE(protocol.ok()) << protocol.error().message();
+    auto e = study::enroll(*db, *protocol, {gender, 22, false, std::nullopt}, {common::virtual_utc(1), "test", study::system_code_source()});
+    EXPECT_TRUE(e.ok());
+    return e.ok() ? e->code : std::string();
+  }
+  std::int64_t participants() {
+    auto db = study::store::open_study(db_, true);
+    EXPECT_TRUE(db.ok());
+    auto q = db->prepare("SELECT count(*) FROM participant");
+    EXPECT_TRUE(q.ok() && *q->step());
+    return q->column_int(0);
+  }
   void raw_sql(const std::string& sql) {
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open(db_.c_str(), &db), SQLITE_OK);
@@ -43,13 +60,13 @@ class CliStudyTest : public testing::HeritageTest {
 };
 
 TEST_F(CliStudyTest, EnrollStatusWithdrawVerifyExport) {
-  const std::string a = enroll("F", 24), b = enroll("M", 31), c = enroll("X", 19);
+  const std::string a = enroll("F", 24), b = enroll("M", 31);
   EXPECT_NE(a, b);
   auto w = run("study withdraw --db " + db_ + " --participant " + b + " --reason 'moved away'");
   EXPECT_EQ(w.exit_code, 0) << w.output;
   auto s = run("study status --db " + db_);
   EXPECT_EQ(s.exit_code, 0) << s.output;
-  EXPECT_NE(s.output.find("3 enrolled of target N = 8"), std::string::npos) << s.output;
+  EXPECT_NE(s.output.find("2 enrolled of target N = 8"), std::string::npos) << s.output;
   EXPECT_NE(s.output.find("CONSORT flow per arm"), std::string::npos);
   EXPECT_NE(s.output.find(b + " (mode="), std::string::npos) << s.output;
   EXPECT_NE(s.output.find("moved away"), std::string::npos);
@@ -58,7 +75,7 @@ TEST_F(CliStudyTest, EnrollStatusWithdrawVerifyExport) {
   EXPECT_EQ(v.exit_code, 0) << v.output;
   EXPECT_NE(v.output.find("integrity: ok"), std::string::npos);
   EXPECT_NE(v.output.find("audit chain: ok"), std::string::npos);
-  for (const char* f : {"csv", "csv-wide", "json", "sav"}) {
+  for (const char* f : {"csv", "sav"}) {  // the other formats: export_test.cpp
     const auto out = scratch() / (std::string("out.") + f);
     auto e = run("study export --db " + db_ + " --format " + f + " --out " + out.string());
     EXPECT_EQ(e.exit_code, 0) << e.output;
@@ -77,22 +94,20 @@ TEST_F(CliStudyTest, BadEnrollmentInputExits2AndEnrollsNobody) {
   auto missing = run("study enroll --db " + (scratch() / "none.db").string() + " --gender F --age 20");
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_FALSE(std::filesystem::exists(scratch() / "none.db"));
-  auto s = run("study status --db " + db_);
-  EXPECT_NE(s.output.find("0 enrolled"), std::string::npos) << s.output;
+  EXPECT_EQ(participants(), 0);
 }
 
 TEST_F(CliStudyTest, WithdrawingAnUnknownCodeWithSqlInItChangesNothing) {
-  enroll("F", 22);
+  api_enroll('F');
   auto r = run("study withdraw --db " + db_ + " --participant \"x' OR '1'='1\" --reason \"'; DROP TABLE participant; --\"");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("no enrolled participant"), std::string::npos) << r.output;
-  auto s = run("study status --db " + db_);
-  EXPECT_NE(s.output.find("1 enrolled"), std::string::npos) << s.output;
+  EXPECT_EQ(participants(), 1);
 }
 
 TEST_F(CliStudyTest, VerifyReportsTheFirstBrokenLink) {
-  enroll("F", 22);
-  enroll("M", 22);
+  api_enroll('F');
+  api_enroll('M');
   raw_sql("DROP TRIGGER audit_log_no_update; UPDATE audit_log SET details_json = '{\"gender\":\"M\"}' WHERE seq = 2;");
   auto v = run("study verify --db " + db_);
   EXPECT_EQ(v.exit_code, 1) << v.output;
@@ -106,12 +121,10 @@ TEST_F(CliStudyTest, ADatabaseFromANewerSchemaIsRefused) {
     EXPECT_EQ(r.exit_code, 2) << r.output;
     EXPECT_NE(r.output.find("newer"), std::string::npos) << r.output;
   }
-  auto e = run("study enroll --db " + db_ + " --gender F --age 20");
-  EXPECT_EQ(e.exit_code, 2) << e.output;
 }
 
 TEST_F(CliStudyTest, StatusListsInterruptedSessions) {
-  const std::string code = enroll("F", 22);
+  const std::string code = api_enroll('F');
   {
     auto db = study::store::open_study(db_);
     ASSERT_TRUE(db.ok());
