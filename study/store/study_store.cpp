@@ -44,7 +44,9 @@ common::Status create_study(const std::filesystem::path& path, const Protocol& p
   const auto parent = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
   if (!std::filesystem::is_directory(parent, ec))
     return common::bad_input(path.string(), "", "folder '" + parent.string() + "' does not exist");
-  const auto tmp = parent / ("." + path.filename().string() + ".creating-" + std::to_string(::getpid()));
+  std::string tmp_name = ".";  // built by appends: GCC 12 flags "." + std::string as -Wrestrict (a false positive)
+  tmp_name.append(path.filename().string()).append(".creating-").append(std::to_string(::getpid()));
+  const auto tmp = parent / tmp_name;
   auto cleanup = [&] {
     for (const char* suffix : {"", "-wal", "-shm", "-journal"}) std::filesystem::remove(tmp.string() + suffix, ec);
   };
