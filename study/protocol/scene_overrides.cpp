@@ -75,16 +75,10 @@ common::Status apply_protocol(engine::Scene& scene, const Protocol& protocol, co
     bool found = false;
     for (auto& m : scene.materials) {
       if (m.name != target) continue;
-      const engine::Effect old_effect = engine::shading_effect(m.shading);
       m.shading = reshade(m.shading, *shader_override);
       found = true;
-      // Keep the scene's effect set exact: drop the old shading effect when
-      // no other material still uses it, and add the new one.
-      bool still_used = false;
-      for (const auto& other : scene.materials) still_used |= engine::shading_effect(other.shading) == old_effect;
-      if (!still_used) scene.effects = scene.effects.without(old_effect);
-      scene.effects = scene.effects.with(engine::shading_effect(m.shading));
     }
+    engine::sync_shading_effects(scene);  // the effect set names exactly the shading models in use
     if (!found)
       return common::bad_input(file, "/materials", "has no material '" + target + "' for the shader override");
   }
