@@ -66,9 +66,12 @@ inline float pow5(float x) {
 inline float terminator(float n_dot_l_raw) { return saturate(n_dot_l_raw / kTerminatorWidth); }
 
 inline glm::vec2 decode_thread_tangent(const glm::vec2& code) {
-  if (glm::dot(code, code) < kMinLengthSq) return glm::vec2(0.0f);
-  const float theta = 0.5f * std::atan2(code.y, code.x);
-  return {std::cos(theta), std::sin(theta)};
+  const float len_sq = glm::dot(code, code);
+  if (len_sq < kMinLengthSq) return glm::vec2(0.0f);
+  const glm::vec2 cs = code * (1.0f / std::sqrt(len_sq));
+  const float c = std::sqrt(std::max(0.0f, 0.5f * (1.0f + cs.x)));
+  const float s = std::sqrt(std::max(0.0f, 0.5f * (1.0f - cs.x)));
+  return {c, cs.y >= 0.0f ? s : -s};
 }
 
 // The inverse of decode_thread_tangent for a thread at angle theta [rad] in uv.

@@ -48,11 +48,16 @@ float pow5(float x) {
 
 // Thread tangent from the tangent map's doubled-angle encoding (cos 2t, sin 2t):
 // a thread is a line, not an arrow, so t and -t must filter to the same value.
-// Returns (0, 0) where the filtered code cancels (crossing threads).
+// Returns (0, 0) where the filtered code cancels (crossing threads). Half
+// angles by sqrt rather than atan/cos/sin, which cost a software rasterizer
+// dearly; the sign branch takes t in (-90, 90] deg, and +-t are the same line.
 vec2 decode_thread_tangent(vec2 code) {
-  if (dot(code, code) < MIN_LENGTH_SQ) return vec2(0.0);
-  float theta = 0.5 * atan(code.y, code.x);
-  return vec2(cos(theta), sin(theta));
+  float len_sq = dot(code, code);
+  if (len_sq < MIN_LENGTH_SQ) return vec2(0.0);
+  vec2 cs = code * inversesqrt(len_sq);
+  float c = sqrt(max(0.0, 0.5 * (1.0 + cs.x)));
+  float s = sqrt(max(0.0, 0.5 * (1.0 - cs.x)));
+  return vec2(c, cs.y >= 0.0 ? s : -s);
 }
 
 // The thread tangent in world space: the map's direction in the (tangent,
