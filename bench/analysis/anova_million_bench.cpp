@@ -74,6 +74,15 @@ void BM_stage_build_dataset_exact(benchmark::State& state) {
   }
 }
 
+// The same without the subject column: what a million distinct subject ids cost.
+void BM_stage_build_dataset_exact_no_subject(benchmark::State& state) {
+  auto table = read_csv(csv_path());
+  for (auto _ : state) {
+    auto ds = dataset_from_csv(*table, DatasetSpec{"tct_s", std::nullopt, {"mode", "material"}, std::nullopt, NumericInput::exact_decimal});
+    benchmark::DoNotOptimize(ds);
+  }
+}
+
 void BM_stage_fit_type3(benchmark::State& state) {
   auto table = read_csv(csv_path());
   auto ds = dataset_from_csv(*table, DatasetSpec{"tct_s", "id", {"mode", "material"}, std::nullopt, NumericInput::exact_decimal});
@@ -87,6 +96,7 @@ BENCHMARK(BM_anova_1e6_end_to_end_exact)->Unit(benchmark::kMillisecond)->Iterati
 BENCHMARK(BM_anova_1e6_end_to_end_double)->Unit(benchmark::kMillisecond)->Iterations(5);
 BENCHMARK(BM_stage_read_and_parse_csv)->Unit(benchmark::kMillisecond)->Iterations(5);
 BENCHMARK(BM_stage_build_dataset_exact)->Unit(benchmark::kMillisecond)->Iterations(5);
+BENCHMARK(BM_stage_build_dataset_exact_no_subject)->Unit(benchmark::kMillisecond)->Iterations(5);
 BENCHMARK(BM_stage_fit_type3)->Unit(benchmark::kMillisecond)->Iterations(5);
 
 }  // namespace
