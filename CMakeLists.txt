@@ -24,11 +24,7 @@ add_library(heritage_warnings INTERFACE)
 target_compile_options(heritage_warnings INTERFACE -Wall -Wextra -Wpedantic
   $<$<BOOL:${HERITAGE_WERROR}>:-Werror>)
 if(HERITAGE_SANITIZE)
-  # GCC 12 reports -Wmaybe-uninitialized false positives inside libstdc++
-  # (std::function in <regex>) once ASan instruments the code; the warning
-  # stays on in every other build.
-  target_compile_options(heritage_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
-    -Wno-maybe-uninitialized)
+  target_compile_options(heritage_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(heritage_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 
