@@ -120,6 +120,26 @@ common::Result<StudyData> load_study_data(const std::filesystem::path& path) {
   return out;
 }
 
+namespace {
+
+// Puts a factor's levels in the order the protocol declares them (levels it
+// does not declare keep their sorted place after those), so tables read as
+// the study was designed: the seed's arm A (visual_only) before arm B.
+void order_levels(Factor& f, const std::vector<std::string>& declared) {
+  std::vector<std::string> levels;
+  for (const auto& d : declared)
+    if (std::find(f.levels.begin(), f.levels.end(), d) != f.levels.end()) levels.push_back(d);
+  for (const auto& l : f.levels)
+    if (std::find(levels.begin(), levels.end(), l) == levels.end()) levels.push_back(l);
+  std::vector<std::uint32_t> remap(f.levels.size());
+  for (size_t i = 0; i < f.levels.size(); ++i)
+    remap[i] = static_cast<std::uint32_t>(std::find(levels.begin(), levels.end(), f.levels[i]) - levels.begin());
+  for (auto& c : f.codes) c = remap[c];
+  f.levels = std::move(levels);
+}
+
+}  // namespace
+
 common::Result<Dataset> study_dataset(const StudyData& data, const std::string& metric) {
   if (std::find(data.metrics.begin(), data.metrics.end(), metric) == data.metrics.end()) {
     std::string known;
@@ -141,7 +161,11 @@ common::Result<Dataset> study_dataset(const StudyData& data, const std::string& 
   }
   ds.subject = make_factor("participant", subj);
   ds.between.push_back(make_factor(data.design.between, between));
-  if (data.design.within) ds.within = make_factor(*data.design.within, within);
+  order_levels(ds.between.back(), data.design.between_levels);
+  if (data.design.within) {
+    ds.within = make_factor(*data.design.within, within);
+    order_levels(*ds.within, data.design.within_levels);
+  }
   return ds;
 }
 

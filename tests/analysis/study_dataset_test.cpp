@@ -79,6 +79,9 @@ TEST_F(StudyDatasetTest, LoadsTheDesignAndCompletedNonPracticeTrials) {
   auto ds = study_dataset(*data, "tct_s");
   ASSERT_TRUE(ds.ok());
   EXPECT_EQ(ds->rows(), 20u);
+  // Levels come in the protocol's declared order, not alphabetically.
+  EXPECT_EQ(ds->between[0].levels, (std::vector<std::string>{"visual_only", "multimodal"}));
+  EXPECT_EQ(ds->within->levels, (std::vector<std::string>{"ceramic", "embroidery"}));
   auto t = mixed_anova(*ds, SsType::type3);
   ASSERT_TRUE(t.ok()) << t.error().message();
   EXPECT_EQ(t->effects[0].name, "mode");
