@@ -71,7 +71,10 @@ TEST_F(SimulateTest, SmallStudyIsCompleteAndAnalysable) {
       ASSERT_TRUE(m.count("error_rate_percent"));
       EXPECT_GT(m.at("tct_s").first, 5.0);
       EXPECT_LE(m.at("tct_s").first, 125.0);  // within the pilot's 120 s limit plus the last tick
-      EXPECT_EQ(t.nasa_tlx.size(), 12u);      // six ratings and six weights
+      for (const char* scale : {"mental", "physical", "temporal", "performance", "effort", "frustration"}) {
+        EXPECT_TRUE(t.nasa_tlx.count(scale)) << scale;                       // the rating
+        EXPECT_TRUE(t.nasa_tlx.count(std::string("weight_") + scale)) << scale;  // its pairwise weight
+      }
       ASSERT_TRUE(t.realism.has_value());
       EXPECT_GE(*t.realism, 1);
       EXPECT_LE(*t.realism, 7);
