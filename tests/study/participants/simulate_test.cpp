@@ -5,9 +5,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <boost/math/distributions/students_t.hpp>
 #include <boost/random/uniform_int_distribution.hpp>
 
+#include <cmath>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "engine/model.hpp"
@@ -222,6 +225,82 @@ TEST_F(MechanismTest, PerfectDepthPerceptionShrinksTheVisualArmsErrors) {
   const Means clear = run(sharp, false);
   EXPECT_LT(clear.mean_error_mm, noisy.mean_error_mm * 0.8);
   EXPECT_LT(clear.tct_s, noisy.tct_s);  // and nobody needs to rotate the camera to check
+}
+
+
+// ---- The replication: the seed's design at N = 120 on the protocol's seed.
+
+namespace replication {
+
+struct Cell {
+  std::vector<double> tct, error;
+};
+
+double mean(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return s / static_cast<double>(v.size());
+}
+double variance(const std::vector<double>& v) {
+  const double m = mean(v);
+  double s = 0;
+  for (double x : v) s += (x - m) * (x - m);
+  return s / static_cast<double>(v.size() - 1);
+}
+// Two-sided Welch p, from Boost's upper tail.
+double welch_p(const std::vector<double>& a, const std::vector<double>& b) {
+  const double va = variance(a) / static_cast<double>(a.size()), vb = variance(b) / static_cast<double>(b.size());
+  const double t = (mean(a) - mean(b)) / std::sqrt(va + vb);
+  const double df = (va + vb) * (va + vb) /
+                    (va * va / static_cast<double>(a.size() - 1) + vb * vb / static_cast<double>(b.size() - 1));
+  return 2.0 * boost::math::cdf(boost::math::complement(boost::math::students_t(df), std::fabs(t)));
+}
+
+}  // namespace replication
+
+TEST_F(SimulateTest, ReplicatesTheSeedsEmbroideryEffectsAtN120) {
+  using namespace replication;
+  SimulateOptions o;
+  o.protocol_path = testing::source_dir() / "protocols/paper-replication.json";
+  o.db_path = scratch() / "replication.db";
+  o.jobs = 2;
+  auto r = simulate_study(o, log());
+  ASSERT_TRUE(r.ok()) << r.error().message();
+  ASSERT_EQ(r->total_participants, 120);
+  auto db = store::open_study(o.db_path, true);
+  ASSERT_TRUE(db.ok());
+  auto data = load_export_data(*db);
+  ASSERT_TRUE(data.ok());
+  std::map<std::pair<std::string, std::string>, Cell> cells;  // (mode, task) -> values
+  for (const auto& p : data->participants) {
+    std::string mode;
+    for (const auto& [f, level] : p.allocation.arm)
+      if (f == "mode") mode = level;
+    for (const auto& t : p.tasks) {
+      ASSERT_EQ(t.trials.size(), 1u);
+      cells[{mode, t.task_id}].tct.push_back(t.trials[0].metrics.at("tct_s").first);
+      cells[{mode, t.task_id}].error.push_back(t.trials[0].metrics.at("error_rate_percent").first);
+    }
+  }
+  const Cell& a = cells[{"visual_only", "embroidery"}];
+  const Cell& b = cells[{"multimodal", "embroidery"}];
+  ASSERT_GT(a.tct.size(), 50u);
+  ASSERT_GT(b.tct.size(), 50u);
+  // The seed's Table 1-2 embroidery effects: p < .001, and the improvements within +-25 % of 26.1 % and 59 %.
+  EXPECT_LT(welch_p(a.tct, b.tct), 1e-3);
+  EXPECT_LT(welch_p(a.error, b.error), 1e-3);
+  const double d_tct = (mean(a.tct) - mean(b.tct)) / mean(a.tct) * 100.0;
+  const double d_err = (mean(a.error) - mean(b.error)) / mean(a.error) * 100.0;
+  EXPECT_NEAR(d_tct, 26.1, 0.25 * 26.1);
+  EXPECT_NEAR(d_err, 59.0, 0.25 * 59.0);
+  // Mean TCT per cell within 15 % of the seed's.
+  const std::map<std::pair<std::string, std::string>, double> seed_tct = {
+      {{"visual_only", "glazing"}, 45.2}, {{"multimodal", "glazing"}, 42.1},
+      {{"visual_only", "embroidery"}, 88.5}, {{"multimodal", "embroidery"}, 65.4}};
+  for (const auto& [cell, seed] : seed_tct) {
+    ASSERT_TRUE(cells.count(cell)) << cell.first << " " << cell.second;
+    EXPECT_NEAR(mean(cells[cell].tct), seed, 0.15 * seed) << cell.first << " " << cell.second;
+  }
 }
 
 }  // namespace
