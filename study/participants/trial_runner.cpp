@@ -239,16 +239,13 @@ class EmbroideryController {
         phase_ = Phase::aim;
         phase_start_s_ = o.t_s;
         phase_end_s_ = o.t_s + t_.camera_check_time_s * t_.pace_factor;
-        retry_ = true;
         return;
       }
     } else if (!went_through) {
       ++exp.retries;  // a felt push that did not pop: push again at the same place
-      retry_ = true;
       begin_descend(o);
       return;
     }
-    retry_ = false;
     const int next = target_ + 1;
     if (next >= static_cast<int>(targets)) {
       phase_ = Phase::idle;
@@ -279,7 +276,6 @@ class EmbroideryController {
   double depth_bias_m_ = 0;
   std::optional<double> withdraw_at_s_;
   int stitched_before_ = 0;
-  bool retry_ = false;
 };
 
 // ---- Glazing: reach the band, then sweep up the profile while the vase turns,
