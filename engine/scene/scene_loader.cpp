@@ -12,6 +12,8 @@
 #include "engine/scene/scene.hpp"
 #include "engine/scene/scene_validation.hpp"
 
+#include "common/json_reader.hpp"
+
 namespace heritage::engine {
 
 namespace {
@@ -19,15 +21,8 @@ namespace {
 using json = nlohmann::json;
 using common::Status;
 
-std::string escape_pointer_token(std::string_view key) {
-  std::string out;
-  for (char c : key) {
-    if (c == '~') out += "~0";
-    else if (c == '/') out += "~1";
-    else out += c;
-  }
-  return out;
-}
+// RFC 6901 token escaping, shared with every JSON reader of the project.
+std::string escape_pointer_token(std::string_view key) { return common::JsonObject::escape(std::string(key)); }
 
 struct Alt {
   const char* key;

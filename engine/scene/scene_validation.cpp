@@ -7,6 +7,8 @@
 #include "engine/scene/scene.hpp"
 #include "engine/scene/scene_validation.hpp"
 
+#include "common/json_reader.hpp"
+
 namespace heritage::engine {
 
 Effect shading_effect(const Shading& shading) {
@@ -33,15 +35,7 @@ namespace {
 
 using common::Status;
 
-std::string escape(std::string_view key) {
-  std::string out;
-  for (char c : key) {
-    if (c == '~') out += "~0";
-    else if (c == '/') out += "~1";
-    else out += c;
-  }
-  return out;
-}
+std::string escape(std::string_view key) { return common::JsonObject::escape(std::string(key)); }
 
 class Checker {
  public:
