@@ -12,6 +12,9 @@ find_package(PNG REQUIRED)
 pkg_check_modules(LIBUSB REQUIRED IMPORTED_TARGET libusb-1.0)
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
+if(HERITAGE_WITH_RENDER)
+  include(${CMAKE_CURRENT_LIST_DIR}/ImGui.cmake)  # the session app's UI
+endif()
 # Debian's libreadstat-dev ships no pkg-config or CMake file.
 find_path(READSTAT_INCLUDE_DIR readstat.h REQUIRED)
 find_library(READSTAT_LIBRARY readstat REQUIRED)
