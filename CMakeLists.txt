@@ -37,6 +37,15 @@ add_subdirectory(study)
 if(HERITAGE_WITH_ANALYSIS AND EXISTS ${PROJECT_SOURCE_DIR}/analysis/CMakeLists.txt)
   add_subdirectory(analysis)
 endif()
+# The interactive session app (participant window + experimenter console):
+# needs the renderer. ui/ holds its ImGui screens (questionnaires, instructions).
+if(TARGET heritage_render)
+  foreach(sub study/app/ui study/app)
+    if(EXISTS ${PROJECT_SOURCE_DIR}/${sub}/CMakeLists.txt)
+      add_subdirectory(${sub})
+    endif()
+  endforeach()
+endif()
 add_subdirectory(study/cli)
 
 if(HERITAGE_BUILD_TESTS)
