@@ -21,6 +21,12 @@ enum class EventKind : std::uint8_t {
   hole_exit,         // the needle was withdrawn; index = the hole recorded; position = the hole
   stitch_completed,  // an embroidery target was stitched; index = target; value = error [m]
   task_done,         // index = task (0 glazing, 1 embroidery); value = TCT [s]; flag = completed (not timed out)
+  // Reported by the live session app (study/app), not by step():
+  camera_check,      // the participant rotated the camera to look again; value = rotation [rad]
+  paused,            // the trial was paused; index = reason (see study/app/engine_command.hpp)
+  resumed,           // the trial went on after a pause
+  device_lost,       // the haptic device stopped answering; force zeroed, trial paused
+  session_flag,      // a condition of the presentation; index = which (study/app/engine_command.hpp)
 };
 
 std::string_view event_kind_name(EventKind kind);

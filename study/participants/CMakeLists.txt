@@ -1,6 +1,7 @@
 target_sources(heritage_study PRIVATE
   population.cpp
   trial_runner.cpp
+  trial_metrics.cpp
   response_model.cpp
   simulate.cpp
 )

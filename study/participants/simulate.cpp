@@ -18,6 +18,7 @@
 #include "study/enrollment/enrollment.hpp"
 #include "study/logger/logger.hpp"
 #include "study/participants/response_model.hpp"
+#include "study/participants/trial_metrics.hpp"
 #include "study/participants/trial_runner.hpp"
 #include "study/protocol/loader.hpp"
 #include "study/protocol/scene_overrides.hpp"
@@ -52,18 +53,6 @@ Demographics demographics(std::uint64_t seed, int index) {
   d.gender = index % 2 == 0 ? 'F' : 'M';
   d.age_years = static_cast<int>(std::clamp(std::round(age(rng)), 18.0, 35.0));
   return d;
-}
-
-std::string unit_of(const std::string& metric) {
-  auto ends = [&](const char* suffix) {
-    const std::string s = suffix;
-    return metric.size() > s.size() && metric.compare(metric.size() - s.size(), s.size(), s) == 0;
-  };
-  if (ends("_s")) return "s";
-  if (ends("_percent")) return "percent";
-  if (ends("_mm")) return "mm";
-  if (ends("_um")) return "um";
-  return "1";
 }
 
 // One model per (task, shader override), built once and shared read-only.
@@ -178,7 +167,7 @@ class Writer {
         for (const auto& e : outcome.events) offer_event({ref->trial_id, e});
         for (const auto& s : outcome.telemetry) offer_sample({ref->trial_id, s});
         std::vector<Metric> metrics;
-        for (const auto& [name, value] : outcome.metrics) metrics.push_back({name, value, unit_of(name)});
+        for (const auto& [name, value] : outcome.metrics) metrics.push_back({name, value, metric_unit(name)});
         clock_s += static_cast<double>(outcome.ticks) * 1e-3;
         HERITAGE_TRY(session->end_trial(*ref, metrics, at(), [this] { return logger_.flush(); }));
         report_.ticks += outcome.ticks;

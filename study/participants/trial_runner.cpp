@@ -12,6 +12,8 @@
 #include "engine/haptics/passivity.hpp"
 #include "engine/haptics/simulated_touch.hpp"
 #include "engine/step.hpp"
+#include "study/participants/mouse_mapping.hpp"
+#include "study/participants/trial_metrics.hpp"
 
 namespace heritage::study::participants {
 
@@ -25,35 +27,6 @@ double gauss(Rng& rng, double sd) {
   boost::random::normal_distribution<double> n(0.0, sd);
   return n(rng);
 }
-
-// The visual arm's input: the mouse (x, y on screen -> the tool's plane
-// position; the wheel -> depth) moves the tool directly, with the mouse's
-// resolution, and displays no force.
-class MouseMapping {
- public:
-  static constexpr double kPlaneResolution_m = 0.1e-3;  // one pixel at the working distance
-  static constexpr double kWheelStep_m = 0.25e-3;       // one wheel notch of depth
-
-  engine::DeviceSample sample(const dvec3& hand_m, double time_s, std::uint64_t tick, std::uint32_t buttons,
-                              double dt_s) {
-    const dvec3 q{std::round(hand_m.x / kPlaneResolution_m) * kPlaneResolution_m,
-                  std::round(hand_m.y / kWheelStep_m) * kWheelStep_m,
-                  std::round(hand_m.z / kPlaneResolution_m) * kPlaneResolution_m};
-    engine::DeviceSample s;
-    s.position_m = q;
-    s.velocity_m_per_s = have_last_ ? (q - last_m_) / dt_s : dvec3(0.0);
-    s.time_s = time_s;
-    s.tick = tick;
-    s.buttons = buttons;
-    last_m_ = q;
-    have_last_ = true;
-    return s;
-  }
-
- private:
-  dvec3 last_m_{0.0};
-  bool have_last_ = false;
-};
 
 // An Ornstein-Uhlenbeck error: stationary SD `sd`, correlation time `tau_s`.
 struct OuNoise {
@@ -135,7 +108,10 @@ class EmbroideryController {
   double depth_sd() const {
     return arm_.stereo ? t_.perception.depth_sd_stereo_m : t_.perception.depth_sd_mono_m;
   }
-  bool feels_pop() const { return arm_.haptics && t_.haptic_detection; }
+  // Force perception: with it off (the ablation) the stylus still pushes
+  // back on the hand, but the participant senses neither the contact nor the pop.
+  bool feels_force() const { return arm_.haptics && t_.haptic_detection; }
+  bool feels_contact(double felt_N) const { return feels_force() && felt_N > t_.perception.min_detectable_force_N; }
 
   // Whether an uncertainty (SD, m) prompts a camera check: a logistic choice
   // around the threshold, so checking grows smoothly with uncertainty.
@@ -192,8 +168,9 @@ class EmbroideryController {
                      t_.pace_factor;
     hand_m_.y -= v * dt_s;
     velocity_ = dvec3(0.0, -v, 0.0);
-    // Lateral drift of the hand; a force on the needle anchors it.
-    const bool anchored = arm_.haptics && o.felt_force_N > 0.05;
+    // Lateral drift of the hand. A felt force on the needle anchors it: the
+    // hand braces against a contact it senses (a numb hand cannot).
+    const bool anchored = feels_contact(o.felt_force_N);
     const double drift = t_.lateral_drift_m_per_sqrt_s * std::sqrt(dt_s) * (anchored ? 1.0 - t_.contact_anchoring : 1.0);
     hand_m_.x += gauss(rng_, drift);
     hand_m_.z += gauss(rng_, drift);
@@ -201,7 +178,7 @@ class EmbroideryController {
 
     const double depth = plane_y_m_ - o.tool_m.y;
     if (!withdraw_at_s_) {
-      if (feels_pop()) {
+      if (feels_force()) {
         // Kinaesthetic force sense is low-pass (tens of Hz); the encoder's
         // force steps do not reach perception, the pop does.
         felt_filtered_N_ += (o.felt_force_N - felt_filtered_N_) * std::min(1.0, dt_s / kForceSenseTau_s);
@@ -231,7 +208,7 @@ class EmbroideryController {
     exp.camera_checks += pending_checks_;
     pending_checks_ = 0;
     const bool went_through = next_target > stitched_before_;
-    if (!went_through && !feels_pop()) {
+    if (!went_through && !feels_force()) {
       // A viewer who is unsure looks again; one who looks sees the miss and repeats the push.
       if (wants_check(depth_sd())) {
         ++exp.camera_checks;
@@ -315,9 +292,10 @@ class GlazingController {
       return c;
     }
     error_.step(rng_, dt_s);
-    // Contact in the haptic arm tells the hand where the surface is: touching
-    // resets the distance error toward zero (a force anchor).
-    if (arm_.haptics && o.felt_force_N > 0.05) error_.value *= 1.0 - t_.contact_anchoring;
+    // Felt contact in the haptic arm tells the hand where the surface is:
+    // touching resets the distance error toward zero (a force anchor).
+    if (arm_.haptics && t_.haptic_detection && o.felt_force_N > t_.perception.min_detectable_force_N)
+      error_.value *= 1.0 - t_.contact_anchoring;
     // The layer laid per turn goes as 1 / (omega r): watching it build up,
     // a glazer slows down where the vase is wide, so the sweep runs at r_ref / r.
     const double rho = std::max(1e-3, model_.vase_surface()->side_point_at_arc(arc_m_).x);
@@ -431,26 +409,9 @@ TrialOutcome run(const TrialSetup& setup, Controller& controller, Rng& rng, doub
   out.safety = safety.counters();
   out.experience.mean_force_N = contact_ticks ? contact_force_sum / static_cast<double>(contact_ticks) : 0.0;
   out.experience.time_pressure = static_cast<double>(out.ticks) * dt / time_limit_s;
-  if (model.scene().embroidery) {
-    const auto m = engine::embroidery_metrics(model, state);
-    out.metrics = {{"tct_s", m.tct_s},
-                   {"error_rate_percent", m.error_rate_percent},
-                   {"mean_error_mm", m.mean_error_mm},
-                   {"max_error_mm", m.max_error_mm},
-                   {"stitched", static_cast<double>(m.stitched)},
-                   {"targets", static_cast<double>(m.targets)},
-                   {"camera_checks", static_cast<double>(out.experience.camera_checks)},
-                   {"retries", static_cast<double>(out.experience.retries)}};
-    out.experience.error_fraction = m.error_rate_percent / 100.0;
-  } else {
-    const auto m = engine::glazing_metrics(model, state);
-    out.metrics = {{"tct_s", m.tct_s},
-                   {"error_rate_percent", m.uneven_percent},
-                   {"glaze_cv", m.cv},
-                   {"coverage_percent", 100.0 * m.coverage_fraction},
-                   {"mean_thickness_um", m.mean_thickness_m * 1e6}};
-    out.experience.error_fraction = m.uneven_percent / 100.0;
-  }
+  out.metrics = trial_metrics(model, state, {out.experience.camera_checks, out.experience.retries});
+  for (const auto& [name, value] : out.metrics)
+    if (name == "error_rate_percent") out.experience.error_fraction = value / 100.0;
   return out;
 }
 

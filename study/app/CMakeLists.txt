@@ -1,0 +1,13 @@
+# heritage_app: the interactive session (`heritage session run`): participant
+# window, experimenter console, the live engine on the haptic servo thread.
+add_library(heritage_app STATIC
+  live_engine.cpp
+  hand_devices.cpp
+  mouse_control.cpp
+  imgui_layer.cpp
+  session_app.cpp)
+target_include_directories(heritage_app PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(heritage_app PUBLIC heritage_study heritage_render heritage_imgui PRIVATE heritage_warnings)
+if(TARGET heritage_app_ui)
+  target_link_libraries(heritage_app PUBLIC heritage_app_ui)
+endif()
