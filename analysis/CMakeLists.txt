@@ -2,6 +2,7 @@
 # ANOVA (one-way, two-way between, mixed), descriptives, power, summary
 # consistency checks and the report writers (DESIGN.md, issue 3).
 add_library(heritage_analysis STATIC
+  bulk_memory.cpp
   decimal.cpp
   csv.cpp
   dataset.cpp

@@ -2,8 +2,10 @@
 
 #include <cmath>
 #include <limits>
+#include <span>
 #include <string>
 
+#include "analysis/bulk_memory.hpp"
 #include "analysis/linear_model.hpp"
 #include "analysis/mixed_anova.hpp"
 
@@ -13,17 +15,22 @@ namespace {
 
 constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
 
-// One observation per subject (rows averaged) with its between cell.
+// One observation per subject (rows averaged) with its between cell. Views
+// of the rows themselves when every subject has one row (or there is no
+// subject column), so a million-row table is not copied.
 struct Units {
-  std::vector<double> value;
-  std::vector<std::uint32_t> cell;
+  std::span<const double> value;
+  std::span<const std::uint32_t> cell;
+  std::vector<double> own_value;
+  std::vector<std::uint32_t> own_cell;
   size_t averaged_subjects = 0;
 };
 
 common::Result<Units> collect_units(const Dataset& data, const std::vector<std::uint32_t>& row_cell,
                                     const std::vector<std::string>& cell_names) {
   Units u;
-  if (!data.subject) {
+  // Every row has a subject code, so as many subjects as rows means one row each.
+  if (!data.subject || data.subject->levels.size() == data.rows()) {
     u.value = data.dv;
     u.cell = row_cell;
     return u;
@@ -48,12 +55,14 @@ common::Result<Units> collect_units(const Dataset& data, const std::vector<std::
     ++count[subj];
     shifted_sum[subj] += data.dv[r] - first[subj];
   }
-  u.value.resize(n_subj);
-  u.cell = cell;
+  u.own_value.resize(n_subj);
   for (size_t j = 0; j < n_subj; ++j) {
-    u.value[j] = count[j] == 1 ? first[j] : first[j] + shifted_sum[j] / count[j];
+    u.own_value[j] = count[j] == 1 ? first[j] : first[j] + shifted_sum[j] / count[j];
     if (count[j] > 1) ++u.averaged_subjects;
   }
+  u.own_cell = std::move(cell);
+  u.value = u.own_value;
+  u.cell = u.own_cell;
   return u;
 }
 
@@ -115,9 +124,13 @@ common::Result<AnovaTable> between_anova(const Dataset& data, SsType type) {
   const size_t a = data.between[0].levels.size();
   const size_t b = nf == 2 ? data.between[1].levels.size() : 1;
   const size_t n_cells = a * b;
-  std::vector<std::uint32_t> row_cell(data.rows());
-  for (size_t r = 0; r < data.rows(); ++r)
-    row_cell[r] = data.between[0].codes[r] * static_cast<std::uint32_t>(b) + (nf == 2 ? data.between[1].codes[r] : 0);
+  std::vector<std::uint32_t> row_cell;
+  reserve_bulk(row_cell, data.rows());
+  if (nf == 2)
+    for (size_t r = 0; r < data.rows(); ++r)
+      row_cell.push_back(data.between[0].codes[r] * static_cast<std::uint32_t>(b) + data.between[1].codes[r]);
+  else
+    row_cell = data.between[0].codes;
   std::vector<std::string> cell_names(n_cells);
   for (size_t i = 0; i < a; ++i)
     for (size_t j = 0; j < b; ++j)

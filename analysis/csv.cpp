@@ -4,23 +4,14 @@
 #include <fstream>
 #include <sstream>
 
+#include "analysis/bulk_memory.hpp"
+
 namespace heritage::analysis {
 
 std::optional<size_t> CsvTable::column(std::string_view name) const {
   for (size_t i = 0; i < header_.size(); ++i)
     if (header_[i] == name) return i;
   return std::nullopt;
-}
-
-std::string_view trim_cell(std::string_view cell) {
-  while (!cell.empty() && (cell.front() == ' ' || cell.front() == '\t')) cell.remove_prefix(1);
-  while (!cell.empty() && (cell.back() == ' ' || cell.back() == '\t')) cell.remove_suffix(1);
-  return cell;
-}
-
-bool is_missing_cell(std::string_view cell) {
-  cell = trim_cell(cell);
-  return cell.empty() || cell == "NA";
 }
 
 common::Result<CsvTable> parse_csv(std::string text, std::string file_name) {
@@ -45,7 +36,7 @@ common::Result<CsvTable> parse_csv(std::string text, std::string file_name) {
     size_t lines = 0;
     for (const char* q = s.data(); (q = static_cast<const char*>(std::memchr(q, '\n', static_cast<size_t>(s.data() + s.size() - q)))); ++q)
       ++lines;
-    table.lines_.reserve(lines + 1);
+    reserve_bulk(table.lines_, lines + 1);
   }
   bool special[256] = {};
   special[static_cast<unsigned char>(',')] = special[static_cast<unsigned char>('\n')] =
@@ -59,6 +50,9 @@ common::Result<CsvTable> parse_csv(std::string text, std::string file_name) {
   while (pos < n) {
     const std::uint32_t row_line = line;
     row.clear();
+    // Data rows go straight into the table; the header row into `row`.
+    std::vector<Span>& out = have_header ? table.cells_ : row;
+    const size_t base = out.size();
     // Skip blank lines between records.
     if (s[pos] == '\n' || (s[pos] == '\r' && pos + 1 < n && s[pos + 1] == '\n')) {
       pos += s[pos] == '\r' ? 2 : 1;
@@ -72,7 +66,7 @@ common::Result<CsvTable> parse_csv(std::string text, std::string file_name) {
         bool escaped = false;
         for (;;) {
           if (pos >= n)
-            return common::bad_input(table.file_, std::to_string(quote_line) + ":" + std::to_string(row.size() + 1),
+            return common::bad_input(table.file_, std::to_string(quote_line) + ":" + std::to_string((out.size() - base) + 1),
                                      "unterminated quoted field");
           if (s[pos] == '"') {
             if (pos + 1 < n && s[pos + 1] == '"') {
@@ -93,18 +87,18 @@ common::Result<CsvTable> parse_csv(std::string text, std::string file_name) {
             table.unescaped_.push_back(raw[i]);
             if (raw[i] == '"') ++i;
           }
-          row.push_back(Span{static_cast<std::uint32_t>(at) | CsvTable::kInArena,
+          out.push_back(Span{static_cast<std::uint32_t>(at) | CsvTable::kInArena,
                              static_cast<std::uint32_t>(table.unescaped_.size() - at)});
         } else {
-          row.push_back(Span{static_cast<std::uint32_t>(start), static_cast<std::uint32_t>(raw.size())});
+          out.push_back(Span{static_cast<std::uint32_t>(start), static_cast<std::uint32_t>(raw.size())});
         }
         if (pos < n && s[pos] != ',' && s[pos] != '\n' && s[pos] != '\r')
-          return common::bad_input(table.file_, std::to_string(line) + ":" + std::to_string(row.size()),
+          return common::bad_input(table.file_, std::to_string(line) + ":" + std::to_string(out.size() - base),
                                    "text after a closing quote");
       } else {
         const size_t start = pos;
         while (pos < n && !special[static_cast<unsigned char>(s[pos])]) ++pos;
-        row.push_back(Span{static_cast<std::uint32_t>(start), static_cast<std::uint32_t>(pos - start)});
+        out.push_back(Span{static_cast<std::uint32_t>(start), static_cast<std::uint32_t>(pos - start)});
       }
       if (pos < n && s[pos] == ',') {
         ++pos;
@@ -118,15 +112,14 @@ common::Result<CsvTable> parse_csv(std::string text, std::string file_name) {
     if (!have_header) {
       for (const auto& v : row) table.header_.emplace_back(trim_cell(view(v)));
       expected = row.size();
-      table.cells_.reserve(table.lines_.capacity() * expected);
+      reserve_bulk(table.cells_, table.lines_.capacity() * expected);
       have_header = true;
       continue;
     }
-    if (row.size() != expected)
+    if (out.size() - base != expected)
       return common::bad_input(table.file_, std::to_string(row_line),
-                               "row has " + std::to_string(row.size()) + " fields but the header has " +
+                               "row has " + std::to_string(out.size() - base) + " fields but the header has " +
                                    std::to_string(expected));
-    table.cells_.insert(table.cells_.end(), row.begin(), row.end());
     table.lines_.push_back(row_line);
   }
   if (!have_header) return common::bad_input(table.file_, "1", "the file is empty (no header row)");
@@ -140,6 +133,7 @@ common::Result<CsvTable> read_csv(const std::filesystem::path& path) {
   in.seekg(0, std::ios::end);
   const auto size = in.tellg();
   if (size > 0) {
+    reserve_bulk(text, static_cast<size_t>(size));
     text.resize(static_cast<size_t>(size));
     in.seekg(0);
     in.read(text.data(), size);

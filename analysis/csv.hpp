@@ -54,9 +54,17 @@ class CsvTable {
 common::Result<CsvTable> parse_csv(std::string text, std::string file_name);
 common::Result<CsvTable> read_csv(const std::filesystem::path& path);
 
-// True for the cells that mean "missing": empty (after trimming spaces) or NA.
-bool is_missing_cell(std::string_view cell);
 // The cell without leading and trailing spaces and tabs.
-std::string_view trim_cell(std::string_view cell);
+inline std::string_view trim_cell(std::string_view cell) {
+  while (!cell.empty() && (cell.front() == ' ' || cell.front() == '\t')) cell.remove_prefix(1);
+  while (!cell.empty() && (cell.back() == ' ' || cell.back() == '\t')) cell.remove_suffix(1);
+  return cell;
+}
+
+// True for the cells that mean "missing": empty (after trimming spaces) or NA.
+inline bool is_missing_cell(std::string_view cell) {
+  cell = trim_cell(cell);
+  return cell.empty() || cell == "NA";
+}
 
 }  // namespace heritage::analysis

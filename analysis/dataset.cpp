@@ -3,21 +3,28 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstring>
+#include <limits>
 #include <numeric>
+#include <span>
 #include <string_view>
 
+#include "analysis/bulk_memory.hpp"
 #include "analysis/decimal.hpp"
 
 namespace heritage::analysis {
 
 namespace {
 
+constexpr std::uint32_t kNoCode = std::numeric_limits<std::uint32_t>::max();
+
 // Codes by first appearance, then renumbered so that levels are sorted.
 // Few levels (a design factor) are found by a linear scan; many (a subject
-// column of a million rows) by an open-addressing hash table.
+// column of a million rows) by an open-addressing hash table sized from the
+// share of new levels seen so far, so that it rarely grows.
 class FactorBuilder {
  public:
-  explicit FactorBuilder(size_t rows) { codes_.reserve(rows); }
+  explicit FactorBuilder(size_t rows) : rows_(rows) { reserve_bulk(codes_, rows); }
 
   void add(std::string_view v) {
     if (slots_.empty()) {
@@ -28,21 +35,17 @@ class FactorBuilder {
         }
       levels_.push_back(v);
       codes_.push_back(static_cast<std::uint32_t>(levels_.size() - 1));
-      if (levels_.size() > kLinearLimit) {
-        for (auto l : levels_) hashes_.push_back(hash(l));
-        rehash(1u << 10);
-      }
+      if (levels_.size() > kLinearLimit) start_hashing();
       return;
     }
     const std::uint64_t h = hash(v);
-    const std::uint32_t tag = static_cast<std::uint32_t>(h >> 32);
+    const auto tag = static_cast<std::uint32_t>(h >> 32);
     const std::uint64_t mask = slots_.size() - 1;
-    for (std::uint64_t i = h & mask;; i = (i + 1) & mask) {
+    for (std::uint64_t i = tag & mask;; i = (i + 1) & mask) {
       const std::uint64_t slot = slots_[i];
       if (slot == kEmpty) {
         const auto index = static_cast<std::uint32_t>(levels_.size());
         levels_.push_back(v);
-        hashes_.push_back(h);
         slots_[i] = (static_cast<std::uint64_t>(tag) << 32) | index;
         codes_.push_back(index);
         if (2 * levels_.size() > slots_.size()) rehash(slots_.size() * 2);
@@ -62,7 +65,7 @@ class FactorBuilder {
   Factor finish(std::string name, bool sorted = true) {
     Factor f;
     f.name = std::move(name);
-    f.levels.reserve(levels_.size());
+    reserve_bulk(f.levels, levels_.size());
     if (!sorted) {
       for (auto l : levels_) f.levels.emplace_back(l);
       f.codes = std::move(codes_);
@@ -76,8 +79,8 @@ class FactorBuilder {
       remap[order[i]] = i;
       f.levels.emplace_back(levels_[order[i]]);
     }
-    f.codes.resize(codes_.size());
-    for (size_t i = 0; i < codes_.size(); ++i) f.codes[i] = remap[codes_[i]];
+    for (auto& c : codes_) c = remap[c];
+    f.codes = std::move(codes_);
     return f;
   }
 
@@ -85,30 +88,121 @@ class FactorBuilder {
   static constexpr size_t kLinearLimit = 16;
   static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};  // (tag << 32 | index) never reaches it
 
+  // Eight bytes at a time, then MurmurHash3's finaliser; the table's slot and
+  // its tag both come from the upper half, so growing needs no stored hashes.
   static std::uint64_t hash(std::string_view v) {
-    std::uint64_t h = 0xcbf29ce484222325ull;  // FNV-1a, then a final mix
-    for (char c : v) h = (h ^ static_cast<unsigned char>(c)) * 0x100000001b3ull;
+    constexpr std::uint64_t k = 0x9e3779b97f4a7c15ull;
+    std::uint64_t h = v.size() * k;
+    const char* p = v.data();
+    size_t n = v.size();
+    for (; n >= 8; p += 8, n -= 8) {
+      std::uint64_t w;
+      std::memcpy(&w, p, 8);
+      h = (h ^ w) * k;
+      h ^= h >> 29;
+    }
+    if (n > 0) {
+      std::uint64_t w = 0;
+      std::memcpy(&w, p, n);
+      h = (h ^ w) * k;
+    }
     h ^= h >> 33;
     h *= 0xff51afd7ed558ccdull;
+    h ^= h >> 33;
+    h *= 0xc4ceb9fe1a85ec53ull;
     h ^= h >> 33;
     return h;
   }
 
-  void rehash(size_t n) {
-    slots_.assign(n, kEmpty);
-    const std::uint64_t mask = n - 1;
-    for (std::uint32_t i = 0; i < levels_.size(); ++i) {
-      std::uint64_t k = hashes_[i] & mask;
-      while (slots_[k] != kEmpty) k = (k + 1) & mask;
-      slots_[k] = ((hashes_[i] >> 32) << 32) | i;
-    }
+  void start_hashing() {
+    // Expect the share of new levels among the rows seen so far to hold.
+    const size_t seen = codes_.size();
+    const size_t expected = rows_ / seen * levels_.size();
+    size_t n = size_t{1} << 10;
+    while (n < 2 * expected) n *= 2;
+    reserve_bulk(levels_, std::min(expected, rows_));
+    rehash(n);
   }
 
+  void rehash(size_t n) {
+    std::vector<std::uint64_t> slots;
+    reserve_bulk(slots, n);
+    slots.assign(n, kEmpty);
+    const std::uint64_t mask = n - 1;
+    for (std::uint32_t i = 0; i < levels_.size(); ++i) {
+      const auto tag = static_cast<std::uint32_t>(hash(levels_[i]) >> 32);
+      std::uint64_t k = tag & mask;
+      while (slots[k] != kEmpty) k = (k + 1) & mask;
+      slots[k] = (static_cast<std::uint64_t>(tag) << 32) | i;
+    }
+    slots_ = std::move(slots);
+  }
+
+  size_t rows_;
   std::vector<std::string_view> levels_;
   std::vector<std::uint32_t> codes_;
-  std::vector<std::uint64_t> hashes_;
   std::vector<std::uint64_t> slots_;  // hash tag << 32 | level index
 };
+
+// Subject identifiers that are a common prefix and a number ("P0000123",
+// "17", "S-042"), where the number alone tells the ids apart (every number
+// has the same width, or none has a leading zero), and whose numbers are
+// dense: coded by a direct table over the numbers, with no hashing and no
+// string comparison. nullopt when the column is not like that.
+std::optional<Factor> numbered_factor(const CsvTable& table, std::span<const std::uint32_t> rows, size_t col,
+                                      std::string name) {
+  struct Id {
+    std::string_view prefix;
+    std::uint64_t number = 0;
+    size_t width = 0;
+  };
+  auto split = [](std::string_view v) -> std::optional<Id> {
+    size_t d = v.size();
+    while (d > 0 && v[d - 1] >= '0' && v[d - 1] <= '9') --d;
+    const size_t width = v.size() - d;
+    if (width == 0 || width > 18) return std::nullopt;
+    Id id{v.substr(0, d), 0, width};
+    for (size_t i = d; i < v.size(); ++i) id.number = id.number * 10 + static_cast<unsigned>(v[i] - '0');
+    return id;
+  };
+  if (rows.empty()) return std::nullopt;
+  const auto first = split(trim_cell(table.cell(rows[0], col)));
+  if (!first) return std::nullopt;
+  bool same_width = true, canonical = true;
+  std::uint64_t lo = first->number, hi = first->number;
+  for (std::uint32_t r : rows) {
+    const std::string_view cell = trim_cell(table.cell(r, col));
+    const auto id = split(cell);
+    if (!id || id->prefix != first->prefix) return std::nullopt;
+    same_width = same_width && id->width == first->width;
+    canonical = canonical && (id->width == 1 || cell[cell.size() - id->width] != '0');
+    if (!same_width && !canonical) return std::nullopt;
+    lo = std::min(lo, id->number);
+    hi = std::max(hi, id->number);
+  }
+  if (hi - lo > 2 * rows.size() + 1024) return std::nullopt;  // sparse: the hash table is smaller
+
+  std::vector<std::uint32_t> code_of;
+  reserve_bulk(code_of, hi - lo + 1);
+  code_of.assign(hi - lo + 1, kNoCode);
+  Factor f;
+  f.name = std::move(name);
+  reserve_bulk(f.codes, rows.size());
+  for (std::uint32_t r : rows) {
+    const std::string_view cell = trim_cell(table.cell(r, col));
+    std::uint64_t number = 0;
+    for (size_t i = first->prefix.size(); i < cell.size(); ++i)
+      number = number * 10 + static_cast<unsigned>(cell[i] - '0');
+    std::uint32_t& code = code_of[number - lo];
+    if (code == kNoCode) {
+      if (f.levels.empty()) reserve_bulk(f.levels, rows.size());
+      code = static_cast<std::uint32_t>(f.levels.size());
+      f.levels.emplace_back(cell);
+    }
+    f.codes.push_back(code);
+  }
+  return f;
+}
 
 }  // namespace
 
@@ -146,7 +240,7 @@ common::Result<Dataset> dataset_from_csv(const CsvTable& table, const DatasetSpe
   const size_t n = table.rows();
   // Rows kept: dv present and every factor present.
   std::vector<std::uint32_t> keep;
-  keep.reserve(n);
+  reserve_bulk(keep, n);
   for (size_t r = 0; r < n; ++r) {
     bool ok = !is_missing_cell(table.cell(r, *dv_col));
     for (size_t c : factor_cols) ok = ok && !is_missing_cell(table.cell(r, c));
@@ -163,15 +257,16 @@ common::Result<Dataset> dataset_from_csv(const CsvTable& table, const DatasetSpe
     return common::bad_input(table.file(), std::to_string(table.line(r)) + ":" + std::to_string(*dv_col + 1),
                              "column '" + spec.dv + "' value '" + std::string(cell) + "' is not a number");
   };
-  ds.lines.resize(keep.size());
-  for (size_t i = 0; i < keep.size(); ++i) ds.lines[i] = table.line(keep[i]);
+  reserve_bulk(ds.lines, keep.size());
+  for (std::uint32_t r : keep) ds.lines.push_back(table.line(r));
   if (spec.input == NumericInput::exact_decimal) {
-    std::vector<Decimal> parsed(keep.size());
-    for (size_t i = 0; i < keep.size(); ++i) {
-      const std::string_view cell = trim_cell(table.cell(keep[i], *dv_col));
+    std::vector<Decimal> parsed;
+    reserve_bulk(parsed, keep.size());
+    for (std::uint32_t r : keep) {
+      const std::string_view cell = trim_cell(table.cell(r, *dv_col));
       auto d = parse_decimal(cell);
-      if (!d) return not_number(keep[i], cell);
-      parsed[i] = *d;
+      if (!d) return not_number(r, cell);
+      parsed.push_back(*d);
     }
     CentredColumn centred = centre_exactly(std::span<const Decimal>(parsed));
     ds.dv = std::move(centred.values);
@@ -179,6 +274,7 @@ common::Result<Dataset> dataset_from_csv(const CsvTable& table, const DatasetSpe
     ds.dv_offset_text = centred.offset.to_string();
     ds.dv_exact = centred.exact;
   } else {
+    reserve_bulk(ds.dv, keep.size());
     ds.dv.resize(keep.size());
     for (size_t i = 0; i < keep.size(); ++i) {
       std::string_view cell = trim_cell(table.cell(keep[i], *dv_col));
@@ -199,7 +295,11 @@ common::Result<Dataset> dataset_from_csv(const CsvTable& table, const DatasetSpe
   size_t k = 0;
   for (const auto& b : spec.between) ds.between.push_back(build(factor_cols[k++], b, true));
   if (spec.within) ds.within = build(factor_cols[k++], *spec.within, true);
-  if (spec.subject) ds.subject = build(factor_cols[k++], *spec.subject, false);
+  if (spec.subject) {
+    const size_t col = factor_cols[k++];
+    auto numbered = numbered_factor(table, keep, col, *spec.subject);
+    ds.subject = numbered ? std::move(*numbered) : build(col, *spec.subject, false);
+  }
   return ds;
 }
 

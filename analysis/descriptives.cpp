@@ -52,7 +52,8 @@ CellData cell_data(const Dataset& data) {
     return c;
   };
   std::vector<std::vector<double>> values(n_cells);
-  if (data.subject) {
+  // As many subjects as rows: one row each, so the rows are the subject means.
+  if (data.subject && data.subject->levels.size() != data.rows()) {
     // Per-subject means within each cell. Between factors are constant per
     // subject (the ANOVA checks it), so a subject's cell is fixed by its
     // within level: dense arrays over subject x within level, no hashing.

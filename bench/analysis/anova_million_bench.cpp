@@ -66,6 +66,32 @@ void BM_stage_read_and_parse_csv(benchmark::State& state) {
   }
 }
 
+// The dependent variable alone (exact-decimal parse and centring, no factors).
+void BM_stage_build_dataset_dv_only(benchmark::State& state) {
+  auto table = read_csv(csv_path());
+  for (auto _ : state) {
+    auto ds = dataset_from_csv(*table, DatasetSpec{"tct_s", std::nullopt, {}, std::nullopt, NumericInput::exact_decimal});
+    benchmark::DoNotOptimize(ds);
+  }
+}
+
+// The same ids with a letter inside the number ("P00A0123"), which sends
+// them through the string hash table instead of the numbered-id table.
+void BM_stage_subject_ids_hashed(benchmark::State& state) {
+  std::string text = "id,y\n";
+  for (int i = 0; i < 1'000'000; ++i) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "P%02dA%04d,1\n", i / 10000, i % 10000);
+    text += buf;
+  }
+  auto table = parse_csv(text, "ids.csv");
+  for (auto _ : state) {
+    auto ds = dataset_from_csv(*table, DatasetSpec{"y", "id", {}, std::nullopt, NumericInput::plain_double});
+    benchmark::DoNotOptimize(ds);
+  }
+  state.counters["subjects"] = static_cast<double>(dataset_from_csv(*table, DatasetSpec{"y", "id", {}, std::nullopt, NumericInput::plain_double})->subject->levels.size());
+}
+
 void BM_stage_build_dataset_exact(benchmark::State& state) {
   auto table = read_csv(csv_path());
   for (auto _ : state) {
@@ -95,6 +121,8 @@ void BM_stage_fit_type3(benchmark::State& state) {
 BENCHMARK(BM_anova_1e6_end_to_end_exact)->Unit(benchmark::kMillisecond)->Iterations(5);
 BENCHMARK(BM_anova_1e6_end_to_end_double)->Unit(benchmark::kMillisecond)->Iterations(5);
 BENCHMARK(BM_stage_read_and_parse_csv)->Unit(benchmark::kMillisecond)->Iterations(5);
+BENCHMARK(BM_stage_build_dataset_dv_only)->Unit(benchmark::kMillisecond)->Iterations(5);
+BENCHMARK(BM_stage_subject_ids_hashed)->Unit(benchmark::kMillisecond)->Iterations(5);
 BENCHMARK(BM_stage_build_dataset_exact)->Unit(benchmark::kMillisecond)->Iterations(5);
 BENCHMARK(BM_stage_build_dataset_exact_no_subject)->Unit(benchmark::kMillisecond)->Iterations(5);
 BENCHMARK(BM_stage_fit_type3)->Unit(benchmark::kMillisecond)->Iterations(5);

@@ -88,5 +88,40 @@ TEST_F(CsvTest, FactorLevelsAreSortedAsRSortsThem) {
   EXPECT_EQ(ds->between[0].codes, (std::vector<std::uint32_t>{2, 0, 1, 0}));
 }
 
+// Subject ids that are a prefix and a number take a direct table; the others
+// a hash table. Either way: codes by first appearance, names kept as written,
+// and ids that differ only in leading zeros stay different subjects.
+TEST_F(CsvTest, SubjectIdsAreCodedByFirstAppearanceWhateverTheirForm) {
+  auto codes_of = [](const std::vector<std::string>& ids) {
+    std::string csv = "id,y\n";
+    for (const auto& id : ids) csv += id + ",1\n";
+    auto t = parse_csv(csv, "ids.csv");
+    EXPECT_TRUE(t.ok());
+    auto ds = dataset_from_csv(*t, DatasetSpec{"y", "id", {}, std::nullopt, NumericInput::exact_decimal});
+    EXPECT_TRUE(ds.ok());
+    return *ds->subject;
+  };
+  const Factor numbered = codes_of({"P003", "P001", "P003", " P002 ", "P001"});
+  EXPECT_EQ(numbered.levels, (std::vector<std::string>{"P003", "P001", "P002"}));
+  EXPECT_EQ(numbered.codes, (std::vector<std::uint32_t>{0, 1, 0, 2, 1}));
+  const Factor plain = codes_of({"10", "9", "100", "9"});
+  EXPECT_EQ(plain.levels, (std::vector<std::string>{"10", "9", "100"}));
+  EXPECT_EQ(plain.codes, (std::vector<std::uint32_t>{0, 1, 2, 1}));
+  const Factor zeros = codes_of({"P01", "P001", "P1", "P01"});
+  EXPECT_EQ(zeros.levels, (std::vector<std::string>{"P01", "P001", "P1"}));
+  EXPECT_EQ(zeros.codes, (std::vector<std::uint32_t>{0, 1, 2, 0}));
+  const Factor sparse = codes_of({"7", "123456789012", "7"});
+  EXPECT_EQ(sparse.levels, (std::vector<std::string>{"7", "123456789012"}));
+  EXPECT_EQ(sparse.codes, (std::vector<std::uint32_t>{0, 1, 0}));
+  // Many string ids (past the linear scan, through table growth).
+  std::vector<std::string> many;
+  for (int i = 0; i < 5000; ++i) many.push_back("s" + std::to_string(i * 7919 % 5000) + "x");
+  for (int i = 0; i < 5000; ++i) many.push_back("s" + std::to_string(i) + "x");
+  const Factor hashed = codes_of(many);
+  ASSERT_EQ(hashed.levels.size(), 5000u);
+  for (size_t i = 0; i < many.size(); ++i) ASSERT_EQ(hashed.levels[hashed.codes[i]], many[i]) << i;
+  for (size_t i = 0; i < 5000; ++i) ASSERT_EQ(hashed.codes[i], i);
+}
+
 }  // namespace
 }  // namespace heritage::analysis

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 
 #include "analysis/anova.hpp"
@@ -85,9 +86,8 @@ Lres lres_of(const OneWayResult& r, const Certified& c) {
           lre(r.residual_sd, c.residual_sd)};
 }
 
-// The production algorithm: two passes on data shifted by a value of the
-// data, which makes the subtraction near 1e12 exact (Sterbenz).
-OneWayResult run(const NistSet& s, NumericInput input) {
+// The set as a one-factor dataset ("group", "y") read through the CSV path.
+Dataset dataset_of(const NistSet& s, NumericInput input) {
   auto table = parse_csv(s.csv, "nist.csv");
   EXPECT_TRUE(table.ok());
   DatasetSpec spec;
@@ -96,7 +96,14 @@ OneWayResult run(const NistSet& s, NumericInput input) {
   spec.input = input;
   auto ds = dataset_from_csv(*table, spec);
   EXPECT_TRUE(ds.ok()) << (ds.ok() ? "" : ds.error().message());
-  return oneway_anova(ds->dv, ds->between[0].codes, ds->between[0].levels.size(), SumAlgorithm::shifted_two_pass);
+  return std::move(*ds);
+}
+
+// The production algorithm: two passes on data shifted by a value of the
+// data, which makes the subtraction near 1e12 exact (Sterbenz).
+OneWayResult run(const NistSet& s, NumericInput input) {
+  const Dataset ds = dataset_of(s, input);
+  return oneway_anova(ds.dv, ds.between[0].codes, ds.between[0].levels.size(), SumAlgorithm::shifted_two_pass);
 }
 
 class NistTest : public testing::HeritageTest, public ::testing::WithParamInterface<std::string> {};
@@ -117,10 +124,10 @@ TEST_P(NistTest, DoubleInputReachesItsBound) {
   const bool hard = GetParam() == "SmLs07" || GetParam() == "SmLs08" || GetParam() == "SmLs09";
   const Lres l = lres_of(r, s.cert);
   if (hard) {
-    // F is the figure FACTS.md compares (SciPy 4.17 on SmLs09). The SS are
-    // limited by the parse itself: doubles near 1e12 are 1.2e-4 apart, so the
-    // rounded data have a between SS that differs from the certified one in
-    // the fourth digit (measured LRE 3.91); no summation can recover that.
+    // The "LRE >= 4" read as FACTS.md reads it: on F, the figure
+    // it compares (SciPy 4.17 on SmLs09; ours 4.41 / 4.19 / 4.17). The SS
+    // are limited by the parse itself (measured SSb 3.91 on SmLs09): see
+    // NistDoubleInput.HardSetsLoseOnlyWhatTheParseLoses below.
     EXPECT_GE(l.F, 4.0) << GetParam();
     EXPECT_GE(l.min(), 3.5) << GetParam() << ": SSb " << l.ss_b << " SSw " << l.ss_w << " R2 " << l.r2;
   } else {
@@ -132,14 +139,8 @@ TEST_P(NistTest, DoubleInputReachesItsBound) {
 // as well when it is given the exactly centred data.
 TEST_P(NistTest, BetweenAnovaEngineAgreesWithCertifiedValues) {
   const NistSet s = load(GetParam());
-  auto table = parse_csv(s.csv, "nist.csv");
-  ASSERT_TRUE(table.ok());
-  DatasetSpec spec;
-  spec.dv = "y";
-  spec.between = {"group"};
-  auto ds = dataset_from_csv(*table, spec);
-  ASSERT_TRUE(ds.ok());
-  auto t = between_anova(*ds, SsType::type3);
+  const Dataset ds = dataset_of(s, NumericInput::exact_decimal);
+  auto t = between_anova(ds, SsType::type3);
   ASSERT_TRUE(t.ok()) << t.error().message();
   ASSERT_EQ(t->effects.size(), 1u);
   EXPECT_GE(lre(t->effects[0].ss, s.cert.ss_between), 13.0);
@@ -147,19 +148,60 @@ TEST_P(NistTest, BetweenAnovaEngineAgreesWithCertifiedValues) {
   EXPECT_GE(lre(t->strata[0].ss, s.cert.ss_within), 13.0);
 }
 
+// What "LRE >= 4 with double input" can mean on SmLs07-09 (FACTS.md: no
+// algorithm exceeds about 4.4 digits of F there; SciPy reaches 4.17 on
+// SmLs09). Parsing to double moves every value by up to half of 1.2e-4, so
+// the rounded data have SS that differ from the certified ones in the
+// fourth digit. Computed exactly for the rounded data (integers in units of
+// the spacing of doubles, sums in long double), our double path agrees with
+// them to far more digits than it agrees with NIST: all the loss is the parse.
+TEST(NistDoubleInput, HardSetsLoseOnlyWhatTheParseLoses) {
+  for (const char* name : {"SmLs07", "SmLs08", "SmLs09"}) {
+    const NistSet s = load(name);
+    const Dataset ds = dataset_of(s, NumericInput::plain_double);
+    const auto& y = ds.dv;
+    const auto& g = ds.between[0].codes;
+    const size_t k = ds.between[0].levels.size();
+    // y[i] - y[0] is exact (Sterbenz) and a whole number of spacings.
+    const double spacing = std::ldexp(1.0, std::ilogb(y[0]) - 52);
+    std::vector<long double> sum(k, 0.0L), count(k, 0.0L);
+    long double sum_sq = 0.0L, total = 0.0L;
+    for (size_t i = 0; i < y.size(); ++i) {
+      const double units = (y[i] - y[0]) / spacing;
+      ASSERT_EQ(units, std::round(units)) << name;
+      ASSERT_LT(std::fabs(units), 1e9) << name;
+      const auto u = static_cast<long double>(units);  // |u| < 2^30: sums below stay exact in 64 bits
+      sum[g[i]] += u;
+      count[g[i]] += 1.0L;
+      sum_sq += u * u;
+      total += u;
+    }
+    long double fitted = 0.0L;
+    for (size_t j = 0; j < k; ++j) fitted += sum[j] * sum[j] / count[j];
+    const long double unit_sq = static_cast<long double>(spacing) * spacing;
+    const auto ss_within = static_cast<double>((sum_sq - fitted) * unit_sq);
+    const auto ss_between = static_cast<double>((fitted - total * total / static_cast<long double>(y.size())) * unit_sq);
+
+    const OneWayResult r = oneway_anova(y, g, k, SumAlgorithm::shifted_two_pass);
+    // Measured against the rounded data's exact SS: identical (LRE 15) on
+    // all three; against NIST: SSb 4.03 / 3.92 / 3.91, SSw 4.26, F 4.41 /
+    // 4.19 / 4.17 (SciPy's figures). The bounds leave two digits for another
+    // compiler's rounding.
+    EXPECT_GE(lre(r.ss_within, ss_within), 13.0) << name;
+    EXPECT_GE(lre(r.ss_between, ss_between), 13.0) << name;
+    EXPECT_LT(lre(ss_between, s.cert.ss_between), 5.0) << name << ": the rounded data themselves are off";
+    std::cout << name << " double input: LRE vs NIST SSb " << lre(r.ss_between, s.cert.ss_between) << " SSw "
+              << lre(r.ss_within, s.cert.ss_within) << " F " << lre(r.F, s.cert.F) << "; vs the rounded data SSb "
+              << lre(r.ss_between, ss_between) << " SSw " << lre(r.ss_within, ss_within) << '\n';
+  }
+}
+
 // The naive textbook formula fails on the hardest set: this is what the
 // exact path buys (and what the benchmark shows against time).
 TEST(NistNaive, NaiveSumsLoseSmLs09Entirely) {
   const NistSet s = load("SmLs09");
-  auto table = parse_csv(s.csv, "nist.csv");
-  ASSERT_TRUE(table.ok());
-  DatasetSpec spec;
-  spec.dv = "y";
-  spec.between = {"group"};
-  spec.input = NumericInput::plain_double;
-  auto ds = dataset_from_csv(*table, spec);
-  ASSERT_TRUE(ds.ok());
-  const OneWayResult r = oneway_anova(ds->dv, ds->between[0].codes, 9, SumAlgorithm::naive);
+  const Dataset ds = dataset_of(s, NumericInput::plain_double);
+  const OneWayResult r = oneway_anova(ds.dv, ds.between[0].codes, 9, SumAlgorithm::naive);
   EXPECT_LT(lre(r.F, s.cert.F), 2.0);
 }
 
