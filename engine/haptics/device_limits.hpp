@@ -15,7 +15,7 @@ struct DeviceLimits {
   std::string_view name;
   double peak_force_N;                 // [N] motor saturation
   double continuous_force_N;           // [N] thermally sustainable
-  double nominal_max_stiffness_N_per_m;  // [N/m] vendor's "beyond this it buzzes"
+  double nominal_max_stiffness_N_per_m;  // [N/m] vendor's stock stiffness limit
   double nominal_max_damping_Ns_per_m;   // [N*s/m]
   double workspace_radius_m;           // [m] reachable sphere around the home position
   double max_velocity_m_per_s;         // [m/s] software velocity limit
@@ -26,13 +26,33 @@ struct DeviceLimits {
   double transport_delay_s = 0.0;
 };
 
+// The stiffness beyond which the Touch "will likely buzz": the nominal max
+// stiffness one OpenHaptics query reported (0.5 N/mm, FACTS.md; weak source).
+inline constexpr double kTouchBuzzStiffness_N_per_m = 500.0;
+
 // The 3D Systems Touch. Force limits from FACTS.md (3.3 N peak, 0.88 N
-// continuous); stiffness, damping and workspace from CHAI3D's CPhantomDevices
-// (400 N/m, 4.0 N*s/m, 0.075 m). The mechanism's own damping is not published:
-// 0.2 N*s/m is the value at which Colgate's condition b > KT/2 reproduces the
-// stock 400 N/m limit at T = 1 ms, so it is a calibration, not a measurement.
-inline constexpr DeviceLimits touch_limits() {
-  return DeviceLimits{"3D Systems Touch", 3.3, 0.88, 400.0, 4.0, 0.075, 1.0, 0.2, 1e-3};
+// continuous); stock stiffness, damping and workspace from CHAI3D's
+// CPhantomDevices (400 N/m, 4.0 N*s/m, 0.075 m).
+//
+// The mechanism's own damping b is not published, so it is calibrated, not
+// measured: b is the value at which the passivity condition
+// b > K (T/2 + T_d) puts the boundary at the vendor's buzz stiffness
+// (500 N/m), for the transport delay T_d assumed. CHAI3D's stock 400 N/m is
+// then passive with a 25 % margin for any T_d, and the seed's 800 N/m is not.
+// Calibrating b for T_d = 0 and then simulating a delay (as an earlier
+// version did, with b = 0.2 N*s/m putting 400 N/m exactly on the T_d = 0
+// boundary) contradicts the very datum b came from: one tick of delay then
+// made the plant buzz at 175 N/m. Whoever assumes a delay must use the b
+// calibrated for it; SimulatedTouchParams::with_transport_delay() does.
+//
+// The default T_d is 0. FACTS.md gives no figure for the Touch's USB /
+// OpenHaptics latency, and the HD servo frame reads the newest position
+// (hdBeginFrame) and sends the force computed from it (hdEndFrame) within the
+// same 1 ms tick, which is Colgate's sample-compute-hold model.
+inline constexpr DeviceLimits touch_limits(double transport_delay_s = 0.0) {
+  constexpr double T = 1e-3;
+  return DeviceLimits{"3D Systems Touch", 3.3,   0.88, 400.0, 4.0, 0.075, 1.0,
+                      kTouchBuzzStiffness_N_per_m * (T / 2.0 + transport_delay_s), T, transport_delay_s};
 }
 
 struct WallCheck {
@@ -40,7 +60,7 @@ struct WallCheck {
   double damping_Ns_per_m = 0;         // B being checked (virtual)
   double required_damping_Ns_per_m = 0;  // K (T / 2 + T_d) + |B|
   double max_passive_stiffness_N_per_m = 0;  // the largest K that is passive with this B
-  bool passive = false;                // Colgate-Brown: b_device > K T / 2 + |B| (T_d = 0)
+  bool passive = false;                // b_device > K (T / 2 + T_d) + |B|
   bool within_nominal_stiffness = false;
   bool within_nominal_damping = false;
   bool ok() const { return passive && within_nominal_stiffness && within_nominal_damping; }
@@ -50,6 +70,17 @@ struct WallCheck {
 // Colgate & Brown's sampled-wall passivity condition, b > K T / 2 + |B|, with
 // a transport delay T_d adding K T_d to the right-hand side (Diolaiti et al.,
 // IEEE T-RO 22(2), 2006), and the vendor limits.
+//
+// Passivity is a guarantee for every passive hand, so it is sufficient for
+// stability, not necessary. The condition is exact as a passivity boundary
+// for either sign of B: per frequency it reads b > K T / 2 - B cos(w T)
+// (Colgate & Schenkel 1997), whose worst case is w -> 0 for B < 0 and the
+// Nyquist frequency for B > 0. A hand-held wall rings far below Nyquist
+// (15-60 Hz), so its oscillation boundary is b + B > K T / 2: for B <= 0 the
+// same line, for B > 0 above it (positive virtual damping stabilises the
+// ringing even though it makes the port active near Nyquist). This check is
+// the conservative, hand-independent one; tests/engine/haptics/zwidth_test.cpp
+// measures both boundaries.
 WallCheck check_wall(const DeviceLimits& device, double stiffness_N_per_m, double damping_Ns_per_m);
 
 }  // namespace heritage::engine::haptics

@@ -14,6 +14,8 @@ PassivityParams PassivityParams::for_device(const DeviceLimits& limits, bool ena
   p.enabled = enabled;
   p.max_damping_Ns_per_m = limits.nominal_max_damping_Ns_per_m;
   p.servo_period_s = limits.servo_period_s;
+  const long ticks = std::lround(limits.transport_delay_s / limits.servo_period_s);
+  p.transport_delay_ticks = static_cast<int>(std::clamp(ticks, 0L, static_cast<long>(PassivityParams::kMaxDelayTicks)));
   return p;
 }
 
@@ -21,6 +23,8 @@ PassivityController::PassivityController(const PassivityParams& params) : params
   CHECK_GT(params_.servo_period_s, 0.0);
   CHECK_GE(params_.max_damping_Ns_per_m, 0.0);
   CHECK_GT(params_.v2_floor_m2_per_s2, 0.0);
+  CHECK_GE(params_.transport_delay_ticks, 0);
+  CHECK_LE(params_.transport_delay_ticks, PassivityParams::kMaxDelayTicks);
 }
 
 engine::ForceCommand PassivityController::apply(const engine::DeviceSample& sample,
@@ -29,7 +33,10 @@ engine::ForceCommand PassivityController::apply(const engine::DeviceSample& samp
   const bool usable = std::isfinite(x.x) && std::isfinite(x.y) && std::isfinite(x.z);
   if (!usable) return environment;  // Safety zeroes this tick; the observer skips it
   if (have_last_) {
-    state_.energy_J -= glm::dot(last_sent_N_, x - last_position_m_);
+    // The force that acted through this displacement: sent 1 + d ticks ago.
+    const auto back = static_cast<std::uint64_t>(1 + params_.transport_delay_ticks);
+    const glm::dvec3 acting_N = sent_count_ >= back ? sent_N_[(sent_count_ - back) % sent_N_.size()] : glm::dvec3(0.0);
+    state_.energy_J -= glm::dot(acting_N, x - last_position_m_);
     state_.min_energy_J = std::min(state_.min_energy_J, state_.energy_J);
   }
   last_position_m_ = x;

@@ -22,6 +22,15 @@ class PeriodStats {
     ++count_;
   }
   void record_overrun() noexcept { ++overruns_; }
+  // Adds another record (e.g. of an interleaved block of the same loop).
+  void merge(const PeriodStats& other) noexcept {
+    for (std::size_t i = 0; i < bins_.size(); ++i) bins_[i] += other.bins_[i];
+    if (other.max_ns_ > max_ns_) max_ns_ = other.max_ns_;
+    sum_ns_ += other.sum_ns_;
+    count_ += other.count_;
+    overruns_ += other.overruns_;
+    missed_ += other.missed_;
+  }
   void record_missed(std::uint64_t ticks) noexcept { missed_ += ticks; }
 
   std::uint64_t count() const noexcept { return count_; }

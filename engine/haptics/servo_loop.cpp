@@ -81,6 +81,17 @@ common::Status ServoLoop::start(common::Log& log) {
     running_.store(false, std::memory_order_release);
     return common::failure("", "", std::string("could not start the haptic servo thread: ") + e.what());
   }
+  pinned_ = false;
+  if (params_.cpu >= 0) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(static_cast<unsigned>(params_.cpu), &set);
+    const int rc = pthread_setaffinity_np(thread_.native_handle(), sizeof set, &set);
+    pinned_ = rc == 0;
+    if (!pinned_)
+      log.warning("the haptic servo thread could not be pinned to CPU " + std::to_string(params_.cpu) + " (" +
+                  std::strerror(rc) + "); it runs on any CPU");
+  }
   realtime_ = false;
   if (params_.try_fifo) {
     sched_param sp{};

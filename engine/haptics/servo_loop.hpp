@@ -103,6 +103,7 @@ struct ServoLoopParams {
   bool try_fifo = true;         // ask for SCHED_FIFO; fall back to best effort
   int fifo_priority = 80;
   long timer_slack_ns = 1;      // PR_SET_TIMERSLACK for the servo thread (0: leave the default)
+  int cpu = -1;                 // pin the servo thread to this CPU (-1: let the scheduler choose)
 };
 
 class ServoLoop {
@@ -112,13 +113,15 @@ class ServoLoop {
   ServoLoop(const ServoLoop&) = delete;
   ServoLoop& operator=(const ServoLoop&) = delete;
 
-  // Starts the thread. Says once on `log` when SCHED_FIFO is not permitted.
+  // Starts the thread. Says once on `log` when SCHED_FIFO is not permitted,
+  // or when the thread could not be pinned to params.cpu.
   common::Status start(common::Log& log);
   // Stops and joins; idempotent.
   void stop();
 
   bool running() const noexcept { return running_.load(std::memory_order_acquire); }
   bool realtime() const noexcept { return realtime_; }
+  bool pinned() const noexcept { return pinned_; }  // pinned to params.cpu
   std::uint64_t ticks() const noexcept { return ticks_.load(std::memory_order_acquire); }
   // Valid once stop() has returned.
   const PeriodStats& stats() const noexcept { return stats_; }
@@ -134,6 +137,7 @@ class ServoLoop {
   std::atomic<bool> stop_requested_{false};
   std::atomic<std::uint64_t> ticks_{0};
   bool realtime_ = false;
+  bool pinned_ = false;
   PeriodStats stats_;
   double elapsed_s_ = 0.0;
 };

@@ -31,6 +31,14 @@ double thermal_force_limit_N(const DeviceLimits& limits, double heat_N2) {
 
 }  // namespace
 
+SimulatedTouchParams SimulatedTouchParams::with_transport_delay(int ticks) {
+  SimulatedTouchParams p;
+  p.limits = touch_limits(static_cast<double>(ticks) * p.limits.servo_period_s);
+  p.damping_Ns_per_m = p.limits.device_damping_Ns_per_m;
+  p.transport_delay_ticks = ticks;
+  return p;
+}
+
 SimulatedTouch::SimulatedTouch(const SimulatedTouchParams& params) : params_(params) {
   CHECK_GT(params_.mass_kg, 0.0);
   CHECK_GE(params_.substeps, 1);

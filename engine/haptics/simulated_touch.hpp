@@ -19,6 +19,9 @@
 
 namespace heritage::engine::haptics {
 
+// A light grip: the case a stock stiffness limit must survive. A firm grip
+// adds far more damping and stabilises the wall (which is why passivity,
+// not stability with one hand, is what the device check guarantees).
 struct HandParams {
   double stiffness_N_per_m = 200.0;  // grip stiffness between the hand target and the tip
   double damping_Ns_per_m = 0.05;    // grip damping, in parallel with the spring
@@ -30,15 +33,23 @@ struct SimulatedTouchParams {
   // The Touch's apparent tip mass is not published; 45 g is typical of the
   // Phantom Omni class (assumption, used only to make the plant realistic).
   double mass_kg = 0.045;
-  // [N*s/m] the mechanism's viscous damping b; defaults to the value in limits.
+  // [N*s/m] the mechanism's viscous damping b; defaults to the value in limits
+  // (calibrated from the vendor's buzz stiffness, see touch_limits()).
   double damping_Ns_per_m = touch_limits().device_damping_Ns_per_m;
   double coulomb_friction_N = 0.02;          // [N] dry friction at the tip
   double encoder_resolution_m = 0.055e-3;    // [m] 3D Systems quotes > 450 dpi (~0.055 mm)
-  int transport_delay_ticks = 0;             // samples arrive this many ticks late (0..kMaxDelay)
+  // Samples arrive this many ticks late (0..kMaxDelay). 0 by default: see
+  // touch_limits() for why, and use with_transport_delay() to change it.
+  int transport_delay_ticks = 0;
   int substeps = 8;                          // integration steps per servo period: the accuracy knob
   double thermal_time_constant_s = 20.0;     // [s] first-order motor heating of F^2
   glm::dvec3 home_position_m{0.0};           // [m] where the tip starts
   HandParams hand{};
+
+  // The Touch with `ticks` servo periods of transport delay, its limits and
+  // its mechanism damping calibrated for that delay (touch_limits()), so the
+  // stock stiffness stays stable whatever delay is assumed.
+  static SimulatedTouchParams with_transport_delay(int ticks);
 };
 
 // A snapshot of the plant's true (unquantized, undelayed) state, for tests

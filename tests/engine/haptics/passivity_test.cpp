@@ -1,5 +1,6 @@
 #include "engine/haptics/passivity.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <glm/geometric.hpp>
@@ -63,6 +64,32 @@ TEST_F(PassivityTest, LeavesAPassiveSpringAlone) {
     pc.sent(pc.apply(sample(x, v), f));
   }
   EXPECT_GT(pc.state().min_energy_J, -1e-5);
+}
+
+TEST_F(PassivityTest, WithTransportDelayTheObserverPairsEachMoveWithTheForceThatActedThroughIt) {
+  // The tip moves -1 mm per tick while the force sent at tick k is k N; each
+  // sample is one tick old. The energy the environment absorbed through the
+  // moves seen so far is 1 mJ * (sum of the forces that acted through them).
+  auto run = [](int delay) {
+    PassivityParams p;
+    p.enabled = false;
+    p.transport_delay_ticks = delay;
+    PassivityController pc(p);
+    for (int k = 0; k <= 10; ++k) {
+      const double seen_z = -1e-3 * std::max(0, k - 1);  // the tip's position one tick ago
+      (void)pc.apply(sample(seen_z, -1.0), engine::ForceCommand{});
+      pc.sent(engine::ForceCommand{glm::dvec3(0, 0, static_cast<double>(k))});
+    }
+    return pc.state().energy_J;
+  };
+  // At tick k the newest move seen is the one during [k-2, k-1], driven by
+  // F_(k-2): ticks 2..10 see moves under F_0..F_8, 36 N in all.
+  EXPECT_NEAR(run(1), 36e-3, 1e-12);
+  // A delay-blind observer pairs them with F_(k-1) instead (45 N): wrong by 9 mJ.
+  EXPECT_NEAR(run(0), 45e-3, 1e-12);
+  // for_device() reads the delay from the limits.
+  EXPECT_EQ(PassivityParams::for_device(touch_limits(1e-3), true).transport_delay_ticks, 1);
+  EXPECT_EQ(PassivityParams::for_device(touch_limits(), true).transport_delay_ticks, 0);
 }
 
 }  // namespace
