@@ -12,6 +12,10 @@ InstructionsScreen::InstructionsScreen(std::string task_label, std::string instr
 ScreenResult InstructionsScreen::draw(UiRect area) {
   layout_ = {};
   detail::begin_screen("##heritage_instructions", area);
+  if (!drawn_) {
+    ImGui::SetScrollY(0.0f);  // the window (and its scroll) outlives one screen object
+    drawn_ = true;
+  }
   const float em = ImGui::GetFontSize();
   ImGui::SetWindowFontScale(1.3f);
   ImGui::TextUnformatted(("Task: " + task_label_).c_str());

@@ -47,6 +47,7 @@ class InstructionsScreen {
   bool offer_practice_;
   std::optional<InstructionsChoice> highlight_;
   std::optional<InstructionsChoice> choice_;
+  bool drawn_ = false;  // scrolled to the top on the first draw()
   InstructionsLayout layout_;
 };
 

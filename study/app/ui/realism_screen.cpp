@@ -25,6 +25,10 @@ RealismScreen::RealismScreen(std::string task_label, std::string question)
 ScreenResult RealismScreen::draw(UiRect area) {
   layout_ = {};
   detail::begin_screen("##heritage_realism", area);
+  if (!drawn_) {
+    ImGui::SetScrollY(0.0f);  // the window (and its scroll) outlives one screen object
+    drawn_ = true;
+  }
   const float em = ImGui::GetFontSize();
   ImGui::SetWindowFontScale(1.3f);
   ImGui::TextUnformatted(("Realism: " + task_label_).c_str());

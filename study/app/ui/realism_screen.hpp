@@ -52,6 +52,7 @@ class RealismScreen {
   std::string question_;
   std::optional<int> rating_;
   bool done_ = false;
+  bool drawn_ = false;  // scrolled to the top on the first draw()
   std::string message_;
   RealismLayout layout_;
 };

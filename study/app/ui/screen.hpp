@@ -3,6 +3,11 @@
 // reports where its controls were drawn (for the app's scripted end-to-end
 // runs and for the headless tests). It is not a widget toolkit: each screen
 // draws itself with Dear ImGui into the current ImGui frame.
+//
+// Draw one screen per frame, and start drawing the next screen on the frame
+// after the previous one reported done: a key press belongs to the frame in
+// which it went down, so drawing two screens in that frame would let one
+// Enter answer both.
 #pragma once
 
 namespace heritage::study::ui {

@@ -74,6 +74,10 @@ const TlxResponse& TlxScreen::response() const {
 ScreenResult TlxScreen::draw(UiRect area) {
   layout_ = {};
   detail::begin_screen("##heritage_nasa_tlx", area);
+  if (drawn_page_ != page_) {
+    ImGui::SetScrollY(0.0f);  // the window (and its scroll) outlives pages and screens
+    drawn_page_ = page_;
+  }
   switch (page_) {
     case TlxPage::ratings: draw_ratings(); break;
     case TlxPage::comparisons: draw_comparison(); break;

@@ -105,6 +105,7 @@ class TlxScreen {
   std::array<std::optional<int>, kTlxDimensions> ratings_{};
   std::array<std::optional<TlxDimension>, 15> choices_{};
   TlxPage page_ = TlxPage::ratings;
+  std::optional<TlxPage> drawn_page_;  // the page of the last draw(), to scroll a new page to its top
   int focus_ = 0;
   bool scroll_to_focus_ = false;
   int comparison_ = 0;
