@@ -5,7 +5,8 @@
 //     point of the hoop's plane under the cursor). Its height above the
 //     fabric starts at kHoverHeight_m; each wheel notch moves it by
 //     MouseMapping::kWheelStep_m (0.25 mm; towards you/up raises it), and a
-//     left-drag moves it by kDragStep_m per pixel (drag down pushes it in).
+//     left-drag moves it by kDragStep_m per pixel (drag down pushes it in)
+//     while the tip stays where the drag began on the plane.
 //   Glazing: the brush tip follows the cursor on the vertical plane through
 //     the turntable's axis that faces the camera; its distance towards the
 //     camera is set the same way (wheel notches of 0.25 mm, left-drag

@@ -687,7 +687,9 @@ void SessionApp::frame_participant() {
       ++camera_checks_;
       log_app_event(engine::EventKind::camera_check, -1, 0.0);
     }
-    control_->cursor(stereo_ ? std::fmod(in.cursor_x, static_cast<double>(half)) : in.cursor_x, in.cursor_y);
+    // A left-drag sets depth only: the tool's place on the plane stays where the drag began.
+    if (!in.left_down && in.drag_dy == 0)
+      control_->cursor(stereo_ ? std::fmod(in.cursor_x, static_cast<double>(half)) : in.cursor_x, in.cursor_y);
     if (in.wheel != 0) control_->wheel(in.wheel);
     if (in.drag_dy != 0) control_->left_drag(in.drag_dy);
     if (in.done_key) done_until_ns_ = monotonic_ns() + 60'000'000;

@@ -1,0 +1,6 @@
+# The session app: its lock-free pieces and mouse mapping (unit tests) and
+# `heritage session run` driven end to end with xdotool in a private Xvfb.
+heritage_add_test_suite(heritage_app_tests
+  SOURCES triple_buffer_test.cpp mouse_control_test.cpp live_engine_test.cpp
+          x_session_driver.cpp session_e2e_test.cpp
+  LIBS heritage_app)

@@ -1,0 +1,186 @@
+#include "tests/app/x_session_driver.hpp"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+namespace heritage::testing {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+}  // namespace
+
+bool have_program(const std::string& name) { return run_command("command -v " + name + " >/dev/null 2>&1").exit_code == 0; }
+
+std::optional<Xvfb> Xvfb::start(int width_px, int height_px) {
+  int fds[2];
+  if (::pipe(fds) != 0) return std::nullopt;
+  const std::string screen = std::to_string(width_px) + "x" + std::to_string(height_px) + "x24";
+  const pid_t pid = ::fork();
+  if (pid < 0) return std::nullopt;
+  if (pid == 0) {
+    ::close(fds[0]);
+    const int devnull = ::open("/dev/null", O_WRONLY);
+    ::dup2(devnull, 1);
+    ::dup2(devnull, 2);
+    const std::string fd = std::to_string(fds[1]);
+    ::execlp("Xvfb", "Xvfb", "-displayfd", fd.c_str(), "-screen", "0", screen.c_str(), "-nolisten", "tcp", "-noreset",
+             static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  ::close(fds[1]);
+  std::string number;
+  pollfd pfd{fds[0], POLLIN, 0};
+  const auto start = Clock::now();
+  while (seconds_since(start) < 10.0) {
+    if (::poll(&pfd, 1, 100) > 0) {
+      char c;
+      const ssize_t n = ::read(fds[0], &c, 1);
+      if (n <= 0) break;
+      if (c == '\n') break;
+      number += c;
+    }
+  }
+  ::close(fds[0]);
+  if (number.empty()) {
+    ::kill(pid, SIGKILL);
+    ::waitpid(pid, nullptr, 0);
+    return std::nullopt;
+  }
+  return Xvfb(pid, ":" + number);
+}
+
+Xvfb::~Xvfb() {
+  if (pid_ > 0) {
+    ::kill(pid_, SIGTERM);
+    ::waitpid(pid_, nullptr, 0);
+  }
+}
+
+Process::Process(const std::vector<std::string>& argv, const std::string& display) {
+  int fds[2];
+  if (::pipe(fds) != 0) return;
+  pid_ = ::fork();
+  if (pid_ == 0) {
+    ::close(fds[0]);
+    ::dup2(fds[1], 1);
+    ::dup2(fds[1], 2);
+    ::setenv("DISPLAY", display.c_str(), 1);
+    std::vector<char*> args;
+    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    ::execv(args[0], args.data());
+    ::_exit(127);
+  }
+  ::close(fds[1]);
+  fd_ = fds[0];
+  reader_ = std::thread([this] {
+    char buf[1024];
+    for (;;) {
+      const ssize_t n = ::read(fd_, buf, sizeof buf);
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (n <= 0) {
+        eof_ = true;
+        if (!partial_.empty()) lines_.push_back(partial_);
+        cv_.notify_all();
+        return;
+      }
+      for (ssize_t i = 0; i < n; ++i) {
+        if (buf[i] == '\n') {
+          lines_.push_back(partial_);
+          partial_.clear();
+        } else {
+          partial_ += buf[i];
+        }
+      }
+      cv_.notify_all();
+    }
+  });
+}
+
+Process::~Process() {
+  if (!reaped_ && pid_ > 0) {
+    ::kill(pid_, SIGKILL);
+    (void)wait_exit(10.0);
+  }
+  if (reader_.joinable()) reader_.join();
+  if (fd_ >= 0) ::close(fd_);
+}
+
+bool Process::wait_line(const std::string& text, double timeout_s, int skip) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  auto found = [&] {
+    int seen = 0;
+    for (const auto& l : lines_)
+      if (l.find(text) != std::string::npos && seen++ == skip) return true;
+    return false;
+  };
+  return cv_.wait_for(lock, std::chrono::duration<double>(timeout_s), [&] { return found() || eof_; }) && found();
+}
+
+int Process::wait_exit(double timeout_s) {
+  if (reaped_) return exit_code_;
+  const auto start = Clock::now();
+  while (seconds_since(start) < timeout_s) {
+    int st = 0;
+    const pid_t r = ::waitpid(pid_, &st, WNOHANG);
+    if (r == pid_) {
+      reaped_ = true;
+      exit_code_ = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+      return exit_code_;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return -1;
+}
+
+void Process::kill(int signal_number) {
+  if (!reaped_ && pid_ > 0) ::kill(pid_, signal_number);
+}
+
+std::string Process::output() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::string s;
+  for (const auto& l : lines_) s += l + "\n";
+  return s + partial_;
+}
+
+bool Xdo::run(const std::string& args) const {
+  return run_command("DISPLAY=" + display_ + " xdotool " + args + " >/dev/null 2>&1").exit_code == 0;
+}
+
+std::string Xdo::find_window(const std::string& name, double timeout_s) const {
+  const auto start = Clock::now();
+  while (seconds_since(start) < timeout_s) {
+    const auto r = run_command("DISPLAY=" + display_ + " xdotool search --name '" + name + "' 2>/dev/null");
+    if (r.exit_code == 0 && !r.output.empty()) return r.output.substr(0, r.output.find('\n'));
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  return "";
+}
+
+bool Xdo::tap(const std::string& key, double hold_s) const {
+  const bool ok = run("keydown " + key);
+  std::this_thread::sleep_for(std::chrono::duration<double>(hold_s));
+  const bool up = run("keyup " + key);
+  std::this_thread::sleep_for(std::chrono::duration<double>(hold_s));
+  return ok && up;
+}
+
+bool Xdo::move(const std::string& window, double x_px, double y_px) const {
+  return run("mousemove --window " + window + " " + std::to_string(static_cast<int>(std::lround(x_px))) + " " +
+             std::to_string(static_cast<int>(std::lround(y_px))));
+}
+
+}  // namespace heritage::testing
