@@ -1,4 +1,4 @@
-// Registers the study subcommands: study init|enroll|status|withdraw|verify|export.
+// Registers the study subcommands: study init|enroll|status|withdraw|correct|verify|export.
 // Each opens the database, does one thing through the study API (no SQL
 // beyond read-only status queries), and prints a short human report.
 #include <nlohmann/json.hpp>
@@ -15,6 +15,7 @@
 #include "study/enrollment/enrollment.hpp"
 #include "study/export/export.hpp"
 #include "study/protocol/loader.hpp"
+#include "study/session/correction.hpp"
 #include "study/session/session.hpp"
 #include "study/store/audit.hpp"
 #include "study/store/migrations.hpp"
@@ -47,6 +48,15 @@ struct DbArgs {
 struct WithdrawArgs {
   std::string db;
   std::string participant;
+  std::string reason;
+};
+
+struct CorrectArgs {
+  std::string db;
+  std::string table;
+  std::string row;
+  std::vector<std::string> columns;
+  std::vector<std::string> values;
   std::string reason;
 };
 
@@ -202,6 +212,9 @@ int run_status(const DbArgs& args, Context& ctx) {
             << q->column_int(3) << " " << q->column_text(4) << " (started " << q->column_text(5) << ")\n";
   }
   if (!header) ctx.out << "\nno interrupted sessions\n";
+  if (data->corrected_cells > 0)
+    ctx.out << "\n" << data->corrected_cells
+            << " exported cells carry corrections (originals kept in the database; `study export` flags them)\n";
   return 0;
 }
 
@@ -211,6 +224,24 @@ int run_withdraw(const WithdrawArgs& args, Context& ctx) {
   if (auto s = study::withdraw_participant(*db, args.participant, args.reason, common::system_utc_now(), "cli"); !s.ok())
     return ctx.fail(s.error());
   ctx.out << "withdrew " << args.participant << "; their data stays in the study and the withdrawal is audited\n";
+  return 0;
+}
+
+int run_correct(const CorrectArgs& args, Context& ctx) {
+  if (args.columns.size() != args.values.size())
+    return ctx.fail(common::bad_input("--value", "", "give one --value per --column (" + std::to_string(args.columns.size()) +
+                                                         " columns, " + std::to_string(args.values.size()) + " values)"));
+  auto db = study::store::open_study(args.db);
+  if (!db.ok()) return ctx.fail(db.error());
+  study::CorrectionEdit edit{args.table, args.row, {}, args.reason};
+  for (size_t i = 0; i < args.columns.size(); ++i) edit.values.emplace_back(args.columns[i], args.values[i]);
+  auto appended = study::append_correction(*db, edit, common::system_utc_now(), "cli");
+  if (!appended.ok()) return ctx.fail(appended.error());
+  for (const auto& c : *appended)
+    ctx.out << "correction " << c.id << ": " << c.table << " " << c.row_key << " " << c.column << ": "
+            << c.old_value.value_or("NULL") << " -> " << c.new_value.value_or("NULL") << "\n";
+  ctx.out << "appended and audited; the original values stay in the database, and exports show the corrected ones "
+             "(named in their `corrected` column)\n";
   return 0;
 }
 
@@ -239,6 +270,14 @@ int run_verify(const DbArgs& args, Context& ctx) {
   } else {
     ok = false;
     ctx.out << "audit chain: BROKEN at row " << *audit->first_broken_seq << ": " << audit->problem << "\n";
+  }
+  auto corrections = study::verify_corrections(*db);
+  if (!corrections.ok()) return ctx.fail(corrections.error());
+  if (corrections->ok()) {
+    ctx.out << "corrections: ok (" << corrections->corrections << ", each matching its audit row and chained to the stored value)\n";
+  } else {
+    ok = false;
+    ctx.out << "corrections: BROKEN at correction " << *corrections->first_bad_id << ": " << corrections->problem << "\n";
   }
   if (!ok) {
     ctx.exit_code = 1;
@@ -309,8 +348,26 @@ void add_study_commands(CLI::App& app, Context& ctx) {
   withdraw->add_option("--reason", withdraw_args->reason, "Reason, stored verbatim")->required();
   withdraw->callback([withdraw_args, &ctx] { run_withdraw(*withdraw_args, ctx); });
 
+  auto correct_args = std::make_shared<CorrectArgs>();
+  auto* correct = study->add_subcommand(
+      "correct", "Append an audited correction of a stored value (the original stays; exports show the correction)");
+  correct->add_option("--db", correct_args->db, "Study database")->required();
+  correct->add_option("--table", correct_args->table, study::kCorrectableTables)->required();
+  correct->add_option("--row", correct_args->row, "CODE (participant), CODE/TASK/TRIAL_INDEX (trial_metric) or CODE/TASK/INSTRUMENT (questionnaire_response)")
+      ->required();
+  correct->add_option("--column", correct_args->columns, "Column to correct (repeat with --value to change several cells of the row together)")
+      ->required()
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  correct->add_option("--value", correct_args->values, "New value of the matching --column")
+      ->required()
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  correct->add_option("--reason", correct_args->reason, "Why, stored verbatim in the correction and the audit trail")->required();
+  correct->callback([correct_args, &ctx] { run_correct(*correct_args, ctx); });
+
   auto verify_args = std::make_shared<DbArgs>();
-  auto* verify = study->add_subcommand("verify", "Check the database's integrity and its audit hash chain");
+  auto* verify = study->add_subcommand("verify", "Check the database's integrity, its audit hash chain and its corrections");
   verify->add_option("--db", verify_args->db, "Study database")->required();
   verify->callback([verify_args, &ctx] { run_verify(*verify_args, ctx); });
 

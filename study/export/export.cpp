@@ -123,6 +123,23 @@ Result<ExportData> load_export_data(Database& db) {
     }
   }
 
+  auto all_corrections = load_corrections(db);
+  HERITAGE_TRY(all_corrections);
+  const auto latest = latest_corrections(*all_corrections);
+  // The exported value of a cell: its latest correction, else the stored value.
+  auto corrected = [&](const std::string& table, const std::string& key, const std::string& column) -> const CorrectionRecord* {
+    const auto it = latest.find({table, key, column});
+    if (it == latest.end()) return nullptr;
+    ++d.corrected_cells;
+    return &it->second;
+  };
+  auto corrected_number = [](const CorrectionRecord& c, double stored) {
+    // A correction's new value passed the same checks as the stored value; a NULL keeps the stored one.
+    double v = stored;
+    if (c.new_value) (void)std::from_chars(c.new_value->data(), c.new_value->data() + c.new_value->size(), v);
+    return v;
+  };
+
   auto pq = db.prepare(
       "SELECT p.id, p.code, p.gender, p.age_years, p.simulated, p.enrolled_utc, a.slot, a.stratum, a.stratum_position, "
       "a.block_index, a.block_size, a.arm, a.sub_arm, a.within_order, s.id, s.state "
@@ -171,6 +188,19 @@ Result<ExportData> load_export_data(Database& db) {
     if (*w) p.withdrawal_reason = wq->column_text(0);
     wq->reset();
     p.analysable = p.session_state == "complete" && !p.withdrawal_reason;
+    if (const auto* c = corrected("participant", p.code, "gender"); c && c->new_value && c->new_value->size() == 1) {
+      p.gender = (*c->new_value)[0];
+      p.corrected.insert("gender");
+    }
+    if (const auto* c = corrected("participant", p.code, "age_years")) {
+      p.age_years.reset();
+      int age = 0;
+      if (c->new_value && std::from_chars(c->new_value->data(), c->new_value->data() + c->new_value->size(), age).ec == std::errc())
+        p.age_years = age;
+      p.corrected.insert("age_years");
+    }
+    for (const auto& c : *all_corrections)
+      if (correction_participant(c) == p.code) p.corrections.push_back(c);
 
     for (const auto& level : p.allocation.within_order) {
       const auto it = std::find_if(tasks.begin(), tasks.end(), [&](const SnapshotTask& t) { return t.within_level == level; });
@@ -207,7 +237,13 @@ Result<ExportData> load_export_data(Database& db) {
         auto m = mq->step();
         HERITAGE_TRY(m);
         if (!*m) break;
-        trial.metrics[mq->column_text(0)] = {mq->column_double(1), mq->column_text(2)};
+        const std::string name = mq->column_text(0);
+        double value = mq->column_double(1);
+        if (const auto* c = corrected("trial_metric", trial_row_key(p.code, t->task_id, trial.trial_index), name)) {
+          value = corrected_number(*c, value);
+          trial.corrected.insert(name);
+        }
+        trial.metrics[name] = {value, mq->column_text(2)};
         d.metric_units[mq->column_text(0)] = mq->column_text(2);
       }
       mq->reset();
@@ -222,8 +258,14 @@ Result<ExportData> load_export_data(Database& db) {
       if (!*r) break;
       ExportTask* t = task_of(qq->column_text(1));
       if (!t) continue;
-      if (qq->column_text(0) == "nasa_tlx") t->nasa_tlx[qq->column_text(2)] = qq->column_double(3);
-      else if (qq->column_text(0) == "realism_likert7") t->realism = qq->column_double(3);
+      const std::string instrument = qq->column_text(0), item = qq->column_text(2);
+      double value = qq->column_double(3);
+      if (const auto* c = corrected("questionnaire_response", questionnaire_row_key(p.code, t->task_id, instrument), item)) {
+        value = corrected_number(*c, value);
+        t->corrected.insert(item);
+      }
+      if (instrument == "nasa_tlx") t->nasa_tlx[item] = value;
+      else if (instrument == "realism_likert7") t->realism = value;
     }
     qq->reset();
     d.participants.push_back(std::move(p));
@@ -305,6 +347,24 @@ std::vector<ExportCell> score_cells(const ExportTask* t) {
 
 std::string metric_label(const std::string& name, const std::string& unit) { return name + " [" + unit + "]"; }
 
+// The score_columns() names that show a questionnaire item.
+std::vector<std::string> score_columns_of(const std::string& item) {
+  if (item == "raw_0_100") return {"tlx_raw", "tlx_raw_0_10"};
+  if (item == "weighted_0_100") return {"tlx_weighted", "tlx_weighted_0_10"};
+  if (item == "realism") return {"realism"};
+  return {"tlx_" + item};
+}
+
+ExportColumn corrected_column() {
+  return {"corrected", "Columns of this row whose values are corrections (';'-separated)", ExportColumn::Type::text, {}};
+}
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : ";") + n;
+  return out;
+}
+
 }  // namespace
 
 ExportTable long_table(const ExportData& d) {
@@ -317,6 +377,7 @@ ExportTable long_table(const ExportData& d) {
   t.columns.push_back({"shader_override", "Shader set by the override", Type::category, {"cook_torrance", "kajiya_kay", "blinn_phong"}});
   for (const auto& [name, unit] : d.metric_units) t.columns.push_back({name, metric_label(name, unit), Type::number, {}});
   for (const auto& s : score_columns()) t.columns.push_back({s.suffix, s.label, Type::number, {}});
+  t.columns.push_back(corrected_column());
   for (const auto& p : d.participants) {
     const auto base = participant_cells(d, p);
     for (const auto& task : p.tasks) {
@@ -333,6 +394,11 @@ ExportTable long_table(const ExportData& d) {
           row.push_back(trial && it != trial->metrics.end() ? ExportCell(it->second.first) : ExportCell());
         }
         for (auto& c : score_cells(&task)) row.push_back(std::move(c));
+        std::vector<std::string> names(p.corrected.begin(), p.corrected.end());
+        if (trial) names.insert(names.end(), trial->corrected.begin(), trial->corrected.end());
+        for (const auto& item : task.corrected)
+          for (auto& n : score_columns_of(item)) names.push_back(std::move(n));
+        row.push_back(joined(names));
         t.rows.push_back(std::move(row));
       };
       if (task.trials.empty()) emit(nullptr);
@@ -357,11 +423,13 @@ ExportTable wide_table(const ExportData& d) {
       }
     for (const auto& s : scores) t.columns.push_back({task + "_" + s.suffix, task + ": " + s.label, Type::number, {}});
   }
+  t.columns.push_back(corrected_column());
   for (const auto& p : d.participants) {
     auto row = participant_cells(d, p);
     std::string order;
     for (const auto& l : p.allocation.within_order) order += (order.empty() ? "" : ";") + l;
     row.push_back(order);
+    std::vector<std::string> names(p.corrected.begin(), p.corrected.end());
     for (const auto& task_id : d.task_ids) {
       const int n = d.task_trials.count(task_id) ? d.task_trials.at(task_id) : 1;
       const ExportTask* task = nullptr;
@@ -371,6 +439,9 @@ ExportTable wide_table(const ExportData& d) {
       // Practice excluded, counted trials are 0..n-1 or 1..n; take them in order.
       for (int k = 0; k < n; ++k) {
         const ExportTrial* trial = task && k < static_cast<int>(task->trials.size()) ? &task->trials[static_cast<size_t>(k)] : nullptr;
+        const std::string prefix = n == 1 ? task_id + "_" : task_id + "_t" + std::to_string(k + 1) + "_";
+        if (trial)
+          for (const auto& m : trial->corrected) names.push_back(prefix + m);
         for (const auto& [name, unit] : d.metric_units) {
           (void)unit;
           ExportCell c;
@@ -380,7 +451,11 @@ ExportTable wide_table(const ExportData& d) {
         }
       }
       for (auto& c : score_cells(task)) row.push_back(std::move(c));
+      if (task)
+        for (const auto& item : task->corrected)
+          for (const auto& n : score_columns_of(item)) names.push_back(task_id + "_" + n);
     }
+    row.push_back(joined(names));
     t.rows.push_back(std::move(row));
   }
   return t;
@@ -408,13 +483,19 @@ std::string to_json(const ExportData& d) {
   for (const auto& p : d.participants) {
     Json arm = Json::object();
     for (const auto& [f, l] : p.allocation.arm) arm[f] = l;
+    Json corrections = Json::array();
+    for (const auto& c : p.corrections)
+      corrections.push_back({{"id", c.id}, {"table", c.table}, {"row_key", c.row_key}, {"column", c.column},
+                             {"old_value", opt_json(c.old_value)}, {"new_value", opt_json(c.new_value)},
+                             {"reason", c.reason}, {"at_utc", c.at_utc}});
     Json tasks = Json::array();
     for (const auto& t : p.tasks) {
       Json trials = Json::array();
       for (const auto& tr : t.trials) {
         Json metrics = Json::object();
         for (const auto& [name, vu] : tr.metrics) metrics[name] = {{"value", vu.first}, {"unit", vu.second}};
-        trials.push_back({{"trial_index", tr.trial_index}, {"started_utc", tr.started_utc}, {"ended_utc", tr.ended_utc}, {"metrics", metrics}});
+        trials.push_back({{"trial_index", tr.trial_index}, {"started_utc", tr.started_utc}, {"ended_utc", tr.ended_utc}, {"metrics", metrics},
+                          {"corrected", tr.corrected}});
       }
       Json tlx = Json::object();
       for (const auto& [k, v] : t.nasa_tlx) tlx[k] = v;
@@ -424,7 +505,8 @@ std::string to_json(const ExportData& d) {
                        {"shader_override", opt_json(t.shader_override)},
                        {"trials", trials},
                        {"nasa_tlx", tlx},
-                       {"realism_likert7", t.realism ? Json(*t.realism) : Json(nullptr)}});
+                       {"realism_likert7", t.realism ? Json(*t.realism) : Json(nullptr)},
+                       {"corrected", t.corrected}});
     }
     participants.push_back({{"code", p.code},
                             {"gender", std::string(1, p.gender)},
@@ -442,7 +524,9 @@ std::string to_json(const ExportData& d) {
                             {"session_state", p.session_state},
                             {"withdrawal_reason", opt_json(p.withdrawal_reason)},
                             {"analysable", p.analysable},
-                            {"tasks", tasks}});
+                            {"tasks", tasks},
+                            {"corrected", p.corrected},
+                            {"corrections", corrections}});
   }
   Json j = {{"format", "heritage.export.v1"},
             {"study", {{"protocol_id", d.protocol_id}, {"title", d.title}, {"seed", d.seed}, {"created_utc", d.created_utc},
@@ -492,7 +576,8 @@ common::Result<std::string> export_study(Database& db, ExportFormat format, cons
   }
   // Audit first: if the audit row cannot be written, no file appears.
   Json details = {{"format", to_string(format)}, {"file", file}, {"sha256", store::sha256_hex(bytes)},
-                  {"bytes", bytes.size()}, {"rows", rows}, {"participants", data->participants.size()}};
+                  {"bytes", bytes.size()}, {"rows", rows}, {"participants", data->participants.size()},
+                  {"corrected_cells", data->corrected_cells}};
   auto tx = store::Transaction::begin(db);
   if (!tx.ok()) {
     std::filesystem::remove(tmp, ec);

@@ -6,17 +6,27 @@
 // database); practice trials and interrupted attempts are left out, so a
 // study resumed after a crash exports the same bytes as one that never
 // crashed. Writing a file appends an audit row with its SHA-256.
+//
+// Corrections (study/session/correction.hpp): every export shows a cell's
+// latest corrected value, and says so. The CSV and SAV tables end with a
+// `corrected` column naming (separated by ';') the columns of that row whose
+// values come from a correction; JSON lists each participant's corrections in
+// full (original, new value, reason, time). The originals stay in the database
+// untouched. A corrected gender or age does not move the participant to
+// another stratum: `stratum` is the one the allocation used.
 #pragma once
 
 #include <filesystem>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <variant>
 #include <vector>
 
 #include "common/result.hpp"
 #include "study/enrollment/allocation.hpp"
+#include "study/session/correction.hpp"
 #include "study/store/database.hpp"
 
 namespace heritage::study {
@@ -28,7 +38,8 @@ std::string_view to_string(ExportFormat format);
 struct ExportTrial {
   int trial_index = 0;
   std::string started_utc, ended_utc;
-  std::map<std::string, std::pair<double, std::string>> metrics;  // name -> (value, unit)
+  std::map<std::string, std::pair<double, std::string>> metrics;  // name -> (value, unit), corrected
+  std::set<std::string> corrected;                                // metric names whose value is a correction
 };
 
 struct ExportTask {
@@ -38,6 +49,7 @@ struct ExportTask {
   std::vector<ExportTrial> trials;        // completed, counted trials
   std::map<std::string, double> nasa_tlx; // item -> value, as stored
   std::optional<double> realism;
+  std::set<std::string> corrected;        // questionnaire items whose value is a correction
 };
 
 struct ExportParticipant {
@@ -51,6 +63,8 @@ struct ExportParticipant {
   std::optional<std::string> withdrawal_reason;
   bool analysable = false;  // complete and not withdrawn
   std::vector<ExportTask> tasks;  // the participant's order
+  std::set<std::string> corrected;           // gender | age_years when corrected
+  std::vector<CorrectionRecord> corrections;  // every correction of this participant's rows, in order
 };
 
 struct ExportData {
@@ -64,6 +78,7 @@ struct ExportData {
   std::map<std::string, std::string> metric_units;    // every metric seen
   std::vector<std::string> sub_arms;
   std::vector<ExportParticipant> participants;        // enrollment order
+  int corrected_cells = 0;                            // cells whose exported value is a correction
 };
 
 common::Result<ExportData> load_export_data(store::Database& db);

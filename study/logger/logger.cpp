@@ -191,6 +191,13 @@ void Logger::run() {
     const bool force = stopping || target > s.flush_done;
     s.drain(force);
     common::Status status = s.write(force);
+    // Between batches, with nobody waiting on a flush, is the logger's quiet
+    // moment: a due checkpoint runs here rather than inside a trial's commit.
+    if (status.ok() && !force) {
+      auto checkpointed = s.db.checkpoint_if_due();
+      if (!checkpointed.ok()) status = checkpointed.error();
+      else if (*checkpointed) ++s.local.checkpoints;
+    }
     {
       std::lock_guard lock(s.mutex);
       if (!status.ok() && !s.error) s.error = status.error();

@@ -79,6 +79,7 @@ struct LoggerStats {
   std::uint64_t samples_decimated = 0;  // received faster than the rate and not stored, by design
   std::uint64_t chunks_written = 0;
   std::uint64_t transactions = 0;
+  std::uint64_t checkpoints = 0;        // WAL checkpoints run between batches (store/database.hpp)
   std::uint64_t events_dropped = 0;     // stored as logger.events_dropped events
   std::uint64_t samples_dropped = 0;    // stored in telemetry_chunk.dropped_count
 };

@@ -64,7 +64,7 @@ common::Result<std::vector<TelemetrySample>> decode_telemetry(std::span<const st
 
 common::Status write_events(store::Database& db, std::int64_t trial_id, std::span<const engine::Event> events) {
   if (events.empty()) return {};
-  auto ins = db.prepare("INSERT INTO event (trial_id, t_s, kind, data_json) VALUES (?1, ?2, ?3, ?4)");
+  auto ins = db.prepare_cached("INSERT INTO event (trial_id, t_s, kind, data_json) VALUES (?1, ?2, ?3, ?4)");
   HERITAGE_TRY(ins);
   for (const auto& e : events) {
     nlohmann::ordered_json data = {{"tick", e.tick},
@@ -72,27 +72,27 @@ common::Status write_events(store::Database& db, std::int64_t trial_id, std::spa
                                    {"value", e.value},
                                    {"index", e.index},
                                    {"flag", e.flag}};
-    ins->bind(1, trial_id).bind(2, e.time_s).bind(3, engine::event_kind_name(e.kind)).bind(4, data.dump());
-    HERITAGE_TRY(ins->run());
+    ins->get().bind(1, trial_id).bind(2, e.time_s).bind(3, engine::event_kind_name(e.kind)).bind(4, data.dump());
+    HERITAGE_TRY(ins->get().run());
   }
   return {};
 }
 
 common::Status write_event_drops(store::Database& db, std::int64_t trial_id, double t_s, std::uint64_t dropped) {
-  auto ins = db.prepare("INSERT INTO event (trial_id, t_s, kind, data_json) VALUES (?1, ?2, 'logger.events_dropped', ?3)");
+  auto ins = db.prepare_cached("INSERT INTO event (trial_id, t_s, kind, data_json) VALUES (?1, ?2, 'logger.events_dropped', ?3)");
   HERITAGE_TRY(ins);
-  ins->bind(1, trial_id).bind(2, t_s).bind(3, nlohmann::json({{"count", dropped}}).dump());
-  return ins->run();
+  ins->get().bind(1, trial_id).bind(2, t_s).bind(3, nlohmann::json({{"count", dropped}}).dump());
+  return ins->get().run();
 }
 
 common::Status write_telemetry_chunk(store::Database& db, std::int64_t trial_id, int chunk_index, double rate_Hz,
                                      std::span<const TelemetrySample> samples, std::uint64_t dropped) {
-  auto ins = db.prepare(
+  auto ins = db.prepare_cached(
       "INSERT INTO telemetry_chunk (trial_id, chunk_index, t0_s, rate_Hz, sample_count, dropped_count, format, data) "
       "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
   HERITAGE_TRY(ins);
   const auto blob = encode_telemetry(samples);
-  ins->bind(1, trial_id)
+  ins->get().bind(1, trial_id)
       .bind(2, chunk_index)
       .bind(3, samples.empty() ? 0.0 : samples.front().t_s)
       .bind(4, rate_Hz)
@@ -100,7 +100,7 @@ common::Status write_telemetry_chunk(store::Database& db, std::int64_t trial_id,
       .bind(6, static_cast<std::int64_t>(dropped))
       .bind(7, kTelemetryFormat)
       .bind_blob(8, blob);
-  return ins->run();
+  return ins->get().run();
 }
 
 }  // namespace heritage::study

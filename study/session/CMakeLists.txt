@@ -1,1 +1,1 @@
-target_sources(heritage_study PRIVATE condition.cpp session.cpp)
+target_sources(heritage_study PRIVATE condition.cpp correction.cpp session.cpp)

@@ -18,6 +18,7 @@ using common::failure;
 using common::Result;
 using common::Status;
 using store::Database;
+using store::Statement;
 using Json = nlohmann::ordered_json;
 
 constexpr const char* kTlx = "nasa_tlx";
@@ -28,21 +29,21 @@ const char* instrument_name(Questionnaire q) { return q == Questionnaire::nasa_t
 Status write_transition(Database& db, std::int64_t session_id, const std::string& code, SessionState from,
                         SessionState to, int step_index, const std::string& at_utc, const std::string& note,
                         const std::string& actor) {
-  auto up = db.prepare("UPDATE session SET state = ?1, step_index = ?2, updated_utc = ?3 WHERE id = ?4");
+  auto up = db.prepare_cached("UPDATE session SET state = ?1, step_index = ?2, updated_utc = ?3 WHERE id = ?4");
   HERITAGE_TRY(up);
-  up->bind(1, std::string(to_string(to))).bind(2, step_index).bind(3, at_utc).bind(4, session_id);
-  HERITAGE_TRY(up->run());
-  auto ins = db.prepare(
+  up->get().bind(1, std::string(to_string(to))).bind(2, step_index).bind(3, at_utc).bind(4, session_id);
+  HERITAGE_TRY(up->get().run());
+  auto ins = db.prepare_cached(
       "INSERT INTO session_transition (session_id, from_state, to_state, step_index, at_utc, note) "
       "VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
   HERITAGE_TRY(ins);
-  ins->bind(1, session_id)
+  ins->get().bind(1, session_id)
       .bind(2, std::string(to_string(from)))
       .bind(3, std::string(to_string(to)))
       .bind(4, step_index)
       .bind(5, at_utc)
       .bind(6, note);
-  HERITAGE_TRY(ins->run());
+  HERITAGE_TRY(ins->get().run());
   Json details = {{"from", to_string(from)}, {"to", to_string(to)}, {"step_index", step_index}, {"note", note}};
   auto audit = store::append_audit(db, {at_utc, actor, "transition", code, details.dump()});
   if (!audit.ok()) return audit.error();
@@ -55,15 +56,15 @@ struct SessionRow {
 };
 
 Result<SessionRow> read_session(Database& db, std::int64_t session_id) {
-  auto q = db.prepare("SELECT state, step_index FROM session WHERE id = ?1");
+  auto q = db.prepare_cached("SELECT state, step_index FROM session WHERE id = ?1");
   HERITAGE_TRY(q);
-  q->bind(1, session_id);
-  auto row = q->step();
+  q->get().bind(1, session_id);
+  auto row = q->get().step();
   HERITAGE_TRY(row);
   if (!*row) return failure(db.path(), "session", "session " + std::to_string(session_id) + " does not exist");
-  auto state = parse_session_state(q->column_text(0));
+  auto state = parse_session_state(q->get().column_text(0));
   HERITAGE_TRY(state);
-  return SessionRow{*state, static_cast<int>(q->column_int(1))};
+  return SessionRow{*state, static_cast<int>(q->get().column_int(1))};
 }
 
 Status check_reason(const std::string& reason) {
@@ -163,10 +164,10 @@ Status Session::reload() {
 }
 
 Result<bool> Session::has_running_trial() {
-  auto q = db_->prepare("SELECT 1 FROM trial WHERE session_id = ?1 AND status = 'running' LIMIT 1");
+  auto q = db_->prepare_cached("SELECT 1 FROM trial WHERE session_id = ?1 AND status = 'running' LIMIT 1");
   HERITAGE_TRY(q);
-  q->bind(1, session_id_);
-  return q->step();
+  q->get().bind(1, session_id_);
+  return q->get().step();
 }
 
 Result<NextStep> Session::compute_next() {
@@ -204,17 +205,17 @@ Result<std::optional<int>> Session::next_trial_index() {
   CHECK_LT(step_index_, static_cast<int>(condition_.tasks.size()));
   const TaskCondition& t = condition_.tasks[static_cast<size_t>(step_index_)];
   const bool skip = protocol_->interrupted_trial_policy == InterruptedTrialPolicy::skip;
-  auto q = db_->prepare(
+  auto q = db_->prepare_cached(
       "SELECT DISTINCT trial_index FROM trial WHERE session_id = ?1 AND task = ?2 AND "
       "(status = 'completed' OR (?3 AND status = 'interrupted'))");
   HERITAGE_TRY(q);
-  q->bind(1, session_id_).bind(2, t.task_id).bind(3, skip ? 1 : 0);
+  q->get().bind(1, session_id_).bind(2, t.task_id).bind(3, skip ? 1 : 0);
   std::set<int> done;
   for (;;) {
-    auto row = q->step();
+    auto row = q->get().step();
     HERITAGE_TRY(row);
     if (!*row) break;
-    done.insert(static_cast<int>(q->column_int(0)));
+    done.insert(static_cast<int>(q->get().column_int(0)));
   }
   for (int i = 0; i < t.total_trials(); ++i)
     if (!done.count(i)) return std::optional<int>(i);
@@ -289,6 +290,9 @@ Result<ResumeReport> Session::resume(const std::string& at_utc) {
 }
 
 Result<TrialRef> Session::begin_trial(const std::string& at_utc) {
+  // Between trials is a quiet moment: checkpoint here (if the WAL is due) so
+  // that the next trial's commit does not.
+  HERITAGE_TRY(db_->checkpoint_if_due());
   TrialRef ref;
   Status s = [&]() -> Status {
     auto tx = store::Transaction::begin(*db_);
@@ -304,17 +308,17 @@ Result<TrialRef> Session::begin_trial(const std::string& at_utc) {
     ref.task_id = t.task_id;
     ref.trial_index = next->trial_index;
     ref.practice = t.is_practice(next->trial_index);
-    auto att = db_->prepare("SELECT coalesce(max(attempt), 0) FROM trial WHERE session_id = ?1 AND task = ?2 AND trial_index = ?3");
+    auto att = db_->prepare_cached("SELECT coalesce(max(attempt), 0) FROM trial WHERE session_id = ?1 AND task = ?2 AND trial_index = ?3");
     HERITAGE_TRY(att);
-    att->bind(1, session_id_).bind(2, t.task_id).bind(3, ref.trial_index);
-    HERITAGE_TRY(att->step());
-    ref.attempt = static_cast<int>(att->column_int(0)) + 1;
-    att->reset();
-    auto ins = db_->prepare(
+    att->get().bind(1, session_id_).bind(2, t.task_id).bind(3, ref.trial_index);
+    HERITAGE_TRY(att->get().step());
+    ref.attempt = static_cast<int>(att->get().column_int(0)) + 1;
+    att->get().reset();
+    auto ins = db_->prepare_cached(
         "INSERT INTO trial (session_id, task, within_level, trial_index, attempt, practice, status, condition_json, started_utc) "
         "VALUES (?1, ?2, ?3, ?4, ?5, ?6, 'running', ?7, ?8)");
     HERITAGE_TRY(ins);
-    ins->bind(1, session_id_)
+    ins->get().bind(1, session_id_)
         .bind(2, t.task_id)
         .bind(3, t.within_level)
         .bind(4, ref.trial_index)
@@ -322,7 +326,7 @@ Result<TrialRef> Session::begin_trial(const std::string& at_utc) {
         .bind(6, ref.practice ? 1 : 0)
         .bind(7, condition_.task_json(t))
         .bind(8, at_utc);
-    HERITAGE_TRY(ins->run());
+    HERITAGE_TRY(ins->get().run());
     ref.trial_id = db_->last_insert_rowid();
     return tx->commit();
   }();
@@ -337,31 +341,44 @@ Status Session::end_trial(const TrialRef& trial, const std::vector<Metric>& metr
                           const FlushFn& flush) {
   HERITAGE_TRY(validate_metrics(metrics));
   if (flush) HERITAGE_TRY(flush());
+  // The commit path: one read (session state and trial status together), the
+  // metric rows, the trial update, the audit row and the session's advance,
+  // all with cached statements, then one COMMIT (one WAL fsync; it never
+  // checkpoints, see store/database.hpp).
   Status s = [&]() -> Status {
     auto tx = store::Transaction::begin(*db_);
     HERITAGE_TRY(tx);
-    HERITAGE_TRY(reload());
-    auto q = db_->prepare("SELECT status FROM trial WHERE id = ?1 AND session_id = ?2");
-    HERITAGE_TRY(q);
-    q->bind(1, trial.trial_id).bind(2, session_id_);
-    auto row = q->step();
-    HERITAGE_TRY(row);
-    if (!*row) return failure(db_->path(), "trial", "trial " + std::to_string(trial.trial_id) + " is not a trial of '" + code() + "'");
-    if (q->column_text(0) != "running")
-      return failure(db_->path(), "trial", "trial " + std::to_string(trial.trial_id) + " is " + q->column_text(0) + ", not running");
-    q->reset();
-    auto ins = db_->prepare("INSERT INTO trial_metric (trial_id, name, value, unit) VALUES (?1, ?2, ?3, ?4)");
+    {
+      auto q = db_->prepare_cached(
+          "SELECT s.state, s.step_index, t.status FROM session s LEFT JOIN trial t ON t.id = ?2 AND t.session_id = s.id "
+          "WHERE s.id = ?1");
+      HERITAGE_TRY(q);
+      Statement& read = q->get();
+      read.bind(1, session_id_).bind(2, trial.trial_id);
+      auto row = read.step();
+      HERITAGE_TRY(row);
+      if (!*row) return failure(db_->path(), "session", "session " + std::to_string(session_id_) + " does not exist");
+      auto state = parse_session_state(read.column_text(0));
+      HERITAGE_TRY(state);
+      state_ = *state;
+      step_index_ = static_cast<int>(read.column_int(1));
+      if (read.is_null(2))
+        return failure(db_->path(), "trial", "trial " + std::to_string(trial.trial_id) + " is not a trial of '" + code() + "'");
+      if (read.column_text(2) != "running")
+        return failure(db_->path(), "trial", "trial " + std::to_string(trial.trial_id) + " is " + read.column_text(2) + ", not running");
+    }
+    auto ins = db_->prepare_cached("INSERT INTO trial_metric (trial_id, name, value, unit) VALUES (?1, ?2, ?3, ?4)");
     HERITAGE_TRY(ins);
     Json metric_json = Json::object();
     for (const auto& m : metrics) {
-      ins->bind(1, trial.trial_id).bind(2, m.name).bind(3, m.value).bind(4, m.unit);
-      HERITAGE_TRY(ins->run());
+      ins->get().bind(1, trial.trial_id).bind(2, m.name).bind(3, m.value).bind(4, m.unit);
+      HERITAGE_TRY(ins->get().run());
       metric_json[m.name] = m.value;
     }
-    auto up = db_->prepare("UPDATE trial SET status = 'completed', ended_utc = ?1 WHERE id = ?2");
+    auto up = db_->prepare_cached("UPDATE trial SET status = 'completed', ended_utc = ?1 WHERE id = ?2");
     HERITAGE_TRY(up);
-    up->bind(1, at_utc).bind(2, trial.trial_id);
-    HERITAGE_TRY(up->run());
+    up->get().bind(1, at_utc).bind(2, trial.trial_id);
+    HERITAGE_TRY(up->get().run());
     Json details = {{"trial_id", trial.trial_id}, {"task", trial.task_id}, {"trial_index", trial.trial_index},
                     {"attempt", trial.attempt},   {"practice", trial.practice}, {"metrics", metric_json}};
     HERITAGE_TRY(store::append_audit(*db_, {at_utc, actor_, "trial_end", code(), details.dump()}));
@@ -463,28 +480,6 @@ Status withdraw_participant(Database& db, const std::string& code, const std::st
   auto e = find_enrollment(db, code);
   HERITAGE_TRY(e);
   return terminate_session(db, e->session_id, e->participant_id, code, SessionState::withdrawn, reason, at_utc, actor);
-}
-
-Result<std::int64_t> append_correction(Database& db, const CorrectionRequest& c, const std::string& at_utc,
-                                       const std::string& actor) {
-  HERITAGE_TRY(check_reason(c.reason));
-  if (c.table_name.empty() || c.row_key.empty() || c.column_name.empty())
-    return bad_input("correction", "", "a correction names a table, a row and a column");
-  auto tx = store::Transaction::begin(db);
-  HERITAGE_TRY(tx);
-  auto ins = db.prepare(
-      "INSERT INTO correction (table_name, row_key, column_name, old_value, new_value, reason, at_utc) "
-      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)");
-  HERITAGE_TRY(ins);
-  ins->bind(1, c.table_name).bind(2, c.row_key).bind(3, c.column_name).bind(4, c.old_value).bind(5, c.new_value).bind(6, c.reason).bind(7, at_utc);
-  HERITAGE_TRY(ins->run());
-  const std::int64_t id = db.last_insert_rowid();
-  auto opt = [](const std::optional<std::string>& v) { return v ? Json(*v) : Json(nullptr); };
-  Json details = {{"correction_id", id}, {"table", c.table_name}, {"row_key", c.row_key}, {"column", c.column_name},
-                  {"old_value", opt(c.old_value)}, {"new_value", opt(c.new_value)}, {"reason", c.reason}};
-  HERITAGE_TRY(store::append_audit(db, {at_utc, actor, "correction", c.table_name + "/" + c.row_key, details.dump()}));
-  HERITAGE_TRY(tx->commit());
-  return id;
 }
 
 }  // namespace heritage::study

@@ -135,16 +135,6 @@ class Session {
 common::Status withdraw_participant(store::Database& db, const std::string& code, const std::string& reason,
                                     const std::string& at_utc, const std::string& actor);
 
-// Appends a correction (never overwrites) and audits it.
-struct CorrectionRequest {
-  std::string table_name;
-  std::string row_key;
-  std::string column_name;
-  std::optional<std::string> old_value;
-  std::optional<std::string> new_value;
-  std::string reason;
-};
-common::Result<std::int64_t> append_correction(store::Database& db, const CorrectionRequest& correction,
-                                               const std::string& at_utc, const std::string& actor);
+// Corrections (append, never overwrite): study/session/correction.hpp.
 
 }  // namespace heritage::study

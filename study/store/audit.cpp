@@ -40,21 +40,24 @@ std::string sha256_hex(std::string_view bytes) {
 }
 
 Result<std::int64_t> append_audit(Database& db, const AuditEntry& entry) {
-  auto last = db.prepare("SELECT seq, hash FROM audit_log ORDER BY seq DESC LIMIT 1");
-  HERITAGE_TRY(last);
-  auto row = last->step();
-  HERITAGE_TRY(row);
   std::int64_t seq = 1;
   std::string prev = kGenesisHash;
-  if (*row) {
-    seq = last->column_int(0) + 1;
-    prev = last->column_text(1);
+  {
+    auto last = db.prepare_cached("SELECT seq, hash FROM audit_log ORDER BY seq DESC LIMIT 1");
+    HERITAGE_TRY(last);
+    auto row = last->get().step();
+    HERITAGE_TRY(row);
+    if (*row) {
+      seq = last->get().column_int(0) + 1;
+      prev = last->get().column_text(1);
+    }
   }
-  auto ins = db.prepare(
+  auto ins = db.prepare_cached(
       "INSERT INTO audit_log (seq, at_utc, actor, action, subject, details_json, prev_hash, hash) "
       "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
   HERITAGE_TRY(ins);
-  ins->bind(1, seq)
+  ins->get()
+      .bind(1, seq)
       .bind(2, entry.at_utc)
       .bind(3, entry.actor)
       .bind(4, entry.action)
@@ -62,7 +65,7 @@ Result<std::int64_t> append_audit(Database& db, const AuditEntry& entry) {
       .bind(6, entry.details_json)
       .bind(7, prev)
       .bind(8, row_hash(prev, seq, entry));
-  HERITAGE_TRY(ins->run());
+  HERITAGE_TRY(ins->get().run());
   return seq;
 }
 

@@ -82,6 +82,35 @@ std::vector<std::byte> Statement::column_blob(int col) const {
   return p ? std::vector<std::byte>(p, p + n) : std::vector<std::byte>();
 }
 
+struct Database::Shared {
+  OpenOptions options;
+  std::unordered_map<std::string, std::unique_ptr<Statement>> cache;
+  WalStats wal;
+};
+
+// Replaces SQLite's autocheckpoint: it records the WAL's size after each
+// commit and checkpoints only past the fallback (see database.hpp).
+int Database::on_wal_commit(void* context, sqlite3* db, const char* schema, int frames) {
+  auto& shared = *static_cast<Shared*>(context);
+  shared.wal.frames = frames;
+  if (frames >= shared.options.checkpoint_fallback_pages) {
+    int log = 0, done = 0;
+    if (sqlite3_wal_checkpoint_v2(db, schema, SQLITE_CHECKPOINT_PASSIVE, &log, &done) == SQLITE_OK) {
+      ++shared.wal.commit_checkpoints;
+      shared.wal.frames = log - done;
+    }
+  }
+  return SQLITE_OK;  // as SQLite's own hook: a checkpoint that cannot run now is retried later
+}
+
+Database::Database(std::unique_ptr<sqlite3, SqliteCloser> db, std::string path, const OpenOptions& options)
+    : db_(std::move(db)), path_(std::move(path)), shared_(std::make_unique<Shared>()) {
+  shared_->options = options;
+}
+Database::Database(Database&&) noexcept = default;
+Database& Database::operator=(Database&&) noexcept = default;
+Database::~Database() = default;
+
 Result<Database> Database::open(const std::filesystem::path& path, const OpenOptions& options) {
   const std::string file = path.string();
   std::error_code ec;
@@ -103,7 +132,7 @@ Result<Database> Database::open(const std::filesystem::path& path, const OpenOpt
   if (rc != SQLITE_OK) return sqlite_error(raw, file, "cannot open");
   sqlite3_extended_result_codes(raw, 1);
   sqlite3_busy_timeout(raw, options.busy_timeout_ms);
-  Database db(std::move(owner), file);
+  Database db(std::move(owner), file, options);
 
   // Reading the schema first turns "not a database" into a clear bad-input error.
   if (auto s = db.exec("SELECT count(*) FROM sqlite_master"); !s.ok())
@@ -112,6 +141,8 @@ Result<Database> Database::open(const std::filesystem::path& path, const OpenOpt
   if (!options.read_only) {
     HERITAGE_TRY(db.exec("PRAGMA journal_mode = WAL"));
     HERITAGE_TRY(db.exec("PRAGMA synchronous = FULL"));
+    HERITAGE_TRY(db.exec("PRAGMA journal_size_limit = " + std::to_string(4LL * options.checkpoint_pages * 4096)));
+    sqlite3_wal_hook(db.handle(), &Database::on_wal_commit, db.shared_.get());
   }
   if (options.integrity_check) HERITAGE_TRY(db.check_integrity());
   return db;
@@ -137,6 +168,33 @@ Result<Statement> Database::prepare(std::string_view sql) {
   if (rc != SQLITE_OK) return sqlite_error(db_.get(), path_, "preparing SQL");
   return Statement(std::unique_ptr<sqlite3_stmt, StatementFinalizer>(raw), path_);
 }
+
+Result<CachedStatement> Database::prepare_cached(std::string_view sql) {
+  auto& cache = shared_->cache;
+  auto it = cache.find(std::string(sql));
+  if (it == cache.end()) {
+    auto stmt = prepare(sql);
+    HERITAGE_TRY(stmt);
+    it = cache.emplace(std::string(sql), std::make_unique<Statement>(std::move(*stmt))).first;
+  }
+  CHECK(!it->second->leased_);  // the same SQL leased twice at once: use prepare() for the inner one
+  return CachedStatement(*it->second);
+}
+
+Result<bool> Database::checkpoint_if_due() {
+  CHECK(sqlite3_get_autocommit(db_.get()) != 0);  // never inside a transaction
+  WalStats& wal = shared_->wal;
+  if (wal.frames < shared_->options.checkpoint_pages) return false;
+  int log = 0, done = 0;
+  const int rc = sqlite3_wal_checkpoint_v2(db_.get(), "main", SQLITE_CHECKPOINT_PASSIVE, &log, &done);
+  if ((rc & 0xff) == SQLITE_BUSY) return false;  // another connection is checkpointing
+  if (rc != SQLITE_OK) return sqlite_error(db_.get(), path_, "checkpointing the WAL");
+  ++wal.quiet_checkpoints;
+  wal.frames = log - done;  // 0 unless a reader still needs older frames
+  return true;
+}
+
+WalStats Database::wal_stats() const { return shared_->wal; }
 
 std::int64_t Database::last_insert_rowid() const { return sqlite3_last_insert_rowid(db_.get()); }
 int Database::changes() const { return sqlite3_changes(db_.get()); }

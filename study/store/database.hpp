@@ -3,6 +3,15 @@
 // timeout, foreign keys on, an integrity check, and a 0600 file. This is the
 // only code that calls sqlite3_* directly; everything above it goes through
 // Database and Statement. Not thread-safe: one Database per thread.
+//
+// Checkpoint policy: a commit never checkpoints the WAL in the normal case,
+// so a trial commit costs one WAL fsync. The connection counts the WAL's
+// frames after each commit, and callers run checkpoint_if_due() (a PASSIVE
+// checkpoint) at quiet moments: the logger thread between its batches and
+// Session::begin_trial before a trial starts. Only if nobody does for
+// `checkpoint_fallback_pages` frames does the committing connection checkpoint
+// (as SQLite's autocheckpoint would). journal_size_limit keeps a WAL that a
+// burst made large from staying large.
 #pragma once
 
 #include <sqlite3.h>
@@ -14,6 +23,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <vector>
 
 #include "common/result.hpp"
@@ -63,8 +73,33 @@ class Statement {
   std::vector<std::byte> column_blob(int col) const;
 
  private:
+  friend class Database;
+  friend class CachedStatement;
   std::unique_ptr<sqlite3_stmt, StatementFinalizer> stmt_;
   std::string file_;
+  bool leased_ = false;  // a cached statement in use (see CachedStatement)
+};
+
+// A statement lent from its connection's cache (Database::prepare_cached):
+// the SQL is compiled once per connection, and the lease resets the statement
+// and clears its bindings when it ends, so it never holds a read transaction
+// open. Leasing a statement that is already leased is a bug (CHECK).
+class CachedStatement {
+ public:
+  CachedStatement(CachedStatement&& other) noexcept : stmt_(other.stmt_) { other.stmt_ = nullptr; }
+  CachedStatement& operator=(CachedStatement&&) = delete;
+  ~CachedStatement() {
+    if (stmt_) {
+      stmt_->reset();
+      stmt_->leased_ = false;
+    }
+  }
+  Statement& get() { return *stmt_; }
+
+ private:
+  friend class Database;
+  explicit CachedStatement(Statement& stmt) : stmt_(&stmt) { stmt_->leased_ = true; }
+  Statement* stmt_;
 };
 
 struct OpenOptions {
@@ -73,14 +108,29 @@ struct OpenOptions {
   bool read_only = false;
   int busy_timeout_ms = 10000;
   bool integrity_check = true;  // PRAGMA integrity_check on open
+  int checkpoint_pages = 1000;            // checkpoint_if_due() checkpoints from this many WAL frames
+  int checkpoint_fallback_pages = 10000;  // the committing connection checkpoints from this many
+};
+
+// What a connection knows of the WAL and the checkpoints it ran.
+struct WalStats {
+  int frames = 0;                   // frames in the WAL after this connection's last commit
+  std::uint64_t quiet_checkpoints = 0;   // run by checkpoint_if_due()
+  std::uint64_t commit_checkpoints = 0;  // run inside a commit (the fallback)
 };
 
 class Database {
  public:
   static Result<Database> open(const std::filesystem::path& path, const OpenOptions& options);
+  Database(Database&&) noexcept;
+  Database& operator=(Database&&) noexcept;
+  ~Database();
 
   Status exec(std::string_view sql);  // statements without parameters (DDL, PRAGMA)
   Result<Statement> prepare(std::string_view sql);
+  // For statements on a hot path (trial commits, logger batches): compiled
+  // once per connection and kept; see CachedStatement.
+  Result<CachedStatement> prepare_cached(std::string_view sql);
   std::int64_t last_insert_rowid() const;
   int changes() const;
   const std::string& path() const { return path_; }
@@ -89,10 +139,20 @@ class Database {
   // Runs PRAGMA integrity_check; the error lists what SQLite found.
   Status check_integrity();
 
+  // A PASSIVE checkpoint (it never waits for, or blocks, other connections)
+  // when the WAL holds at least OpenOptions::checkpoint_pages frames; call it
+  // outside a transaction, at a moment when no trial is about to commit.
+  // Returns whether it checkpointed.
+  Result<bool> checkpoint_if_due();
+  WalStats wal_stats() const;
+
  private:
-  Database(std::unique_ptr<sqlite3, SqliteCloser> db, std::string path) : db_(std::move(db)), path_(std::move(path)) {}
+  static int on_wal_commit(void* shared, sqlite3* db, const char* schema, int frames);
+  struct Shared;  // the statement cache and the WAL bookkeeping, at a stable address for the WAL hook
+  Database(std::unique_ptr<sqlite3, SqliteCloser> db, std::string path, const OpenOptions& options);
   std::unique_ptr<sqlite3, SqliteCloser> db_;
   std::string path_;
+  std::unique_ptr<Shared> shared_;  // declared after db_: its statements are finalized before the close
 };
 
 // A transaction that rolls back unless commit() succeeds. `immediate` takes

@@ -10,6 +10,7 @@
 #include <set>
 
 #include "study/export/export.hpp"
+#include "study/session/correction.hpp"
 #include "study/store/audit.hpp"
 #include "tests/study/scripted_participant.hpp"
 #include "tests/study/study_protocol_fixture.hpp"
@@ -242,13 +243,15 @@ TEST_F(SessionTest, CorrectionsAppendAndAreAudited) {
   auto t = s.begin_trial(common::virtual_utc(2));
   ASSERT_TRUE(t.ok());
   ASSERT_TRUE(s.end_trial(*t, {{"tct_s", 50, "s"}}, common::virtual_utc(3)).ok());
-  const std::string key = std::to_string(t->trial_id) + "/tct_s";
-  ASSERT_TRUE(append_correction(db(), {"trial_metric", key, "value", "50", "52.5", "stopwatch misread"}, common::virtual_utc(4), "test").ok());
-  ASSERT_TRUE(append_correction(db(), {"trial_metric", key, "value", "52.5", "51", "second look"}, common::virtual_utc(5), "test").ok());
+  const std::string key = trial_row_key(s.code(), t->task_id, t->trial_index);
+  auto first = append_correction(db(), {"trial_metric", key, {{"tct_s", "52.5"}}, "stopwatch misread"}, common::virtual_utc(4), "test");
+  ASSERT_TRUE(first.ok()) << first.error().message();
+  EXPECT_EQ(first->at(0).old_value, "50");
+  ASSERT_TRUE(append_correction(db(), {"trial_metric", key, {{"tct_s", "51"}}, "second look"}, common::virtual_utc(5), "test").ok());
   EXPECT_EQ(count("SELECT count(*) FROM correction"), 2);
   EXPECT_EQ(count("SELECT value FROM trial_metric"), 50);  // never overwritten
   EXPECT_EQ(count("SELECT count(*) FROM audit_log WHERE action = 'correction'"), 2);
-  EXPECT_FALSE(append_correction(db(), {"trial_metric", key, "value", "51", "50", ""}, common::virtual_utc(6), "test").ok());
+  EXPECT_FALSE(append_correction(db(), {"trial_metric", key, {{"tct_s", "50"}}, ""}, common::virtual_utc(6), "test").ok());
   expect_audit_ok();
 }
 
