@@ -1,2 +1,3 @@
 heritage_add_benchmark(render_shader_cost_bench SOURCES shader_cost_bench.cpp LIBS heritage_render)
 heritage_add_benchmark(render_tangent_map_bench SOURCES tangent_map_bench.cpp LIBS heritage_render)
+heritage_add_benchmark(render_live_update_bench SOURCES live_update_bench.cpp LIBS heritage_render)

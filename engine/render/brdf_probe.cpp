@@ -6,7 +6,8 @@ namespace heritage::render {
 
 common::Result<std::vector<glm::vec3>> run_probe(ShaderCache& cache, const MaterialShading& shading,
                                                  const LightSetup& light, const std::vector<ProbeInput>& inputs,
-                                                 int width_px, bool linear_output) {
+                                                 int width_px, bool linear_output, const brdf::GlazeLayer* glaze) {
+  CHECK(glaze == nullptr || model_of(shading) != ShadingModel::kajiya_kay);
   CHECK_GT(width_px, 0);
   CHECK(!inputs.empty());
   const int height_px = static_cast<int>((inputs.size() + static_cast<std::size_t>(width_px) - 1) /
@@ -18,9 +19,9 @@ common::Result<std::vector<glm::vec3>> run_probe(ShaderCache& cache, const Mater
     v[i] = glm::vec4(inputs[i].v, 0.0f);
     l[i] = glm::vec4(inputs[i].l, 0.0f);
     t[i] = glm::vec4(inputs[i].tangent, 0.0f);
-    code[i] = glm::vec4(inputs[i].code, inputs[i].shade, 0.0f);
+    code[i] = glm::vec4(inputs[i].code, inputs[i].shade, inputs[i].glaze_thickness_m);
   }
-  auto program = cache.get(make_probe_variant(model_of(shading), linear_output));
+  auto program = cache.get(make_probe_variant(model_of(shading), linear_output, glaze != nullptr));
   HERITAGE_TRY(program);
   const ShaderProgram& p = **program;
   std::vector<GlTexture> textures;
@@ -35,6 +36,7 @@ common::Result<std::vector<glm::vec3>> run_probe(ShaderCache& cache, const Mater
     textures.push_back(std::move(tex));
   }
   set_material_uniforms(p, shading);
+  if (glaze) set_glaze_uniforms(p, *glaze);
   set_light_uniforms(p, light);
   OffscreenTarget target(width_px, height_px, linear_output ? ColorFormat::rgba32f : ColorFormat::rgba8);
   target.bind();
@@ -67,15 +69,25 @@ common::Result<std::vector<glm::vec3>> run_probe(ShaderCache& cache, const Mater
   return out;
 }
 
-glm::vec3 reference_probe(const MaterialShading& shading, const LightSetup& light, const ProbeInput& in) {
-  if (const auto* ct = std::get_if<brdf::CookTorrance>(&shading))
+glm::vec3 reference_probe(const MaterialShading& shading, const LightSetup& light, const ProbeInput& in,
+                          const brdf::GlazeLayer* glaze) {
+  const float g = glaze ? brdf::glaze_coverage(in.glaze_thickness_m, brdf::inv_full_thickness_per_m(*glaze)) : 0.0f;
+  if (const auto* ct = std::get_if<brdf::CookTorrance>(&shading)) {
+    if (glaze)
+      return brdf::shade_cook_torrance(in.n, in.v, in.l, brdf::glazed(*ct, *glaze, g),
+                                       brdf::glazed_albedo(ct->albedo * in.shade, *glaze, g), light.color,
+                                       light.ambient, light.env_sky, light.env_ground);
     return brdf::shade_cook_torrance(in.n, in.v, in.l, *ct, ct->albedo * in.shade, light.color, light.ambient,
                                      light.env_sky, light.env_ground);
+  }
   if (const auto* kk = std::get_if<brdf::KajiyaKay>(&shading)) {
     const glm::vec3 t = brdf::thread_tangent(in.n, in.tangent, brdf::decode_thread_tangent(in.code));
     return brdf::shade_kajiya_kay(in.n, in.v, in.l, t, *kk, in.shade, light.color);
   }
   const auto& bp = std::get<brdf::BlinnPhong>(shading);
+  if (glaze)
+    return brdf::shade_blinn_phong(in.n, in.v, in.l, brdf::glazed(bp, glm::vec3(in.shade), *glaze, g), glm::vec3(1.0f),
+                                   light.color);
   return brdf::shade_blinn_phong(in.n, in.v, in.l, bp, glm::vec3(in.shade), light.color);
 }
 

@@ -42,6 +42,23 @@ struct BlinnPhong {
   float shininess = 60.0f;
 };
 
+// The wet glaze layer over a body, blended in by its coverage g in [0, 1]
+// (thickness over the full layer's thickness, saturated): a full layer hides
+// `opacity` of the body colour under its own colour and brings its own
+// Fresnel f0 and roughness (Cook-Torrance) or highlight (the Blinn-Phong
+// twin), so thickness changes the look gradually and thin strokes let the
+// blue-and-white pattern show through. Mirrored in the shaders' GLAZE_MAP
+// blocks.
+struct GlazeLayer {
+  glm::vec3 color{0.05f, 0.09f, 0.45f};  // linear RGB of a full layer
+  float opacity = 0.7f;                  // fraction of the body colour a full layer hides
+  glm::vec3 f0{0.05f};                   // Cook-Torrance: a full layer's normal-incidence reflectance
+  float perceptual_roughness = 0.08f;    // Cook-Torrance: a full layer's roughness
+  float k_s = 0.2f;                      // Blinn-Phong twin: a full layer's highlight strength
+  float shininess = 600.0f;              // Blinn-Phong twin: a full layer's exponent
+  float full_thickness_m = 1e-4f;        // [m] thickness at which the coverage reaches 1
+};
+
 inline float saturate(float x) { return std::clamp(x, 0.0f, 1.0f); }
 
 inline float sin_from_cos(float c) { return std::sqrt(std::max(0.0f, 1.0f - c * c)); }
@@ -99,6 +116,21 @@ inline glm::vec3 srgb_encode(const glm::vec3& linear) {
 
 inline float srgb_decode_channel(float c) {
   return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
+}
+
+// --- The glaze layer ------------------------------------------------------
+
+// Coverage in [0, 1] from a thickness [m]; inv_full_thickness_per_m is the
+// reciprocal of GlazeLayer::full_thickness_m, computed once on the CPU.
+inline float glaze_coverage(float thickness_m, float inv_full_thickness_per_m) {
+  return saturate(thickness_m * inv_full_thickness_per_m);
+}
+
+inline float inv_full_thickness_per_m(const GlazeLayer& g) { return 1.0f / std::max(g.full_thickness_m, 1e-12f); }
+
+// The body colour seen through coverage g of the layer.
+inline glm::vec3 glazed_albedo(const glm::vec3& albedo, const GlazeLayer& glaze, float coverage) {
+  return glm::mix(albedo, glaze.color, glaze.opacity * coverage);
 }
 
 // --- Cook-Torrance, Eq. (1) -------------------------------------------------
@@ -163,6 +195,15 @@ inline glm::vec3 shade_cook_torrance(const glm::vec3& n, const glm::vec3& v, con
   return (diffuse + specular) * (kPi * light_color) * n_dot_l + ambient * albedo + reflection;
 }
 
+// The Cook-Torrance parameters under coverage g of the glaze (the albedo goes
+// through glazed_albedo separately, as the shader does).
+inline CookTorrance glazed(const CookTorrance& body, const GlazeLayer& glaze, float coverage) {
+  CookTorrance m = body;
+  m.f0 = glm::mix(body.f0, glaze.f0, coverage);
+  m.perceptual_roughness = glm::mix(body.perceptual_roughness, glaze.perceptual_roughness, coverage);
+  return m;
+}
+
 // An upper bound on shade_cook_torrance over all unit n, v, l: D <= 1/(pi alpha^2),
 // V n.l <= 0.5/alpha (the sqrt is >= alpha), F <= 1, plus diffuse and ambient
 // (light_max is the light's radiance scale, see shade_cook_torrance).
@@ -202,6 +243,17 @@ inline glm::vec3 shade_blinn_phong(const glm::vec3& n, const glm::vec3& v, const
   const float n_dot_h = saturate(glm::dot(n, h));
   const float specular = std::pow(n_dot_h, std::max(m.shininess, 1.0f)) * terminator(glm::dot(n, l));
   return light_color * (m.color * albedo * (m.k_a + m.k_d * n_dot_l) + m.specular_color * (m.k_s * specular));
+}
+
+// The Blinn-Phong parameters under coverage g of the glaze for a texel of
+// albedo `albedo`: the diffuse colour is the glazed body colour (and the
+// albedo to pass to shade_blinn_phong becomes 1), the highlight blends.
+inline BlinnPhong glazed(const BlinnPhong& body, const glm::vec3& albedo, const GlazeLayer& glaze, float coverage) {
+  BlinnPhong m = body;
+  m.color = glazed_albedo(body.color * albedo, glaze, coverage);
+  m.k_s = glm::mix(body.k_s, glaze.k_s, coverage);
+  m.shininess = glm::mix(body.shininess, glaze.shininess, coverage);
+  return m;
 }
 
 }  // namespace heritage::render::brdf

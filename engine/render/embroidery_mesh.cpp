@@ -24,37 +24,48 @@ float displacement_at(const engine::HoopSpec& hoop, const FabricDisplacement& fi
   return (1 - a) * (1 - b) * w(i, j) + a * (1 - b) * w(i + 1, j) + (1 - a) * b * w(i, j + 1) + a * b * w(i + 1, j + 1);
 }
 
-Mesh fabric_mesh(const engine::HoopSpec& hoop, int resolution, const FabricDisplacement& field) {
+void displace_fabric_vertices(const engine::HoopSpec& hoop, int resolution, const FabricDisplacement& field,
+                              std::vector<float>& heights, std::vector<Vertex>& vertices) {
   CHECK_GE(resolution, 2);
   const float r = static_cast<float>(hoop.radius_m);
   const glm::vec3 c(hoop.center_m);
   const int m = resolution + 1;
+  const auto count = static_cast<std::size_t>(m) * static_cast<std::size_t>(m);
+  CHECK_EQ(vertices.size(), count);
   const float step = 2.0f * r / static_cast<float>(resolution);
-  std::vector<float> height(static_cast<std::size_t>(m * m));
+  heights.resize(count);  // a no-op after the first call
   for (int j = 0; j < m; ++j)
     for (int i = 0; i < m; ++i)
-      height[static_cast<std::size_t>(j * m + i)] =
+      heights[static_cast<std::size_t>(j * m + i)] =
           displacement_at(hoop, field, {-r + static_cast<float>(i) * step, -r + static_cast<float>(j) * step});
   auto hgt = [&](int i, int j) {
     i = std::clamp(i, 0, m - 1);
     j = std::clamp(j, 0, m - 1);
-    return height[static_cast<std::size_t>(j * m + i)];
+    return heights[static_cast<std::size_t>(j * m + i)];
   };
-  Mesh mesh;
-  mesh.vertices.reserve(static_cast<std::size_t>(m * m));
   for (int j = 0; j < m; ++j) {
     for (int i = 0; i < m; ++i) {
       const float x = -r + static_cast<float>(i) * step, z = -r + static_cast<float>(j) * step;
       const float dhdx = (hgt(i + 1, j) - hgt(i - 1, j)) / (2.0f * step);
       const float dhdz = (hgt(i, j + 1) - hgt(i, j - 1)) / (2.0f * step);
-      Vertex v;
+      Vertex& v = vertices[static_cast<std::size_t>(j * m + i)];
       v.position_m = c + glm::vec3(x, hgt(i, j), z);
       v.normal = glm::normalize(glm::vec3(-dhdx, 1.0f, -dhdz));
       v.tangent = glm::normalize(glm::vec3(1.0f, dhdx, 0.0f));
       v.uv = {(x + r) / (2.0f * r), (r - z) / (2.0f * r)};
-      mesh.vertices.push_back(v);
     }
   }
+}
+
+Mesh fabric_mesh(const engine::HoopSpec& hoop, int resolution, const FabricDisplacement& field) {
+  CHECK_GE(resolution, 2);
+  const float r = static_cast<float>(hoop.radius_m);
+  const int m = resolution + 1;
+  const float step = 2.0f * r / static_cast<float>(resolution);
+  Mesh mesh;
+  mesh.vertices.resize(static_cast<std::size_t>(m * m));
+  std::vector<float> heights;
+  displace_fabric_vertices(hoop, resolution, field, heights, mesh.vertices);
   // Keep the quads that reach inside the inner radius; the ring hides the
   // jagged outline.
   const float keep = r + 1.5f * step;

@@ -36,6 +36,13 @@ float displacement_at(const engine::HoopSpec& hoop, const FabricDisplacement& fi
 // tangents follow the displaced surface.
 Mesh fabric_mesh(const engine::HoopSpec& hoop, int resolution, const FabricDisplacement& field = {});
 
+// Rewrites, in place, the vertices of a fabric_mesh(hoop, resolution) for a
+// new displacement field: positions, normals and tangents (uvs as built;
+// the index buffer is unchanged). `heights` is scratch, sized on the first
+// call and reused, so a caller that keeps it allocates nothing per frame.
+void displace_fabric_vertices(const engine::HoopSpec& hoop, int resolution, const FabricDisplacement& field,
+                              std::vector<float>& heights, std::vector<Vertex>& vertices);
+
 // Inner and outer rings (tori) clamping the fabric at the inner radius.
 Mesh hoop_rings_mesh(const engine::HoopSpec& hoop);
 

@@ -104,6 +104,40 @@ void set_material_uniforms(const ShaderProgram& program, const MaterialShading& 
   }
 }
 
+namespace {
+constexpr float kMaxGlazeShininess = 1000.0f;
+}
+
+brdf::GlazeLayer glaze_layer_from(const brdf::CookTorrance& glaze_material, float full_thickness_m) {
+  brdf::GlazeLayer g;
+  g.color = glaze_material.albedo;
+  g.f0 = glaze_material.f0;
+  g.perceptual_roughness = glaze_material.perceptual_roughness;
+  const auto bp = std::get<brdf::BlinnPhong>(convert_shading(glaze_material, ShadingModel::blinn_phong));
+  g.k_s = bp.k_s;
+  // A glossy glaze maps to s in the tens of thousands (r = 0.08: 4.9e4).
+  // Beyond ~1000 the lobe is under a pixel at viewing distance anyway, and
+  // fp32 pow(n.h, s) loses accuracy in proportion to s (llvmpipe: 4e-4 at
+  // 4.9e4), so the ablation twin stops there.
+  g.shininess = std::min(bp.shininess, kMaxGlazeShininess);
+  g.full_thickness_m = full_thickness_m;
+  return g;
+}
+
+void set_glaze_uniforms(const ShaderProgram& program, const brdf::GlazeLayer& glaze) {
+  CHECK(program.variant().has(ShaderVariant::kGlazeMap));
+  program.set("u_glaze_color", glaze.color);
+  program.set("u_glaze_opacity", glaze.opacity);
+  program.set("u_glaze_inv_full_thickness_per_m", brdf::inv_full_thickness_per_m(glaze));
+  if (model_of(program.variant()) == ShadingModel::cook_torrance) {
+    program.set("u_glaze_f0", glaze.f0);
+    program.set("u_glaze_roughness", glaze.perceptual_roughness);
+  } else {
+    program.set("u_glaze_ks", glaze.k_s);
+    program.set("u_glaze_shininess", glaze.shininess);
+  }
+}
+
 void set_light_uniforms(const ShaderProgram& program, const LightSetup& light) {
   program.set("u_light_direction_world", light.direction_world);
   program.set("u_light_color", light.color);

@@ -31,6 +31,14 @@ struct LightSetup {
   glm::vec3 env_ground{0.0f};                   // linear RGB, reflected from below
 };
 
+// A glaze layer from the glaze material's Cook-Torrance parameters and the
+// task's target thickness (a full layer); the Blinn-Phong twin's highlight
+// maps from it as convert_shading() does.
+brdf::GlazeLayer glaze_layer_from(const brdf::CookTorrance& glaze_material, float full_thickness_m);
+
+// Sets the u_glaze_* uniforms of a GLAZE_MAP program (Cook-Torrance or Blinn-Phong).
+void set_glaze_uniforms(const ShaderProgram& program, const brdf::GlazeLayer& glaze);
+
 // Sets the u_ct_*/u_kk_*/u_bp_* uniforms; CHECKs that the program's model matches.
 void set_material_uniforms(const ShaderProgram& program, const MaterialShading& shading);
 void set_light_uniforms(const ShaderProgram& program, const LightSetup& light);

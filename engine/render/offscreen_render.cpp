@@ -13,6 +13,9 @@ SceneDynamics dynamics_from_snapshot(const engine::Snapshot& snapshot) {
   d.tool_m = snapshot.tool_m;
   d.fabric.nodes_per_side = snapshot.fabric_nodes_per_side;
   d.fabric.displacement_m = snapshot.fabric_displacement_m;
+  d.glaze_width = snapshot.glaze_width;
+  d.glaze_height = snapshot.glaze_height;
+  d.glaze_thickness_m = snapshot.glaze_thickness_m;
   return d;
 }
 

@@ -42,8 +42,10 @@ struct RenderedImage {
   std::optional<double> gpu_surface_ms;   // GL_TIME_ELAPSED of the (last) surface pass
 };
 
-// The engine snapshot's fields the picture uses. The fabric span points into
-// the snapshot, which must outlive the returned value.
+// The engine snapshot's fields the picture uses. The fabric and glaze spans
+// point into the snapshot, which must outlive the returned value. (A window
+// that draws every frame builds its Renderer once and calls
+// Renderer::update(snapshot) instead.)
 SceneDynamics dynamics_from_snapshot(const engine::Snapshot& snapshot);
 
 // The camera and light a request resolves to for a scene (defaults per kind).

@@ -106,6 +106,26 @@ RenderScene build_render_scene(const engine::Scene& scene, const SceneDynamics& 
         porcelain = glm::vec3(ct->base_color_linear);
     }
     bm.albedo_map = blue_and_white_pattern(options.albedo_width, options.albedo_height, porcelain, cobalt);
+    // The glaze being applied, over the pattern: its look from the glaze
+    // material, a full layer at the task's target thickness.
+    if (scene.glazing) {
+      brdf::CookTorrance glaze_material;
+      if (const engine::Material* g = scene.find_material(scene.glazing->glaze_material)) {
+        const MaterialShading gs = shading_from_scene(g->shading);
+        glaze_material = std::get<brdf::CookTorrance>(convert_shading(gs, ShadingModel::cook_torrance));
+      }
+      RenderGlaze glaze;
+      glaze.layer = glaze_layer_from(glaze_material, static_cast<float>(scene.glazing->target_thickness_m));
+      glaze.width = scene.glazing->map_width;
+      glaze.height = scene.glazing->map_height;
+      const auto texels = static_cast<std::size_t>(glaze.width) * static_cast<std::size_t>(glaze.height);
+      if (dynamics.glaze_width == glaze.width && dynamics.glaze_height == glaze.height &&
+          dynamics.glaze_thickness_m.size() == texels)
+        glaze.thickness_m.assign(dynamics.glaze_thickness_m.begin(), dynamics.glaze_thickness_m.end());
+      else
+        glaze.thickness_m.assign(texels, 0.0f);
+      bm.glaze = std::move(glaze);
+    }
     std::visit(
         [](auto& s) {
           using T = std::decay_t<decltype(s)>;
@@ -120,6 +140,7 @@ RenderScene build_render_scene(const engine::Scene& scene, const SceneDynamics& 
     obj.mesh = vase_mesh(vase, options.vase);
     obj.model = vase_model_matrix(vase, dynamics.vase_angle_rad);
     obj.material = body;
+    rs.vase_base_center_m = vase.base_center_m;
     const Bounds b = bounds(obj.mesh);
     rs.focus_m = glm::vec3(obj.model * glm::vec4(b.center(), 1.0f));
     rs.focus_radius_m = b.radius();
@@ -133,7 +154,7 @@ RenderScene build_render_scene(const engine::Scene& scene, const SceneDynamics& 
     table.role = ObjectRole::turntable;
     table.mesh = turntable_mesh(vase);
     table.model = vase_model_matrix(vase, dynamics.vase_angle_rad);
-    table.material = add_material(rs, RenderMaterial{"turntable", wood, std::nullopt, std::nullopt});
+    table.material = add_material(rs, RenderMaterial{"turntable", wood, std::nullopt, std::nullopt, std::nullopt});
     rs.objects.push_back(std::move(table));
 
     // The brush rests against the belly, on the camera's side.
@@ -150,6 +171,8 @@ RenderScene build_render_scene(const engine::Scene& scene, const SceneDynamics& 
   if (scene.hoop) {
     const engine::HoopSpec& hoop = *scene.hoop;
     rs.has_hoop = true;
+    rs.hoop = hoop;
+    rs.fabric_resolution = options.fabric_resolution;
     const std::size_t fabric = add_scene_material(rs, scene, hoop.fabric_material);
     std::vector<engine::tasks::StencilTarget> stencil;
     double spacing = 0.003;
@@ -181,7 +204,7 @@ RenderScene build_render_scene(const engine::Scene& scene, const SceneDynamics& 
       brdf::CookTorrance wood;
       wood.albedo = glm::vec3(0.4f, 0.25f, 0.12f);
       wood.perceptual_roughness = 0.5f;
-      rings.material = add_material(rs, RenderMaterial{"hoop_rings", wood, std::nullopt, std::nullopt});
+      rings.material = add_material(rs, RenderMaterial{"hoop_rings", wood, std::nullopt, std::nullopt, std::nullopt});
     }
     rs.objects.push_back(std::move(rings));
 
@@ -191,13 +214,14 @@ RenderScene build_render_scene(const engine::Scene& scene, const SceneDynamics& 
     tool_tilt = 0.35;
   }
 
+  rs.tool_tilt_rad = tool_tilt;
   for (ToolPart& part : tool_parts(scene.tool)) {
     RenderObject obj;
     obj.name = part.name;
     obj.role = ObjectRole::tool;
     obj.mesh = std::move(part.mesh);
     obj.model = tool_model_matrix(dynamics.tool_m.value_or(tool_rest), tool_tilt);
-    obj.material = add_material(rs, RenderMaterial{part.name, part.shading, std::nullopt, std::nullopt});
+    obj.material = add_material(rs, RenderMaterial{part.name, part.shading, std::nullopt, std::nullopt, std::nullopt});
     rs.objects.push_back(std::move(obj));
   }
   return rs;

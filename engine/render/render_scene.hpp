@@ -9,6 +9,7 @@
 #include <glm/glm.hpp>
 
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -21,12 +22,24 @@
 
 namespace heritage::render {
 
+// The glaze layer on a glazing scene's vase body: its look (from the task's
+// glaze material, a full layer at the task's target thickness) and the
+// engine's thickness map (GlazingTaskSpec::map_width x map_height, the
+// layout of engine::Snapshot::glaze_thickness_m).
+struct RenderGlaze {
+  brdf::GlazeLayer layer;
+  int width = 0;
+  int height = 0;
+  std::vector<float> thickness_m;  // [m] row-major (v * width + u): the first frame's thickness
+};
+
 struct RenderMaterial {
   std::string name;
   MaterialShading shading;
   std::optional<RgbaImage> albedo_map;  // sRGB, multiplies the material colour
   std::optional<ThreadMap> thread_map;  // thread tangents and shade
-  MaterialFeatures features() const { return {albedo_map.has_value(), thread_map.has_value()}; }
+  std::optional<RenderGlaze> glaze;     // the glaze layer (Cook-Torrance and Blinn-Phong draw it)
+  MaterialFeatures features() const { return {albedo_map.has_value(), thread_map.has_value(), glaze.has_value()}; }
 };
 
 enum class ObjectRole { vase, turntable, fabric, hoop_rings, tool };
@@ -45,6 +58,11 @@ struct SceneDynamics {
   double vase_angle_rad = 0.0;      // turntable angle
   std::optional<glm::dvec3> tool_m;  // device point; absent: a resting pose near the task
   FabricDisplacement fabric;         // empty: flat
+  // The glaze thickness map (engine::Snapshot's layout); empty or of another
+  // size than the scene's glazing map: no glaze yet.
+  int glaze_width = 0;
+  int glaze_height = 0;
+  std::span<const float> glaze_thickness_m;
 };
 
 struct RenderSceneOptions {
@@ -64,6 +82,11 @@ struct RenderScene {
   float focus_radius_m = 0.1f;  // what it should frame
   bool has_vase = false;
   bool has_hoop = false;
+  // What Renderer::update() needs to redo the dynamic parts from a snapshot.
+  double tool_tilt_rad = 0.35;          // the tool's fixed tilt (tool_model_matrix)
+  glm::dvec3 vase_base_center_m{0.0};   // vase and turntable pivot (when has_vase)
+  std::optional<engine::HoopSpec> hoop;  // the fabric's hoop (when has_hoop)
+  int fabric_resolution = 0;            // quads per side the fabric mesh was built with
 };
 
 // The scene's shading parameters for a material as the renderer's

@@ -49,7 +49,7 @@ class ShaderCache {
   std::vector<ShaderVariant> compiled() const;
 
  private:
-  std::map<std::uint8_t, std::unique_ptr<ShaderProgram>> programs_;
+  std::map<ShaderVariant::Key, std::unique_ptr<ShaderProgram>> programs_;
 };
 
 }  // namespace heritage::render

@@ -39,6 +39,7 @@ std::string variant_defines(ShaderVariant v) {
   if (v.has(ShaderVariant::kTangentMap)) out += "#define TANGENT_MAP\n";
   if (v.has(ShaderVariant::kLinearOutput)) out += "#define LINEAR_OUTPUT\n";
   if (v.has(ShaderVariant::kProbe)) out += "#define PROBE\n";
+  if (v.has(ShaderVariant::kGlazeMap)) out += "#define GLAZE_MAP\n";
   return out;
 }
 
@@ -48,6 +49,7 @@ std::string variant_name(ShaderVariant v) {
   if (v.has(ShaderVariant::kTangentMap)) out += "+tangent_map";
   if (v.has(ShaderVariant::kLinearOutput)) out += "+linear_output";
   if (v.has(ShaderVariant::kProbe)) out += "+probe";
+  if (v.has(ShaderVariant::kGlazeMap)) out += "+glaze_map";
   return out;
 }
 

@@ -18,23 +18,25 @@ const char* to_string(ShadingModel model);
 bool parse_shading_model(std::string_view text, ShadingModel& out);
 
 struct ShaderVariant {
-  static constexpr std::uint8_t kCookTorrance = 1u << 0;
-  static constexpr std::uint8_t kKajiyaKay = 1u << 1;
-  static constexpr std::uint8_t kBlinnPhong = 1u << 2;
-  static constexpr std::uint8_t kModelMask = kCookTorrance | kKajiyaKay | kBlinnPhong;
-  static constexpr std::uint8_t kAlbedoMap = 1u << 3;     // sample an sRGB albedo texture
-  static constexpr std::uint8_t kTangentMap = 1u << 4;    // sample the per-texel thread map
-  static constexpr std::uint8_t kLinearOutput = 1u << 5;  // float target: no clamp, no sRGB
-  static constexpr std::uint8_t kProbe = 1u << 6;         // the per-pixel-vector test pass
-  static constexpr std::uint8_t kAllBits = 0x7f;
+  using Key = std::uint16_t;
+  static constexpr Key kCookTorrance = 1u << 0;
+  static constexpr Key kKajiyaKay = 1u << 1;
+  static constexpr Key kBlinnPhong = 1u << 2;
+  static constexpr Key kModelMask = kCookTorrance | kKajiyaKay | kBlinnPhong;
+  static constexpr Key kAlbedoMap = 1u << 3;     // sample an sRGB albedo texture
+  static constexpr Key kTangentMap = 1u << 4;    // sample the per-texel thread map
+  static constexpr Key kLinearOutput = 1u << 5;  // float target: no clamp, no sRGB
+  static constexpr Key kProbe = 1u << 6;         // the per-pixel-vector test pass
+  static constexpr Key kGlazeMap = 1u << 7;      // the glaze thickness layer (Cook-Torrance, Blinn-Phong)
+  static constexpr Key kAllBits = 0xff;
 
-  std::uint8_t key = 0;
+  Key key = 0;
 
-  constexpr bool has(std::uint8_t bits) const { return (key & bits) == bits; }
+  constexpr bool has(Key bits) const { return (key & bits) == bits; }
   friend constexpr bool operator==(ShaderVariant, ShaderVariant) = default;
 };
 
-constexpr std::uint8_t model_bit(ShadingModel model) {
+constexpr ShaderVariant::Key model_bit(ShadingModel model) {
   switch (model) {
     case ShadingModel::cook_torrance: return ShaderVariant::kCookTorrance;
     case ShadingModel::kajiya_kay: return ShaderVariant::kKajiyaKay;
@@ -45,7 +47,7 @@ constexpr std::uint8_t model_bit(ShadingModel model) {
 
 // Exactly one model bit, and nothing outside the defined bits.
 constexpr bool is_valid(ShaderVariant v) {
-  const std::uint8_t m = v.key & ShaderVariant::kModelMask;
+  const ShaderVariant::Key m = v.key & ShaderVariant::kModelMask;
   return (v.key & ~ShaderVariant::kAllBits) == 0 &&
          (m == ShaderVariant::kCookTorrance || m == ShaderVariant::kKajiyaKay || m == ShaderVariant::kBlinnPhong);
 }
@@ -60,27 +62,35 @@ constexpr ShadingModel model_of(ShaderVariant v) {
 struct MaterialFeatures {
   bool albedo_map = false;
   bool thread_map = false;
+  bool glaze_map = false;  // a glaze thickness texture (the vase body in a glazing scene)
 };
 
 // Drops the bits a material does not use. The probe pass reads its inputs
-// from textures of its own and never samples the material's maps. Pure and
-// constexpr, so the filtering itself is tested at compile time.
+// from textures of its own and never samples the material's maps (its glaze
+// bit means "apply the glaze term to the probe's coverage input"). Kajiya-Kay
+// has no body albedo for a glaze to cover, so it never takes the glaze bit.
+// Pure and constexpr, so the filtering itself is tested at compile time.
 constexpr ShaderVariant filter_variant(ShaderVariant v, MaterialFeatures features) {
-  std::uint8_t key = v.key;
+  ShaderVariant::Key key = v.key;
   if (!features.albedo_map || (key & ShaderVariant::kProbe)) key &= ~ShaderVariant::kAlbedoMap;
   if (!features.thread_map || (key & ShaderVariant::kProbe)) key &= ~ShaderVariant::kTangentMap;
+  if ((!features.glaze_map && !(key & ShaderVariant::kProbe)) || (key & ShaderVariant::kKajiyaKay))
+    key &= ~ShaderVariant::kGlazeMap;
   return ShaderVariant{key};
 }
 
 constexpr ShaderVariant make_variant(ShadingModel model, MaterialFeatures features, bool linear_output = false) {
-  std::uint8_t key = model_bit(model) | ShaderVariant::kAlbedoMap | ShaderVariant::kTangentMap;
+  ShaderVariant::Key key = model_bit(model) | ShaderVariant::kAlbedoMap | ShaderVariant::kTangentMap |
+                           ShaderVariant::kGlazeMap;
   if (linear_output) key |= ShaderVariant::kLinearOutput;
   return filter_variant(ShaderVariant{key}, features);
 }
 
-constexpr ShaderVariant make_probe_variant(ShadingModel model, bool linear_output) {
-  return ShaderVariant{static_cast<std::uint8_t>(model_bit(model) | ShaderVariant::kProbe |
-                                                 (linear_output ? ShaderVariant::kLinearOutput : 0))};
+constexpr ShaderVariant make_probe_variant(ShadingModel model, bool linear_output, bool glaze = false) {
+  const ShaderVariant::Key key = model_bit(model) | ShaderVariant::kProbe |
+                                 (linear_output ? ShaderVariant::kLinearOutput : 0) |
+                                 (glaze ? ShaderVariant::kGlazeMap : 0);
+  return filter_variant(ShaderVariant{key}, {});
 }
 
 // The GLSL #define lines for a variant, e.g. "#define KAJIYA_KAY\n#define TANGENT_MAP\n".

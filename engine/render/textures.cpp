@@ -151,4 +151,23 @@ GlTexture upload_thread_map(const ThreadMap& map) {
   return tex;
 }
 
+GlTexture upload_glaze_map(int width, int height, std::span<const float> thickness_m) {
+  CHECK_GT(width, 0);
+  CHECK_GT(height, 0);
+  GlTexture tex = GlTexture::create();
+  glTextureStorage2D(tex.get(), 1, GL_R32F, width, height);
+  update_glaze_map(tex, width, height, thickness_m);
+  glTextureParameteri(tex.get(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTextureParameteri(tex.get(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTextureParameteri(tex.get(), GL_TEXTURE_WRAP_S, GL_REPEAT);
+  glTextureParameteri(tex.get(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  return tex;
+}
+
+void update_glaze_map(const GlTexture& texture, int width, int height, std::span<const float> thickness_m) {
+  CHECK_EQ(thickness_m.size(), static_cast<std::size_t>(width) * static_cast<std::size_t>(height));
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  glTextureSubImage2D(texture.get(), 0, 0, 0, width, height, GL_RED, GL_FLOAT, thickness_m.data());
+}
+
 }  // namespace heritage::render

@@ -8,6 +8,7 @@
 #include <glm/glm.hpp>
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "engine/render/gl_handle.hpp"
@@ -45,5 +46,12 @@ GlTexture upload_srgb_texture(const RgbaImage& image);
 // over large footprints is what cancels crossing threads to zero length,
 // which the shader handles, but a mip chain would do it everywhere).
 GlTexture upload_thread_map(const ThreadMap& map);
+
+// The glaze thickness map [m] (row-major, row 0 at v = 0: engine::Snapshot's
+// layout) as R32F with bilinear filtering, repeat around the vase (u) and
+// clamped along the profile (v). update_glaze_map() rewrites all texels in
+// place with glTextureSubImage2D (no reallocation).
+GlTexture upload_glaze_map(int width, int height, std::span<const float> thickness_m);
+void update_glaze_map(const GlTexture& texture, int width, int height, std::span<const float> thickness_m);
 
 }  // namespace heritage::render

@@ -45,7 +45,11 @@ Mesh vase_mesh(const engine::VaseSpec& vase, const VaseMeshOptions& options) {
 }
 
 glm::mat4 vase_model_matrix(const engine::VaseSpec& vase, double turntable_angle_rad) {
-  const glm::vec3 base(vase.base_center_m);
+  return vase_model_matrix(vase.base_center_m, turntable_angle_rad);
+}
+
+glm::mat4 vase_model_matrix(const glm::dvec3& base_center_m, double turntable_angle_rad) {
+  const glm::vec3 base(base_center_m);
   // A right-handed turn about +y takes +z toward +x; the scene's positive
   // angle takes +x toward +z, hence the minus.
   return glm::translate(glm::mat4(1.0f), base) *

@@ -26,6 +26,7 @@ Mesh vase_mesh(const engine::VaseSpec& vase, const VaseMeshOptions& options = {}
 // Vase frame to scene frame: the base centre, turned by the turntable angle
 // (> 0 turns +x toward +z, as the scene defines it).
 glm::mat4 vase_model_matrix(const engine::VaseSpec& vase, double turntable_angle_rad);
+glm::mat4 vase_model_matrix(const glm::dvec3& base_center_m, double turntable_angle_rad);
 
 // The turntable under the vase: a low disc in the vase frame.
 Mesh turntable_mesh(const engine::VaseSpec& vase);

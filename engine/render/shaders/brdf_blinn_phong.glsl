@@ -8,12 +8,26 @@ uniform float u_bp_kd;             // diffuse coefficient
 uniform float u_bp_ks;             // specular coefficient
 uniform float u_bp_shininess;      // exponent s (> 0)
 
-vec3 shade_blinn_phong(vec3 n, vec3 v, vec3 l, vec3 albedo, vec3 light_color) {
+#ifdef GLAZE_MAP
+uniform float u_glaze_ks;         // a full glaze layer's highlight strength
+uniform float u_glaze_shininess;  // a full glaze layer's exponent
+
+// The body under coverage g of the glaze (brdf::glazed for Blinn-Phong).
+void glaze_blinn_phong(float coverage, inout vec3 diffuse_color, inout float ks, inout float shininess) {
+  diffuse_color = mix(diffuse_color, u_glaze_color, u_glaze_opacity * coverage);
+  ks = mix(ks, u_glaze_ks, coverage);
+  shininess = mix(shininess, u_glaze_shininess, coverage);
+}
+#endif
+
+// diffuse_color: u_bp_color times the albedo (and glazed); ks, shininess:
+// u_bp_ks and u_bp_shininess (or their glazed blend).
+vec3 shade_blinn_phong(vec3 n, vec3 v, vec3 l, vec3 diffuse_color, float ks, float shininess, vec3 light_color) {
   vec3 h = safe_normalize(l + v, n);  // l = -v has no half vector
   // Clamp: below the horizon a negative n.l must not subtract light, and
   // pow() of a negative base is undefined (s >= 1 keeps a zero base defined).
   float n_dot_l = saturate(dot(n, l));
   float n_dot_h = saturate(dot(n, h));
-  float specular = pow(n_dot_h, max(u_bp_shininess, 1.0)) * terminator(dot(n, l));
-  return light_color * (u_bp_color * albedo * (u_bp_ka + u_bp_kd * n_dot_l) + u_bp_specular_color * (u_bp_ks * specular));
+  float specular = pow(n_dot_h, max(shininess, 1.0)) * terminator(dot(n, l));
+  return light_color * (diffuse_color * (u_bp_ka + u_bp_kd * n_dot_l) + u_bp_specular_color * (ks * specular));
 }

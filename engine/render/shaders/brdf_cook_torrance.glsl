@@ -5,6 +5,17 @@
 uniform vec3 u_ct_albedo;        // linear RGB body colour (times the albedo map)
 uniform vec3 u_ct_f0;            // reflectance at normal incidence; 0.04 for a glaze
 uniform float u_ct_roughness;    // perceptual roughness r; alpha = r^2
+#ifdef GLAZE_MAP
+uniform vec3 u_glaze_f0;          // a full glaze layer's f0
+uniform float u_glaze_roughness;  // a full glaze layer's perceptual roughness
+
+// The body under coverage g of the glaze (brdf::glazed, brdf::glazed_albedo).
+void glaze_cook_torrance(float coverage, inout vec3 albedo, inout vec3 f0, inout float roughness) {
+  albedo = mix(albedo, u_glaze_color, u_glaze_opacity * coverage);
+  f0 = mix(f0, u_glaze_f0, coverage);
+  roughness = mix(roughness, u_glaze_roughness, coverage);
+}
+#endif
 
 float ggx_distribution(float alpha, float n_dot_h, vec3 n, vec3 h) {
   // 1 - (n.h)^2 as |n x h|^2: the subtraction cancels near the highlight in
@@ -38,8 +49,8 @@ vec3 environment(vec3 r, vec3 sky, vec3 ground) { return mix(ground, sky, satura
 // unit vectors (l towards the light). light_color is the radiance a white
 // Lambertian surface facing the light reflects (irradiance / pi), the scale
 // Eq. (2) and Blinn-Phong use too, hence the factor pi on the BRDF.
-vec3 shade_cook_torrance(vec3 n, vec3 v, vec3 l, vec3 albedo, vec3 light_color, vec3 ambient, vec3 env_sky,
-                         vec3 env_ground) {
+vec3 shade_cook_torrance(vec3 n, vec3 v, vec3 l, vec3 albedo, vec3 f0, float roughness, vec3 light_color,
+                         vec3 ambient, vec3 env_sky, vec3 env_ground) {
   vec3 h = safe_normalize(l + v, n);  // l = -v has no half vector
   // |n.v| keeps back-facing interpolated normals from zeroing the lobe; the
   // offset keeps V finite at grazing view.
@@ -49,14 +60,14 @@ vec3 shade_cook_torrance(vec3 n, vec3 v, vec3 l, vec3 albedo, vec3 light_color, 
   float n_dot_l = saturate(dot(n, l));
   float n_dot_h = saturate(dot(n, h));
   float v_dot_h = saturate(dot(v, h));
-  float r = max(u_ct_roughness, MIN_PERCEPTUAL_ROUGHNESS);
+  float r = max(roughness, MIN_PERCEPTUAL_ROUGHNESS);
   float alpha = r * r;
   float d = ggx_distribution(alpha, n_dot_h, n, h);
   float vis = smith_ggx_correlated_visibility(alpha, n_dot_v, n_dot_l);
-  vec3 f = schlick_fresnel(u_ct_f0, v_dot_h);
+  vec3 f = schlick_fresnel(f0, v_dot_h);
   vec3 specular = d * vis * f;
   vec3 diffuse = (vec3(1.0) - f) * albedo * (1.0 / PI);
-  vec3 reflection = schlick_fresnel(u_ct_f0, saturate(dot(n, v))) * environment(reflect(-v, n), env_sky, env_ground) *
+  vec3 reflection = schlick_fresnel(f0, saturate(dot(n, v))) * environment(reflect(-v, n), env_sky, env_ground) *
                     (1.0 - min(r, 1.0));
   return (diffuse + specular) * (PI * light_color) * n_dot_l + ambient * albedo + reflection;
 }

@@ -15,6 +15,12 @@ const float MIN_LENGTH_SQ = 1e-12;
 // discontinuity at the horizon.
 const float TERMINATOR_WIDTH = 0.1;
 
+#ifdef GLAZE_MAP
+// The glaze layer shared by both models that take it (brdf::GlazeLayer).
+uniform vec3 u_glaze_color;                    // linear RGB of a full layer
+uniform float u_glaze_opacity;                 // fraction of the body colour a full layer hides
+uniform float u_glaze_inv_full_thickness_per_m;  // 1 / thickness of a full layer [1/m]
+#endif
 
 float saturate(float x) { return clamp(x, 0.0, 1.0); }
 
@@ -39,6 +45,12 @@ vec3 any_orthogonal(vec3 n) {
   float b = n.x * n.y * a;
   return vec3(1.0 + s * n.x * n.x * a, s * b, -s * n.x);
 }
+
+#ifdef GLAZE_MAP
+// Coverage in [0, 1] from a thickness [m]: saturate also keeps a negative or
+// overshooting texel (filtering, a mid-write snapshot) from extrapolating.
+float glaze_coverage(float thickness_m) { return saturate(thickness_m * u_glaze_inv_full_thickness_per_m); }
+#endif
 
 // x^5 by multiplication: pow(0, 5) is undefined in GLSL.
 float pow5(float x) {

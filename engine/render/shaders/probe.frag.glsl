@@ -6,7 +6,7 @@ uniform sampler2D u_probe_n;     // xyz: normal
 uniform sampler2D u_probe_v;     // xyz: towards the viewer
 uniform sampler2D u_probe_l;     // xyz: towards the light
 uniform sampler2D u_probe_t;     // xyz: geometric tangent
-uniform sampler2D u_probe_code;  // xy: thread-map code (cos 2t, sin 2t); z: thread shade
+uniform sampler2D u_probe_code;  // xy: thread-map code (cos 2t, sin 2t); z: thread shade; w: glaze thickness [m]
 uniform vec3 u_light_color;
 uniform vec3 u_ambient_color;
 uniform vec3 u_env_sky;     // linear RGB, the environment above the horizon
@@ -20,15 +20,30 @@ void main() {
   vec3 v = texelFetch(u_probe_v, p, 0).xyz;
   vec3 l = texelFetch(u_probe_l, p, 0).xyz;
   vec3 tg = texelFetch(u_probe_t, p, 0).xyz;
-  vec3 code = texelFetch(u_probe_code, p, 0).xyz;
+  vec4 code = texelFetch(u_probe_code, p, 0);
+#ifdef GLAZE_MAP
+  float glaze = glaze_coverage(code.w);
+#endif
 #if defined(COOK_TORRANCE)
-  vec3 radiance = shade_cook_torrance(n, v, l, u_ct_albedo * code.z, u_light_color, u_ambient_color, u_env_sky,
-                                         u_env_ground);
+  vec3 ct_albedo = u_ct_albedo * code.z;
+  vec3 f0 = u_ct_f0;
+  float roughness = u_ct_roughness;
+#ifdef GLAZE_MAP
+  glaze_cook_torrance(glaze, ct_albedo, f0, roughness);
+#endif
+  vec3 radiance = shade_cook_torrance(n, v, l, ct_albedo, f0, roughness, u_light_color, u_ambient_color, u_env_sky,
+                                      u_env_ground);
 #elif defined(KAJIYA_KAY)
   vec3 t = thread_tangent(n, tg, decode_thread_tangent(code.xy));
   vec3 radiance = shade_kajiya_kay(n, v, l, t, code.z, u_light_color);
 #else
-  vec3 radiance = shade_blinn_phong(n, v, l, vec3(code.z), u_light_color);
+  vec3 diffuse_color = u_bp_color * vec3(code.z);
+  float ks = u_bp_ks;
+  float shininess = u_bp_shininess;
+#ifdef GLAZE_MAP
+  glaze_blinn_phong(glaze, diffuse_color, ks, shininess);
+#endif
+  vec3 radiance = shade_blinn_phong(n, v, l, diffuse_color, ks, shininess, u_light_color);
 #endif
   o_color = encode_output(radiance);
 }

@@ -98,10 +98,36 @@ std::vector<ProbeInput> sweep() {
     in.shade = u(rng);
     out.push_back(in);
   }
+  // Glaze thickness (read by the glaze variants only): none, thin, exactly a
+  // full layer, past it, negative (filtering overshoot) and random, in turn.
+  const float thickness[] = {0.0f, 2.5e-5f, 1e-4f, 3e-4f, -1e-5f};
+  for (std::size_t i = 0; i < out.size(); ++i)
+    out[i].glaze_thickness_m = i % 6 < 5 ? thickness[i % 6] : 1.2e-4f * u(rng);
   return out;
 }
 
-float bound_of(const MaterialShading& m, const LightSetup& light) {
+float bound_of(const MaterialShading& m, const LightSetup& light, const brdf::GlazeLayer* glaze = nullptr);
+
+brdf::GlazeLayer test_glaze() {
+  brdf::CookTorrance g;
+  g.albedo = glm::vec3(0.05f, 0.09f, 0.45f);
+  g.f0 = glm::vec3(0.05f);
+  g.perceptual_roughness = 0.08f;
+  return glaze_layer_from(g, 1e-4f);
+}
+
+float bound_of(const MaterialShading& m, const LightSetup& light, const brdf::GlazeLayer* glaze) {
+  // Under a glaze every parameter lies between the body's and a full
+  // layer's, and each bound is monotone in each: the larger end bounds it.
+  if (glaze) {
+    if (const auto* ct = std::get_if<brdf::CookTorrance>(&m)) {
+      brdf::CookTorrance full = brdf::glazed(*ct, *glaze, 1.0f);
+      full.albedo = brdf::glazed_albedo(ct->albedo, *glaze, 1.0f);
+      return std::max(bound_of(m, light), bound_of(full, light));
+    }
+    const auto& bp = std::get<brdf::BlinnPhong>(m);
+    return std::max(bound_of(m, light), bound_of(brdf::glazed(bp, glm::vec3(1.0f), *glaze, 1.0f), light));
+  }
   const float lmax = std::max({light.color.r, light.color.g, light.color.b});
   if (const auto* ct = std::get_if<brdf::CookTorrance>(&m))
     return brdf::cook_torrance_bound(*ct, std::max({ct->albedo.r, ct->albedo.g, ct->albedo.b}), lmax,
@@ -144,6 +170,17 @@ std::vector<std::pair<std::string, MaterialShading>> materials() {
   return out;
 }
 
+// Every material, and the Cook-Torrance and Blinn-Phong ones again under the
+// glaze layer (named "+glaze"), at a body roughness/shininess the glaze
+// differs from.
+std::vector<std::pair<std::string, MaterialShading>> glazed_and_bare(
+    std::vector<std::pair<std::string, MaterialShading>> in) {
+  std::vector<std::pair<std::string, MaterialShading>> out = in;
+  for (const auto& [name, m] : in)
+    if (model_of(m) != ShadingModel::kajiya_kay) out.emplace_back(name + "+glaze", m);
+  return out;
+}
+
 LightSetup test_light() {
   LightSetup light;
   light.color = glm::vec3(1.0f, 0.95f, 0.9f);
@@ -157,14 +194,16 @@ TEST_F(GpuVsCpuTest, FloatFramebufferMatchesReferenceWithinMeasuredResidual) {
   ShaderCache cache;
   const std::vector<ProbeInput> inputs = sweep();
   const LightSetup light = test_light();
-  for (const auto& [name, shading] : materials()) {
-    auto gpu = run_probe(cache, shading, light, inputs, 128, /*linear_output=*/true);
+  const brdf::GlazeLayer glaze_layer = test_glaze();
+  for (const auto& [name, shading] : glazed_and_bare(materials())) {
+    const brdf::GlazeLayer* glaze = name.find("+glaze") != std::string::npos ? &glaze_layer : nullptr;
+    auto gpu = run_probe(cache, shading, light, inputs, 128, /*linear_output=*/true, glaze);
     ASSERT_TRUE(gpu.ok()) << gpu.error().message();
-    const float bound = bound_of(shading, light);
+    const float bound = bound_of(shading, light, glaze);
     double worst = 0.0;
     std::size_t worst_at = 0;
     for (std::size_t i = 0; i < inputs.size(); ++i) {
-      const glm::vec3 ref = reference_probe(shading, light, inputs[i]);
+      const glm::vec3 ref = reference_probe(shading, light, inputs[i], glaze);
       const glm::vec3 got = (*gpu)[i];
       for (int c = 0; c < 3; ++c) {
         ASSERT_TRUE(std::isfinite(got[c])) << name << " input " << i;
@@ -192,12 +231,14 @@ TEST_F(GpuVsCpuTest, EightBitSrgbMatchesWithinTwoCodes) {
   ShaderCache cache;
   const std::vector<ProbeInput> inputs = sweep();
   const LightSetup light = test_light();
-  for (const auto& [name, shading] : materials()) {
-    auto gpu = run_probe(cache, shading, light, inputs, 128, /*linear_output=*/false);
+  const brdf::GlazeLayer glaze_layer = test_glaze();
+  for (const auto& [name, shading] : glazed_and_bare(materials())) {
+    const brdf::GlazeLayer* glaze = name.find("+glaze") != std::string::npos ? &glaze_layer : nullptr;
+    auto gpu = run_probe(cache, shading, light, inputs, 128, /*linear_output=*/false, glaze);
     ASSERT_TRUE(gpu.ok()) << gpu.error().message();
     int worst = 0;
     for (std::size_t i = 0; i < inputs.size(); ++i) {
-      const glm::vec3 ref = brdf::srgb_encode(reference_probe(shading, light, inputs[i]));
+      const glm::vec3 ref = brdf::srgb_encode(reference_probe(shading, light, inputs[i], glaze));
       for (int c = 0; c < 3; ++c) {
         const int want = static_cast<int>(std::lround(ref[c] * 255.0f));
         const int got = static_cast<int>(std::lround((*gpu)[i][c] * 255.0f));

@@ -150,11 +150,12 @@ TEST_F(RendererVariantTest, CompilesOnlyTheVariantsTheSceneUses) {
   struct Case {
     const char* file;
     std::optional<ShadingModel> override_model;
-    std::vector<std::uint8_t> expected;
+    std::vector<ShaderVariant::Key> expected;
   };
   using V = ShaderVariant;
   const std::vector<Case> cases = {
-      {"ceramic_glazing.json", std::nullopt, {V::kCookTorrance, V::kCookTorrance | V::kAlbedoMap}},
+      {"ceramic_glazing.json", std::nullopt, {V::kCookTorrance, V::kCookTorrance | V::kAlbedoMap | V::kGlazeMap}},
+      {"ceramic_glazing.json", ShadingModel::blinn_phong, {V::kBlinnPhong, V::kBlinnPhong | V::kAlbedoMap | V::kGlazeMap}},
       {"silk_embroidery.json", std::nullopt, {V::kCookTorrance, V::kKajiyaKay | V::kTangentMap}},
       {"silk_embroidery.json", ShadingModel::blinn_phong, {V::kBlinnPhong, V::kBlinnPhong | V::kTangentMap}},
   };
@@ -164,9 +165,9 @@ TEST_F(RendererVariantTest, CompilesOnlyTheVariantsTheSceneUses) {
     const RenderScene rs = build_render_scene(load(c.file), {}, o);
     auto r = Renderer::create(rs);
     ASSERT_TRUE(r.ok()) << r.error().message();
-    std::vector<std::uint8_t> got;
+    std::vector<ShaderVariant::Key> got;
     for (ShaderVariant v : (*r)->shaders().compiled()) got.push_back(v.key);
-    std::vector<std::uint8_t> want = c.expected;
+    std::vector<ShaderVariant::Key> want = c.expected;
     std::sort(want.begin(), want.end());
     EXPECT_EQ(got, want) << c.file;
   }

@@ -19,7 +19,14 @@ static_assert(make_variant(ShadingModel::cook_torrance, {.albedo_map = true, .th
 static_assert(make_variant(ShadingModel::blinn_phong, {}).key == V::kBlinnPhong);
 static_assert(!is_valid(V{V::kCookTorrance | V::kKajiyaKay}));
 static_assert(!is_valid(V{V::kAlbedoMap}));
-static_assert(!is_valid(V{0x80 | V::kBlinnPhong}));
+static_assert(!is_valid(V{0x100 | V::kBlinnPhong}));
+// The glaze bit only where a material has a glaze map, never with Kajiya-Kay;
+// the probe keeps it as asked for.
+static_assert(make_variant(ShadingModel::cook_torrance, {.albedo_map = true, .glaze_map = true}).key ==
+              (V::kCookTorrance | V::kAlbedoMap | V::kGlazeMap));
+static_assert(make_variant(ShadingModel::kajiya_kay, {.glaze_map = true}).key == V::kKajiyaKay);
+static_assert(make_probe_variant(ShadingModel::blinn_phong, false, true).key == (V::kBlinnPhong | V::kProbe | V::kGlazeMap));
+static_assert(make_probe_variant(ShadingModel::kajiya_kay, false, true).key == (V::kKajiyaKay | V::kProbe));
 static_assert(filter_variant(make_probe_variant(ShadingModel::cook_torrance, true), {true, true}).key ==
               (V::kCookTorrance | V::kProbe | V::kLinearOutput));
 
@@ -54,10 +61,11 @@ class ShaderCacheTest : public testing::GlTest {};
 TEST_F(ShaderCacheTest, EveryVariantCompilesAndOnlyRequestedOnesAreBuilt) {
   ShaderCache cache;
   int built = 0;
-  for (std::uint8_t key = 0; key <= V::kAllBits; ++key) {
-    const V v{key};
+  for (unsigned key = 0; key <= V::kAllBits; ++key) {
+    const V v{static_cast<V::Key>(key)};
     if (!is_valid(v)) continue;
     if (v.has(V::kProbe) && (v.key & (V::kAlbedoMap | V::kTangentMap))) continue;  // filtered away, never built
+    if (v.has(V::kKajiyaKay | V::kGlazeMap)) continue;                             // filtered away, never built
     auto p = cache.get(v);
     ASSERT_TRUE(p.ok()) << variant_name(v) << ": " << p.error().message();
     ++built;
