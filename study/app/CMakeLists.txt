@@ -4,6 +4,7 @@ add_library(heritage_app STATIC
   live_engine.cpp
   hand_devices.cpp
   mouse_control.cpp
+  task_view.cpp
   imgui_layer.cpp
   session_app.cpp)
 target_include_directories(heritage_app PUBLIC ${PROJECT_SOURCE_DIR})

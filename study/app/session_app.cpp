@@ -32,6 +32,7 @@
 #include "study/app/imgui_layer.hpp"
 #include "study/app/live_engine.hpp"
 #include "study/app/mouse_control.hpp"
+#include "study/app/task_view.hpp"
 #include "study/app/ui/instructions_screen.hpp"
 #include "study/app/ui/realism_screen.hpp"
 #include "study/app/ui/tlx_screen.hpp"
@@ -433,11 +434,7 @@ Status SessionApp::prepare_task_gpu(TaskAssets& task) {
   auto renderer = render::Renderer::create(*task.render_scene);
   HERITAGE_TRY(renderer);
   task.renderer = std::move(renderer).value();
-  render::RenderRequest request;
-  request.width_px = options_.width_px;
-  request.height_px = options_.height_px;
-  request.stereo = stereo_;
-  task.view = render::resolve_view(*task.render_scene, request);
+  task.view = task_view(*task.render_scene, *task.model, options_.width_px, options_.height_px, stereo_);
   return {};
 }
 
@@ -720,9 +717,9 @@ void SessionApp::frame_participant() {
 
   // Screenshots for the documentation: each task mid-trial, and the console with it.
   if (options_.screenshot_dir && phase_ == Phase::trial && trial_) {
-    const double t = live_->status().trial_time_s;
+    // The last frame of the trial, when the glaze or the stitches are there to see.
     int& taken = screenshots_taken_[trial_->task_id];
-    if (taken == 0 && t >= 1.5) {
+    if (taken == 0 && live_->status().task_done && live_->status().trial_id == trial_->trial_id) {
       const auto path = *options_.screenshot_dir / ("session-" + trial_->task_id + ".png");
       if (auto s = write_screenshot(path, width, height); !s.ok()) log_.warning(s.error().message());
       taken = 1;
@@ -792,13 +789,23 @@ void SessionApp::frame_console() {
   for (std::size_t i = 0; i < plot.size(); ++i) plot[i] = force_plot_[(force_plot_next_ + i) % force_plot_.size()];
   ImGui::PlotLines("|F| sent [N]", plot.data(), static_cast<int>(plot.size()), 0, nullptr, 0.0f, 3.5f, ImVec2(-90, 60));
   const hx::SafetyCounters& sc = servo.safety;
-  ImGui::Text("Safety: clamp %llu  impulse %llu  watchdog %llu/%llu  velocity %llu  workspace %llu  safe-state %llu",
+  ImGui::Text("Safety: clamp %llu  impulse %llu  watchdog %llu/%llu",
               static_cast<unsigned long long>(sc.force_clamp), static_cast<unsigned long long>(sc.impulse_limit),
-              static_cast<unsigned long long>(sc.watchdog_stale_sample), static_cast<unsigned long long>(sc.watchdog_tick_gap),
+              static_cast<unsigned long long>(sc.watchdog_stale_sample), static_cast<unsigned long long>(sc.watchdog_tick_gap));
+  ImGui::Text("        velocity %llu  workspace %llu  safe-state entries %llu",
               static_cast<unsigned long long>(sc.velocity_limit), static_cast<unsigned long long>(sc.workspace_limit),
               static_cast<unsigned long long>(sc.safe_state_entries));
   ImGui::Text("Passivity: E %.4f J  alpha %.3f N*s/m", servo.passivity.energy_J, servo.passivity.alpha_Ns_per_m);
-  ImGui::Text("Display: frame %.1f ms   snapshot->display %.1f ms", last_frame_ms_, last_latency_ms_);
+  double frame_p50 = 0, latency_p50 = 0;
+  if (trial_) {
+    const TaskTiming& tt = timing_[trial_->task_id];
+    auto recent = [](const std::vector<double>& v) {
+      return std::vector<double>(v.end() - static_cast<std::ptrdiff_t>(std::min<std::size_t>(v.size(), 120)), v.end());
+    };
+    frame_p50 = quantile(recent(tt.frame_ms), 0.5);
+    latency_p50 = quantile(recent(tt.latency_ms), 0.5);
+  }
+  ImGui::Text("Display (median of 120 frames): frame %.1f ms  snapshot->display %.1f ms", frame_p50, latency_p50);
   ImGui::Text("Logger: events dropped %llu  samples dropped %llu",
               static_cast<unsigned long long>(channels_->events_dropped()),
               static_cast<unsigned long long>(channels_->samples_dropped()));
@@ -945,8 +952,8 @@ Result<SessionAppReport> SessionApp::run() {
       start_requested_ = false;
       if (phase_ == Phase::trial) {
         const LiveStatus s = live_->status();
-        if (s.trial_id == trial_->trial_id && s.task_done) {
-          // Let the last frame show the finished state before the next screen.
+        const bool shot_pending = options_.screenshot_dir && screenshots_taken_[trial_->task_id] == 0;
+        if (s.trial_id == trial_->trial_id && s.task_done && !shot_pending) {
           HERITAGE_TRY(finish_trial(false));
         } else if (end_requested_) {
           HERITAGE_TRY(finish_trial(true));

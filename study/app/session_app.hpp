@@ -36,7 +36,7 @@ struct SessionAppOptions {
   bool render = true;                  // false: the participant view is not drawn (timing baseline)
   std::optional<std::filesystem::path> measure_path;  // write the timing figures (JSON) here at exit
   double measure_seconds = 0;          // > 0: end the session window after this long in the first trial
-  std::optional<std::filesystem::path> screenshot_dir;  // PNGs of each task's view and of the console
+  std::optional<std::filesystem::path> screenshot_dir;  // PNGs of each task's last frame and of the console then
 };
 
 struct SessionAppReport {

@@ -21,6 +21,7 @@
 #include "engine/render/png_writer.hpp"
 #include "engine/render/render_scene.hpp"
 #include "study/app/mouse_control.hpp"
+#include "study/app/task_view.hpp"
 #include "study/protocol/loader.hpp"
 #include "study/protocol/scene_overrides.hpp"
 #include "study/store/database.hpp"
@@ -102,11 +103,7 @@ class SessionAppE2E : public HeritageTest {
     ro.albedo_height = 32;
     ro.fabric_resolution = 8;
     const render::RenderScene rs = render::build_render_scene(g.scene, {}, ro);
-    render::RenderRequest request;
-    request.width_px = kWidth;
-    request.height_px = kHeight;
-    request.stereo = stereo;
-    const auto view = render::resolve_view(rs, request);
+    const auto view = study::app::task_view(rs, *g.model, kWidth, kHeight, stereo);
     g.control.emplace(g.scene, view.camera, stereo ? kWidth / 2 : kWidth, kHeight);
     return g;
   }

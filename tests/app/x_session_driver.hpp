@@ -73,7 +73,7 @@ class Xdo {
   // The first window whose name matches; empty after timeout_s.
   std::string find_window(const std::string& name, double timeout_s) const;
   // A key held long enough for ImGui 1.86 (which samples key state once per frame) to see it.
-  bool tap(const std::string& key, double hold_s = 0.09) const;
+  bool tap(const std::string& key, double hold_s = 0.07) const;
   bool move(const std::string& window, double x_px, double y_px) const;
 
  private:
