@@ -16,6 +16,15 @@ void FrameTimeLog::record(const FrameTimeRow& row) {
   rows_.push_back(row);
 }
 
+void FrameTimeLog::record_present(std::chrono::steady_clock::time_point now, std::optional<double> gpu_pass_ms) {
+  if (presents_ > 0) {
+    const double interval_ms = std::chrono::duration<double, std::milli>(now - last_present_).count();
+    record({presents_ - 1, interval_ms, gpu_pass_ms.value_or(-1.0)});
+  }
+  last_present_ = now;
+  ++presents_;
+}
+
 namespace {
 double quantile(const std::vector<FrameTimeRow>& rows, double q) {
   if (rows.empty()) return 0.0;

@@ -8,6 +8,7 @@ namespace heritage::render {
 
 GpuTimer::GpuTimer(std::string pass_name) : name_(std::move(pass_name)) {
   for (auto& q : queries_) q = GlTimeQuery::create();
+  samples_ns_.reserve(kMaxSamples);
 }
 
 void GpuTimer::begin() {
@@ -35,7 +36,9 @@ void GpuTimer::collect(bool wait) {
     if (!wait && available != GL_TRUE) continue;
     GLuint64 ns = 0;
     glGetQueryObjectui64v(queries_[i].get(), GL_QUERY_RESULT, &ns);
-    samples_ns_.push_back(ns);
+    if (samples_ns_.size() < kMaxSamples) samples_ns_.push_back(ns);
+    latest_ns_ = ns;
+    ++collected_;
     pending_[i] = false;
   }
 }
@@ -45,6 +48,11 @@ std::optional<double> GpuTimer::median_ms() const {
   std::vector<std::uint64_t> s = samples_ns_;
   std::nth_element(s.begin(), s.begin() + static_cast<std::ptrdiff_t>(s.size() / 2), s.end());
   return static_cast<double>(s[s.size() / 2]) * 1e-6;
+}
+
+std::optional<double> GpuTimer::latest_ms() const {
+  if (collected_ == 0) return std::nullopt;
+  return static_cast<double>(latest_ns_) * 1e-6;
 }
 
 }  // namespace heritage::render

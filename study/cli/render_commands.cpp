@@ -1,12 +1,13 @@
 // Registers the render subcommands: render (issue 6).
 //   heritage render --scene FILE --out FILE.png [--shader cook_torrance|kajiya_kay|blinn_phong]
 //                   [--camera-azimuth-deg A] [--camera-elevation-deg E] [--light-azimuth-deg L]
-//                   [--width W --height H] [--stereo]
+//                   [--width W --height H] [--stereo] [--glaze-fraction F]
 #include <cmath>
 #include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "engine/render/gl_context.hpp"
 #include "engine/render/offscreen_render.hpp"
@@ -27,7 +28,29 @@ struct RenderOptions {
   int width = 960;
   int height = 720;
   bool stereo = false;
+  std::optional<double> glaze_fraction;
 };
+
+// A preview of the glaze layer for a still picture: the glazing task's target
+// band carries `fraction` of the target thickness on one half of the vase's
+// turn, split where the vase faces a camera at `camera_azimuth_rad` (the
+// engine's map layout: u = body angle / 2 pi, v along the side).
+std::vector<float> glaze_preview(const engine::GlazingTaskSpec& task, double fraction, double camera_azimuth_rad) {
+  const int w = task.map_width, h = task.map_height;
+  std::vector<float> t(static_cast<std::size_t>(w) * static_cast<std::size_t>(h), 0.0f);
+  // The orbit camera sits at (sin a, ., cos a): body angle atan2(z, x) = pi/2 - a at turntable angle 0.
+  double facing = (0.5 * 3.14159265358979323846 - camera_azimuth_rad) / (2.0 * 3.14159265358979323846);
+  facing -= std::floor(facing);
+  const int j0 = static_cast<int>(std::lround(task.target_band_begin * h));
+  const int j1 = static_cast<int>(std::lround(task.target_band_end * h));
+  for (int j = std::max(0, j0); j < std::min(h, j1); ++j)
+    for (int i = 0; i < w; ++i) {
+      double u = (i + 0.5) / w - facing;
+      u -= std::floor(u);
+      if (u < 0.5) t[static_cast<std::size_t>(j * w + i)] = static_cast<float>(fraction * task.target_thickness_m);
+    }
+  return t;
+}
 
 constexpr double kRadPerDeg = 3.14159265358979323846 / 180.0;
 
@@ -54,6 +77,8 @@ int run_render(const RenderOptions& o, Context& ctx) {
   if (o.width < 16 || o.width > 8192) return ctx.fail(common::bad_input("--width", "", "must be in [16, 8192] pixels"));
   if (o.height < 16 || o.height > 8192)
     return ctx.fail(common::bad_input("--height", "", "must be in [16, 8192] pixels"));
+  if (o.glaze_fraction && (!std::isfinite(*o.glaze_fraction) || *o.glaze_fraction < 0.0 || *o.glaze_fraction > 10.0))
+    return ctx.fail(common::bad_input("--glaze-fraction", "", "must be in [0, 10] (times the target thickness)"));
   if (o.stereo && o.width % 2 != 0)
     return ctx.fail(common::bad_input("--width", "", "must be even with --stereo (two eyes side by side)"));
   const std::filesystem::path out_path(o.out);
@@ -63,6 +88,8 @@ int run_render(const RenderOptions& o, Context& ctx) {
 
   auto scene = engine::load_scene(o.scene);
   if (!scene.ok()) return ctx.fail(scene.error());
+  if (o.glaze_fraction && !scene->glazing)
+    return ctx.fail(common::bad_input("--glaze-fraction", "", "the scene " + o.scene + " has no glazing task"));
 
   if (o.camera_azimuth_deg) request.camera_azimuth_rad = static_cast<float>(*o.camera_azimuth_deg * kRadPerDeg);
   if (o.camera_elevation_deg) request.camera_elevation_rad = static_cast<float>(*o.camera_elevation_deg * kRadPerDeg);
@@ -73,7 +100,15 @@ int run_render(const RenderOptions& o, Context& ctx) {
 
   auto context = render::GlContext::create_offscreen(ctx.log);
   if (!context.ok()) return ctx.fail(context.error());
-  auto image = render::render_image(*context, *scene, render::SceneDynamics{}, request);
+  render::SceneDynamics dynamics;
+  std::vector<float> glaze;
+  if (o.glaze_fraction) {
+    glaze = glaze_preview(*scene->glazing, *o.glaze_fraction, o.camera_azimuth_deg.value_or(20.0) * kRadPerDeg);
+    dynamics.glaze_width = scene->glazing->map_width;
+    dynamics.glaze_height = scene->glazing->map_height;
+    dynamics.glaze_thickness_m = glaze;
+  }
+  auto image = render::render_image(*context, *scene, dynamics, request);
   if (!image.ok()) return ctx.fail(image.error());
   if (auto s = render::write_png_rgba8(o.out, image->width_px, image->height_px, image->rgba); !s.ok())
     return ctx.fail(s.error());
@@ -100,6 +135,9 @@ void add_render_commands(CLI::App& app, Context& ctx) {
   cmd->add_option("--width", opts->width, "Image width [px] (both eyes with --stereo)");
   cmd->add_option("--height", opts->height, "Image height [px]");
   cmd->add_flag("--stereo", opts->stereo, "Side-by-side stereo preview (left eye on the left)");
+  cmd->add_option("--glaze-fraction", opts->glaze_fraction,
+                  "Glazing scenes: show the glaze layer at this fraction of the target thickness on the target "
+                  "band, over half the vase (split facing the camera)");
   cmd->callback([opts, &ctx] { run_render(*opts, ctx); });
 }
 

@@ -99,6 +99,8 @@ TEST_F(CliRenderTest, BadInputIsExitTwoAndWritesNothing) {
       {" --scene " + scene_path("silk_embroidery.json") + " --width 0", "--width"},
       {" --scene " + scene_path("silk_embroidery.json") + " --camera-elevation-deg 95", "--camera-elevation-deg"},
       {" --scene " + (scratch() / "missing.json").string(), "missing.json"},
+      {" --scene " + scene_path("silk_embroidery.json") + " --glaze-fraction 1", "has no glazing task"},
+      {" --scene " + scene_path("ceramic_glazing.json") + " --glaze-fraction -0.5", "--glaze-fraction"},
   };
   for (const Case& c : cases) {
     const auto r = heritage::testing::run_command(base + c.args);

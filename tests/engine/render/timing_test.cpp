@@ -1,5 +1,6 @@
 // Frame timing: the interactive window's frame-time log (preallocated,
 // counts drops once full, writes CSV) and the GL_TIME_ELAPSED pass timer.
+#include <chrono>
 #include <fstream>
 #include <sstream>
 
@@ -30,6 +31,23 @@ TEST_F(FrameTimeLogTest, KeepsCapacityCountsDropsAndWritesCsv) {
   EXPECT_FALSE(log.write_csv((scratch() / "no" / "such" / "dir.csv").string()).ok());
 }
 
+TEST_F(FrameTimeLogTest, RecordPresentLogsIntervalsBetweenPresents) {
+  FrameTimeLog log(8);
+  const auto t0 = std::chrono::steady_clock::time_point{} + std::chrono::seconds(100);
+  log.record_present(t0, std::nullopt);  // starts the clock only
+  EXPECT_TRUE(log.rows().empty());
+  log.record_present(t0 + std::chrono::microseconds(8333), std::nullopt);
+  log.record_present(t0 + std::chrono::microseconds(16666 + 4000), 1.5);
+  ASSERT_EQ(log.rows().size(), 2u);
+  EXPECT_EQ(log.frames_presented(), 3u);
+  EXPECT_EQ(log.rows()[0].frame, 0u);
+  EXPECT_NEAR(log.rows()[0].frame_interval_ms, 8.333, 1e-9);
+  EXPECT_EQ(log.rows()[0].gpu_pass_ms, -1.0);
+  EXPECT_EQ(log.rows()[1].frame, 1u);
+  EXPECT_NEAR(log.rows()[1].frame_interval_ms, 12.333, 1e-9);
+  EXPECT_EQ(log.rows()[1].gpu_pass_ms, 1.5);
+}
+
 class GpuTimerTest : public testing::GlTest {};
 
 TEST_F(GpuTimerTest, TimesEachPassAndRingsWithoutStalling) {
@@ -45,6 +63,9 @@ TEST_F(GpuTimerTest, TimesEachPassAndRingsWithoutStalling) {
   }
   timer.collect(true);
   EXPECT_EQ(timer.samples_ns().size(), 10u);
+  EXPECT_EQ(timer.collected(), 10u);
+  ASSERT_TRUE(timer.latest_ms().has_value());
+  EXPECT_EQ(*timer.latest_ms(), static_cast<double>(timer.samples_ns().back()) * 1e-6);
   ASSERT_TRUE(timer.median_ms().has_value());
   EXPECT_GE(*timer.median_ms(), 0.0);
   // The last clear (red 0.9) is what the target holds; PNG round trip keeps it.
