@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -108,6 +109,11 @@ struct WindowInput {
   int camera_checks = 0;        // right-drags released since the last frame
   double wheel = 0;             // notches since the last frame
   bool done_key = false;        // Enter or Space pressed
+  // ImGui 1.86 samples key state once per frame, so a key pressed and
+  // released within one frame would go unseen: such a release is held back
+  // and delivered after the frame (clear_frame_input).
+  std::vector<int> pressed_this_frame;
+  std::vector<std::array<int, 4>> deferred_releases;  // key, scancode, action, mods
 };
 
 WindowInput* input_of(GLFWwindow* w) { return static_cast<WindowInput*>(glfwGetWindowUserPointer(w)); }
@@ -143,7 +149,11 @@ void install_callbacks(GLFWwindow* window, WindowInput* input) {
   });
   glfwSetKeyCallback(window, [](GLFWwindow* w, int key, int scancode, int action, int mods) {
     WindowInput* in = input_of(w);
-    if (in->layer) in->layer->on_key(key, scancode, action, mods);
+    if (action == GLFW_PRESS) in->pressed_this_frame.push_back(key);
+    const bool fast = action == GLFW_RELEASE && std::find(in->pressed_this_frame.begin(), in->pressed_this_frame.end(),
+                                                          key) != in->pressed_this_frame.end();
+    if (fast) in->deferred_releases.push_back({key, scancode, action, mods});
+    else if (in->layer) in->layer->on_key(key, scancode, action, mods);
     if (action == GLFW_PRESS && (key == GLFW_KEY_ENTER || key == GLFW_KEY_KP_ENTER || key == GLFW_KEY_SPACE))
       in->done_key = true;
   });
@@ -162,6 +172,10 @@ void install_callbacks(GLFWwindow* window, WindowInput* input) {
 }
 
 void clear_frame_input(WindowInput& in) {
+  in.pressed_this_frame.clear();
+  for (const auto& k : in.deferred_releases)
+    if (in.layer) in.layer->on_key(k[0], k[1], k[2], k[3]);
+  in.deferred_releases.clear();
   in.drag_dy = in.orbit_dx = in.orbit_dy = in.wheel = 0;
   in.camera_checks = 0;
   in.done_key = false;

@@ -5,6 +5,7 @@
 add_library(heritage_app_ui STATIC
   tlx_pair_order.cpp
   imgui_input.cpp
+  screen_parts.cpp
   tlx_screen.cpp
   realism_screen.cpp
   instructions_screen.cpp)

@@ -3,6 +3,7 @@
 #include <imgui.h>
 
 #include "study/app/ui/imgui_input.hpp"
+#include "study/app/ui/screen_parts.hpp"
 
 namespace heritage::study::ui {
 
@@ -11,20 +12,11 @@ InstructionsScreen::InstructionsScreen(std::string task_label, std::string instr
 
 ScreenResult InstructionsScreen::draw(UiRect area) {
   layout_ = {};
-  detail::begin_screen("##heritage_instructions", area);
-  if (!drawn_) {
-    ImGui::SetScrollY(0.0f);  // the window (and its scroll) outlives one screen object
-    drawn_ = true;
-  }
+  detail::begin_screen("##heritage_instructions", area, !drawn_);
+  drawn_ = true;
   const float em = ImGui::GetFontSize();
-  ImGui::SetWindowFontScale(1.3f);
-  ImGui::TextUnformatted(("Task: " + task_label_).c_str());
-  ImGui::SetWindowFontScale(1.0f);
-  ImGui::Separator();
-  ImGui::Spacing();
-  ImGui::PushTextWrapPos(0.0f);
-  ImGui::TextUnformatted(instructions_.c_str());
-  ImGui::PopTextWrapPos();
+  detail::heading("Task: " + task_label_);
+  detail::wrapped(instructions_.c_str());
   ImGui::Spacing();
   ImGui::Spacing();
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "study/app/ui/imgui_input.hpp"
+#include "study/app/ui/screen_parts.hpp"
 #include "study/questionnaire/likert.hpp"
 
 namespace heritage::study::ui {
@@ -24,17 +25,10 @@ RealismScreen::RealismScreen(std::string task_label, std::string question)
 
 ScreenResult RealismScreen::draw(UiRect area) {
   layout_ = {};
-  detail::begin_screen("##heritage_realism", area);
-  if (!drawn_) {
-    ImGui::SetScrollY(0.0f);  // the window (and its scroll) outlives one screen object
-    drawn_ = true;
-  }
+  detail::begin_screen("##heritage_realism", area, !drawn_);
+  drawn_ = true;
   const float em = ImGui::GetFontSize();
-  ImGui::SetWindowFontScale(1.3f);
-  ImGui::TextUnformatted(("Realism: " + task_label_).c_str());
-  ImGui::SetWindowFontScale(1.0f);
-  ImGui::Separator();
-  ImGui::Spacing();
+  detail::heading("Realism: " + task_label_);
   if (done_) {
     ImGui::TextUnformatted("Thank you. Your answer is recorded.");
     ImGui::End();
@@ -47,9 +41,7 @@ ScreenResult RealismScreen::draw(UiRect area) {
   if (detail::key_pressed(ImGuiKey_RightArrow, true)) rating_ = rating_ ? std::min(kRealismMax, *rating_ + 1) : 4;
   if (detail::enter_pressed()) submit_now = true;
 
-  ImGui::PushTextWrapPos(0.0f);
-  ImGui::TextUnformatted(question_.c_str());
-  ImGui::PopTextWrapPos();
+  detail::wrapped(question_.c_str());
   ImGui::TextUnformatted("Choose one number: 1 = not at all realistic, 7 = completely realistic.");
   ImGui::Spacing();
 
@@ -74,11 +66,7 @@ ScreenResult RealismScreen::draw(UiRect area) {
   ImGui::TextUnformatted(high);
   ImGui::Spacing();
 
-  if (!message_.empty()) {
-    ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(0.95f, 0.35f, 0.3f, 1.0f));
-    ImGui::TextUnformatted(message_.c_str());
-    ImGui::PopStyleColor();
-  }
+  detail::refusal(message_);
   if (ImGui::Button("Submit", ImVec2(8 * em, 2 * em))) submit_now = true;
   layout_.submit_button = detail::last_item_rect();
   ImGui::TextDisabled("Keyboard: type 1 to 7 or use Left/Right, then Enter.");

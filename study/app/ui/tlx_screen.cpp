@@ -7,6 +7,7 @@
 
 #include "common/check.hpp"
 #include "study/app/ui/imgui_input.hpp"
+#include "study/app/ui/screen_parts.hpp"
 
 namespace heritage::study::ui {
 namespace {
@@ -35,27 +36,6 @@ int rating_at(float x, float x0, float x1) {
 
 ImU32 color(ImGuiCol c) { return ImGui::GetColorU32(c); }
 
-void heading(const std::string& text) {
-  ImGui::SetWindowFontScale(1.3f);
-  ImGui::TextUnformatted(text.c_str());
-  ImGui::SetWindowFontScale(1.0f);
-  ImGui::Separator();
-  ImGui::Spacing();
-}
-
-void wrapped(const char* text) {
-  ImGui::PushTextWrapPos(0.0f);
-  ImGui::TextUnformatted(text);
-  ImGui::PopTextWrapPos();
-}
-
-void refusal(const std::string& message) {
-  if (message.empty()) return;
-  ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(0.95f, 0.35f, 0.3f, 1.0f));
-  wrapped(message.c_str());
-  ImGui::PopStyleColor();
-}
-
 }  // namespace
 
 const TlxScaleText& tlx_scale_text(TlxDimension dimension) { return text_of(dimension); }
@@ -73,17 +53,14 @@ const TlxResponse& TlxScreen::response() const {
 
 ScreenResult TlxScreen::draw(UiRect area) {
   layout_ = {};
-  detail::begin_screen("##heritage_nasa_tlx", area);
-  if (drawn_page_ != page_) {
-    ImGui::SetScrollY(0.0f);  // the window (and its scroll) outlives pages and screens
-    drawn_page_ = page_;
-  }
+  detail::begin_screen("##heritage_nasa_tlx", area, drawn_page_ != page_);
+  drawn_page_ = page_;
   switch (page_) {
     case TlxPage::ratings: draw_ratings(); break;
     case TlxPage::comparisons: draw_comparison(); break;
     case TlxPage::review: draw_review(); break;
     case TlxPage::finished:
-      heading("Workload questionnaire: " + task_label_);
+      detail::heading("Workload questionnaire: " + task_label_);
       ImGui::TextUnformatted("Thank you. Your answers are recorded.");
       break;
   }
@@ -115,8 +92,8 @@ void TlxScreen::draw_ratings() {
   }
   if (focus_ != before) scroll_to_focus_ = true;
 
-  heading("Workload questionnaire (NASA-TLX): " + task_label_);
-  wrapped("Rate the task you just did on each of the six scales. Click on each line at the point that best "
+  detail::heading("Workload questionnaire (NASA-TLX): " + task_label_);
+  detail::wrapped("Rate the task you just did on each of the six scales. Click on each line at the point that best "
           "matches your experience, between the two ends. Every scale needs a mark.");
   ImGui::Spacing();
 
@@ -136,7 +113,7 @@ void TlxScreen::draw_ratings() {
       ImGui::SameLine();
       ImGui::TextDisabled("(not rated yet)");
     }
-    wrapped(text.question);
+    detail::wrapped(text.question);
 
     // The line: 21 marks, the ends and the middle taller, as on the paper form.
     const float half_step = 0.5f * (width - 4 * em) / kSteps;
@@ -185,7 +162,7 @@ void TlxScreen::draw_ratings() {
     ImGui::PopID();
   }
 
-  refusal(message_);
+  detail::refusal(message_);
   const char* label = weights_required_ ? "Continue" : "Submit";
   if (detail::framed_button(label, ImVec2(8 * em, 2 * em), focus_ == kContinueFocus)) {
     focus_ = kContinueFocus;
@@ -241,9 +218,9 @@ void TlxScreen::draw_comparison() {
   if (detail::key_pressed(ImGuiKey_LeftArrow)) pick = pair.left;
   if (detail::key_pressed(ImGuiKey_RightArrow)) pick = pair.right;
 
-  heading("Workload questionnaire (NASA-TLX): " + task_label_);
+  detail::heading("Workload questionnaire (NASA-TLX): " + task_label_);
   ImGui::Text("Comparison %d of %d", comparison_ + 1, static_cast<int>(presentation_.size()));
-  wrapped("Which of the two was the more important source of workload in the task you just did? Choose one.");
+  detail::wrapped("Which of the two was the more important source of workload in the task you just did? Choose one.");
   ImGui::Spacing();
 
   const float em = ImGui::GetFontSize();
@@ -285,10 +262,10 @@ void TlxScreen::draw_comparison() {
 void TlxScreen::draw_review() {
   bool back = detail::key_pressed(ImGuiKey_Backspace);
   bool submit_now = detail::enter_pressed();
-  heading("Workload questionnaire (NASA-TLX): " + task_label_);
-  wrapped("You have made all 15 comparisons. Submit to finish, or go back to change your last choices.");
+  detail::heading("Workload questionnaire (NASA-TLX): " + task_label_);
+  detail::wrapped("You have made all 15 comparisons. Submit to finish, or go back to change your last choices.");
   ImGui::Spacing();
-  refusal(message_);
+  detail::refusal(message_);
   const float em = ImGui::GetFontSize();
   if (ImGui::Button("Back", ImVec2(8 * em, 2 * em))) back = true;
   layout_.back_button = detail::last_item_rect();
