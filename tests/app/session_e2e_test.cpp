@@ -270,7 +270,8 @@ TEST_F(SessionAppE2E, VisualArmSessionDrivenByMouseAndKeys) {
   const auto verify = run_command(heritage_bin().string() + " study verify --db " + db_.string() + " 2>&1");
   EXPECT_EQ(verify.exit_code, 0) << verify.output;
 
-  const char* keep = std::getenv("HERITAGE_APP_SCREENSHOTS");  // a folder to keep the pictures in
+  const char* keep = std::getenv("HERITAGE_APP_SCREENSHOTS");  // a folder to keep the pictures (and the app's log) in
+  if (keep) std::ofstream(std::filesystem::path(keep) / "session-e2e.log") << app->output();
   for (const char* name : {"session-glazing.png", "session-embroidery.png", "session-console.png"}) {
     auto png = render::read_png_rgba8((shots / name).string());
     ASSERT_TRUE(png.ok()) << name;
