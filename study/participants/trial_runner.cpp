@@ -54,7 +54,7 @@ struct Command {
 class EmbroideryController {
  public:
   EmbroideryController(const engine::Model& model, const ArmConditions& arm, const Traits& traits, Rng& rng)
-      : model_(model), arm_(arm), t_(traits), rng_(rng) {
+      : model_(model), arm_(arm), t_(traits), streams_seed_(rng()) {
     const auto& hoop = *model.scene().hoop;
     plane_y_m_ = hoop.center_m.y;
     center_m_ = hoop.center_m;
@@ -122,6 +122,7 @@ class EmbroideryController {
   }
 
   void begin_aim(const Observation& o, int target) {
+    rng_.seed(stream_seed(kStitchStream, static_cast<std::uint64_t>(target)));
     target_ = target;
     phase_ = Phase::aim;
     phase_start_s_ = o.t_s;
@@ -159,6 +160,7 @@ class EmbroideryController {
     drop_time_s_ = 0;
     withdraw_at_s_.reset();
     depth_bias_m_ = gauss(rng_, depth_sd());
+    drift_rng_.seed(stream_seed(kDriftStream, ++pushes_));
     stitched_before_ = o.state->embroidery->next_target;
   }
 
@@ -172,8 +174,8 @@ class EmbroideryController {
     // hand braces against a contact it senses (a numb hand cannot).
     const bool anchored = feels_contact(o.felt_force_N);
     const double drift = t_.lateral_drift_m_per_sqrt_s * std::sqrt(dt_s) * (anchored ? 1.0 - t_.contact_anchoring : 1.0);
-    hand_m_.x += gauss(rng_, drift);
-    hand_m_.z += gauss(rng_, drift);
+    hand_m_.x += gauss(drift_rng_, drift);
+    hand_m_.z += gauss(drift_rng_, drift);
     exp.peak_force_N = std::max(exp.peak_force_N, o.felt_force_N);
 
     const double depth = plane_y_m_ - o.tool_m.y;
@@ -234,7 +236,19 @@ class EmbroideryController {
   const engine::Model& model_;
   ArmConditions arm_;
   const Traits& t_;
-  Rng& rng_;
+  // Common random numbers: each stitch draws its aim, endpoint and depth
+  // noise from its own stream, and each push its hand drift, all keyed by
+  // the trial's stream. The k-th stitch sees the same noise whatever happened
+  // before it, so two conditions (an ablation, the other arm) differ by what
+  // the condition changes, not by a reshuffled sequence of draws.
+  static constexpr std::uint64_t kStitchStream = 1, kDriftStream = 2;
+  std::uint64_t stream_seed(std::uint64_t kind, std::uint64_t index) const {
+    return streams_seed_ ^ (kind * 0x9e3779b97f4a7c15ULL + index * 0xbf58476d1ce4e5b9ULL);
+  }
+  std::uint64_t streams_seed_;
+  Rng rng_;        // the current stitch's stream
+  Rng drift_rng_;  // the current push's stream
+  std::uint64_t pushes_ = 0;
   double plane_y_m_ = 0;
   dvec3 center_m_{0.0};
   double tolerance_m_ = 1e-3;

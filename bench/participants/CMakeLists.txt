@@ -1,0 +1,1 @@
+heritage_add_benchmark(participants_bench SOURCES simulate_bench.cpp LIBS heritage_study)
