@@ -8,6 +8,7 @@
 #include <benchmark/benchmark.h>
 
 #include <chrono>
+#include <ctime>
 
 #include "bench/render/bench_context.hpp"
 #include "engine/render/offscreen_render.hpp"
@@ -24,7 +25,7 @@ struct Setup {
   LightSetup light;
 };
 
-Setup make(ShadingModel model, int width, int height) {
+Setup make(ShadingModel model, int width, int height, ThreadMapFormat format) {
   auto scene = engine::load_scene(std::string(HERITAGE_SOURCE_DIR) + "/protocols/scenes/silk_embroidery.json");
   if (!scene.ok()) {
     std::fprintf(stderr, "%s\n", scene.error().message().c_str());
@@ -32,6 +33,7 @@ Setup make(ShadingModel model, int width, int height) {
   }
   RenderSceneOptions opts;
   opts.shader_override = model;
+  opts.thread_map_format = format;
   RenderScene rs = build_render_scene(*scene, {}, opts);
   // Only the fabric: the pixels all three models shade.
   std::erase_if(rs.objects, [](const RenderObject& o) { return o.role != ObjectRole::fabric; });
@@ -52,31 +54,50 @@ Setup make(ShadingModel model, int width, int height) {
   return s;
 }
 
-double frame_ms(Setup& s, OffscreenTarget& target) {
+// Process CPU time [ms]: every llvmpipe thread's, so on a loaded machine it
+// counts the work rather than the waiting.
+double process_cpu_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) * 1e3 + static_cast<double>(t.tv_nsec) * 1e-6;
+}
+
+struct FrameCost {
+  double wall_ms = 0, cpu_ms = 0;
+};
+
+FrameCost frame_cost(Setup& s, OffscreenTarget& target) {
   target.bind();
+  const double c0 = process_cpu_ms();
   const auto t0 = std::chrono::steady_clock::now();
   (void)s.renderer->draw(s.camera, s.light);
   glFinish();
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return {std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count(),
+          process_cpu_ms() - c0};
 }
 
 void BM_ShaderFrameTime(benchmark::State& state) {
   bench::bench_context().make_current();
   const auto model = static_cast<ShadingModel>(state.range(0));
   const int w = static_cast<int>(state.range(1)), h = w * 3 / 4;
-  Setup subject = make(model, w, h);
-  Setup baseline = make(ShadingModel::blinn_phong, w, h);
+  const auto format = state.range(2) == 0 ? ThreadMapFormat::rgba8_mipmapped : ThreadMapFormat::rgba16f;
+  Setup subject = make(model, w, h, format);
+  Setup baseline = make(ShadingModel::blinn_phong, w, h, format);
   OffscreenTarget target(w, h, ColorFormat::rgba8);
   for (int i = 0; i < 3; ++i) {  // warm-up: shader JIT, texture upload
-    frame_ms(subject, target);
-    frame_ms(baseline, target);
+    frame_cost(subject, target);
+    frame_cost(baseline, target);
   }
-  double subject_ms = 0, baseline_ms = 0;
+  double subject_ms = 0, baseline_ms = 0, subject_cpu_ms = 0, baseline_cpu_ms = 0;
   for (auto _ : state) {
-    subject_ms += frame_ms(subject, target);
+    const FrameCost a = frame_cost(subject, target);
     state.PauseTiming();
-    baseline_ms += frame_ms(baseline, target);
+    const FrameCost b = frame_cost(baseline, target);
     state.ResumeTiming();
+    subject_ms += a.wall_ms;
+    subject_cpu_ms += a.cpu_ms;
+    baseline_ms += b.wall_ms;
+    baseline_cpu_ms += b.cpu_ms;
   }
   subject.renderer->surface_timer().collect(true);
   baseline.renderer->surface_timer().collect(true);
@@ -84,16 +105,19 @@ void BM_ShaderFrameTime(benchmark::State& state) {
   state.counters["frame_ms"] = subject_ms / n;
   state.counters["blinn_phong_ms"] = baseline_ms / n;
   state.counters["ratio_vs_blinn_phong"] = subject_ms / baseline_ms;
+  state.counters["cpu_ratio_vs_blinn_phong"] = subject_cpu_ms / baseline_cpu_ms;
   state.counters["gpu_timer_ratio"] =
       subject.renderer->surface_timer().median_ms().value_or(0.0) /
       std::max(1e-9, baseline.renderer->surface_timer().median_ms().value_or(0.0));
-  state.SetLabel(std::string(to_string(model)) + (bench::bench_context().is_software() ? " (llvmpipe: CPU)" : ""));
+  state.SetLabel(std::string(to_string(model)) + (format == ThreadMapFormat::rgba16f ? " rgba16f" : " rgba8+mips") +
+                 (bench::bench_context().is_software() ? " (llvmpipe: CPU)" : ""));
 }
 
 BENCHMARK(BM_ShaderFrameTime)
     ->ArgsProduct({{static_cast<int>(ShadingModel::kajiya_kay), static_cast<int>(ShadingModel::cook_torrance),
                     static_cast<int>(ShadingModel::blinn_phong)},
-                   {320, 960}})
+                   {320, 960},
+                   {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->MinTime(0.5);
 

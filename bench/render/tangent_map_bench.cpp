@@ -3,9 +3,12 @@
 // GL_LINEAR does) at 512 x 512 points over the stencil, and the Kajiya-Kay
 // highlight (Eq. 2, specular term) computed with the sampled tangent is
 // compared with the one from the analytic tangent field (satin_thread_at at
-// the point itself). Reported: mean and 99th-percentile absolute error of
-// the highlight, the map's memory, and the time to bake it (the counters);
-// the benchmark time is the bake.
+// the point itself). Second argument: the GPU storage (0: rgba8, 1:
+// rgba16f), modelled by quantizing the texels as that format stores them
+// before filtering (the mip chain is not modelled: these samples are at
+// about one texel per sample or coarser). Reported: mean and
+// 99th-percentile absolute error of the highlight, the map's GPU memory, and
+// the time to bake it (the counters); the benchmark time is the bake.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -13,6 +16,7 @@
 
 #include "engine/render/brdf_reference.hpp"
 #include "engine/render/embroidery_mesh.hpp"
+#include "engine/render/textures.hpp"
 #include "engine/scene/scene.hpp"
 #include "engine/tasks/stencil.hpp"
 
@@ -41,12 +45,17 @@ void BM_TangentMapResolution(benchmark::State& state) {
   engine::EmbroideryTaskSpec task = *scene->embroidery;
   const auto stencil = engine::tasks::make_stencil(hoop, task);
   const int res = static_cast<int>(state.range(0));
+  const auto format = state.range(1) == 0 ? ThreadMapFormat::rgba8_mipmapped : ThreadMapFormat::rgba16f;
   const SatinStitchOptions opts;
   ThreadMap map;
   for (auto _ : state) {
     map = satin_thread_map(hoop, stencil, task.spacing_m, res, opts);
     benchmark::DoNotOptimize(map.texels.data());
   }
+  for (glm::vec4& t : map.texels) t = stored_thread_texel(t, format);
+  // GPU bytes: 4 per texel (+1/3 for the mips) or 8.
+  const double gpu_bytes = static_cast<double>(map.texels.size()) *
+                           (format == ThreadMapFormat::rgba16f ? 8.0 : 4.0 * 4.0 / 3.0);
   // The stencil's bounding box, padded by a stitch.
   glm::vec2 lo(1e9f), hi(-1e9f);
   for (const auto& t : stencil) {
@@ -88,11 +97,13 @@ void BM_TangentMapResolution(benchmark::State& state) {
   std::nth_element(errors.begin(), errors.begin() + static_cast<long>(q), errors.end());
   state.counters["mean_highlight_error"] = mean;
   state.counters["p99_highlight_error"] = errors[q];
-  state.counters["map_MiB"] = static_cast<double>(map.memory_bytes()) / (1024.0 * 1024.0);
+  state.counters["gpu_map_MiB"] = gpu_bytes / (1024.0 * 1024.0);
   state.counters["texel_mm"] = 2.0 * hoop.radius_m / res * 1e3;
 }
 
-BENCHMARK(BM_TangentMapResolution)->RangeMultiplier(2)->Range(64, 2048)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TangentMapResolution)
+    ->ArgsProduct({{64, 128, 256, 512, 1024, 2048}, {0, 1}})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace heritage::render

@@ -82,13 +82,12 @@ inline float pow5(float x) {
 
 inline float terminator(float n_dot_l_raw) { return saturate(n_dot_l_raw / kTerminatorWidth); }
 
+// Not unit length (thread_tangent normalizes); see lighting.glsl.
 inline glm::vec2 decode_thread_tangent(const glm::vec2& code) {
   const float len_sq = glm::dot(code, code);
   if (len_sq < kMinLengthSq) return glm::vec2(0.0f);
-  const glm::vec2 cs = code * (1.0f / std::sqrt(len_sq));
-  const float c = std::sqrt(std::max(0.0f, 0.5f * (1.0f + cs.x)));
-  const float s = std::sqrt(std::max(0.0f, 0.5f * (1.0f - cs.x)));
-  return {c, cs.y >= 0.0f ? s : -s};
+  const float len = std::sqrt(len_sq);
+  return code.x >= 0.0f ? glm::vec2(len + code.x, code.y) : glm::vec2(code.y, len - code.x);
 }
 
 // The inverse of decode_thread_tangent for a thread at angle theta [rad] in uv.
@@ -98,11 +97,15 @@ inline glm::vec2 encode_thread_tangent(float theta_rad) {
 
 inline glm::vec3 thread_tangent(const glm::vec3& n, const glm::vec3& geometric_tangent,
                                 const glm::vec2& tangent_space_dir) {
-  glm::vec3 tg = safe_normalize(geometric_tangent - n * glm::dot(n, geometric_tangent), glm::vec3(0.0f));
-  if (glm::dot(tg, tg) == 0.0f) tg = any_orthogonal(n);
-  const glm::vec3 bt = glm::cross(n, tg);
-  const glm::vec3 t = tangent_space_dir.x * tg + tangent_space_dir.y * bt;
-  return safe_normalize(t, tg);
+  glm::vec3 tg = geometric_tangent - n * glm::dot(n, geometric_tangent);
+  float tg_len_sq = glm::dot(tg, tg);
+  if (tg_len_sq <= kMinLengthSq) {
+    tg = any_orthogonal(n);
+    tg_len_sq = glm::dot(tg, tg);
+  }
+  const glm::vec3 t = tangent_space_dir.x * tg + tangent_space_dir.y * glm::cross(n, tg);
+  const float t_len_sq = glm::dot(t, t);
+  return t_len_sq > kMinLengthSq * tg_len_sq ? t * (1.0f / std::sqrt(t_len_sq)) : tg * (1.0f / std::sqrt(tg_len_sq));
 }
 
 inline float srgb_encode_channel(float c) {
@@ -178,20 +181,22 @@ inline glm::vec3 shade_cook_torrance(const glm::vec3& n, const glm::vec3& v, con
                                      const glm::vec3& light_color, const glm::vec3& ambient,
                                      const glm::vec3& env_sky = glm::vec3(0.0f),
                                      const glm::vec3& env_ground = glm::vec3(0.0f)) {
+  const float r = std::max(m.perceptual_roughness, kMinPerceptualRoughness);
+  const glm::vec3 reflection = schlick_fresnel(m.f0, saturate(glm::dot(n, v))) *
+                               environment(glm::reflect(-v, n), env_sky, env_ground) * (1.0f - std::min(r, 1.0f));
+  const float n_dot_l_raw = glm::dot(n, l);
+  if (n_dot_l_raw <= 0.0f) return ambient * albedo + reflection;
   const glm::vec3 h = safe_normalize(l + v, n);
   const float n_dot_v = std::abs(glm::dot(n, v)) + kMinNDotV;
-  const float n_dot_l = saturate(glm::dot(n, l));
+  const float n_dot_l = saturate(n_dot_l_raw);
   const float n_dot_h = saturate(glm::dot(n, h));
   const float v_dot_h = saturate(glm::dot(v, h));
-  const float r = std::max(m.perceptual_roughness, kMinPerceptualRoughness);
   const float alpha = r * r;
   const float d = ggx_distribution(alpha, n_dot_h, n, h);
   const float vis = smith_ggx_correlated_visibility(alpha, n_dot_v, n_dot_l);
   const glm::vec3 f = schlick_fresnel(m.f0, v_dot_h);
   const glm::vec3 specular = d * vis * f;
   const glm::vec3 diffuse = (glm::vec3(1.0f) - f) * albedo * (1.0f / kPi);
-  const glm::vec3 reflection = schlick_fresnel(m.f0, saturate(glm::dot(n, v))) *
-                               environment(glm::reflect(-v, n), env_sky, env_ground) * (1.0f - std::min(r, 1.0f));
   return (diffuse + specular) * (kPi * light_color) * n_dot_l + ambient * albedo + reflection;
 }
 
@@ -217,14 +222,20 @@ inline float cook_torrance_bound(const CookTorrance& m, float albedo_max, float 
 
 // --- Kajiya-Kay, Eq. (2) ----------------------------------------------------
 
+// The sqrt-free specular exponent p/2 (p floored at 1), computed once per
+// material on the CPU (the shader's u_kk_half_p).
+inline float kajiya_kay_half_exponent(const KajiyaKay& m) { return 0.5f * std::max(m.p, 1.0f); }
+
 inline glm::vec3 shade_kajiya_kay(const glm::vec3& n, const glm::vec3& v, const glm::vec3& l, const glm::vec3& t,
                                   const KajiyaKay& m, float thread_shade, const glm::vec3& light_color) {
+  const float n_dot_l = glm::dot(n, l);
+  if (n_dot_l <= 0.0f) return thread_shade * light_color * (m.color * m.k_a);
   const glm::vec3 h = safe_normalize(l + v, n);
   const float t_dot_l = std::clamp(glm::dot(t, l), -1.0f, 1.0f);
   const float t_dot_h = std::clamp(glm::dot(t, h), -1.0f, 1.0f);
   const float diffuse = sin_from_cos(t_dot_l);
-  const float specular = std::pow(std::max(0.0f, 1.0f - t_dot_h * t_dot_h), 0.5f * std::max(m.p, 1.0f));
-  const float facing = terminator(glm::dot(n, l));
+  const float specular = std::pow(std::max(0.0f, 1.0f - t_dot_h * t_dot_h), kajiya_kay_half_exponent(m));
+  const float facing = terminator(n_dot_l);
   return thread_shade * light_color *
          (m.color * (m.k_a + facing * m.k_d * diffuse) + m.specular_color * (facing * m.k_s * specular));
 }
@@ -238,10 +249,12 @@ inline float kajiya_kay_intensity(float k_a, float k_d, float k_s, float p, floa
 
 inline glm::vec3 shade_blinn_phong(const glm::vec3& n, const glm::vec3& v, const glm::vec3& l, const BlinnPhong& m,
                                    const glm::vec3& albedo, const glm::vec3& light_color) {
+  const float n_dot_l_raw = glm::dot(n, l);
+  if (n_dot_l_raw <= 0.0f) return light_color * (m.color * albedo * m.k_a);
   const glm::vec3 h = safe_normalize(l + v, n);
-  const float n_dot_l = saturate(glm::dot(n, l));
+  const float n_dot_l = saturate(n_dot_l_raw);
   const float n_dot_h = saturate(glm::dot(n, h));
-  const float specular = std::pow(n_dot_h, std::max(m.shininess, 1.0f)) * terminator(glm::dot(n, l));
+  const float specular = std::pow(n_dot_h, std::max(m.shininess, 1.0f)) * terminator(n_dot_l_raw);
   return light_color * (m.color * albedo * (m.k_a + m.k_d * n_dot_l) + m.specular_color * (m.k_s * specular));
 }
 

@@ -92,7 +92,7 @@ void set_material_uniforms(const ShaderProgram& program, const MaterialShading& 
     program.set("u_kk_ka", kk->k_a);
     program.set("u_kk_kd", kk->k_d);
     program.set("u_kk_ks", kk->k_s);
-    program.set("u_kk_p", kk->p);
+    program.set("u_kk_half_p", brdf::kajiya_kay_half_exponent(*kk));
   } else {
     const auto& bp = std::get<brdf::BlinnPhong>(shading);
     program.set("u_bp_color", bp.color);

@@ -173,6 +173,7 @@ RenderScene build_render_scene(const engine::Scene& scene, const SceneDynamics& 
     rs.has_hoop = true;
     rs.hoop = hoop;
     rs.fabric_resolution = options.fabric_resolution;
+    rs.thread_map_format = options.thread_map_format;
     const std::size_t fabric = add_scene_material(rs, scene, hoop.fabric_material);
     std::vector<engine::tasks::StencilTarget> stencil;
     double spacing = 0.003;

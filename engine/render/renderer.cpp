@@ -15,7 +15,7 @@ common::Result<std::unique_ptr<Renderer>> Renderer::create(const RenderScene& sc
     g.shading = m.shading;
     g.features = m.features();
     if (m.albedo_map) g.albedo = upload_srgb_texture(*m.albedo_map);
-    if (m.thread_map) g.thread = upload_thread_map(*m.thread_map);
+    if (m.thread_map) g.thread = upload_thread_map(*m.thread_map, scene.thread_map_format);
     if (m.glaze) {
       g.glaze = upload_glaze_map(m.glaze->width, m.glaze->height, m.glaze->thickness_m);
       g.glaze_layer = m.glaze->layer;
@@ -28,6 +28,7 @@ common::Result<std::unique_ptr<Renderer>> Renderer::create(const RenderScene& sc
   r->vase_base_center_m_ = scene.vase_base_center_m;
   r->hoop_ = scene.hoop;
   r->fabric_resolution_ = scene.fabric_resolution;
+  r->thread_decode_ = thread_code_decode(scene.thread_map_format);
   for (const RenderObject& o : scene.objects) {
     Object g;
     g.mesh = std::make_unique<GpuMesh>(o.mesh);
@@ -88,6 +89,7 @@ common::Status Renderer::draw(const CameraView& camera, const LightSetup& light,
     if (m.features.thread_map) {
       glBindTextureUnit(1, m.thread.get());
       p.set("u_thread_map", 1);
+      p.set("u_thread_code_decode", thread_decode_);
     }
     if (p.variant().has(ShaderVariant::kGlazeMap)) {
       glBindTextureUnit(2, m.glaze.get());

@@ -97,6 +97,7 @@ class Renderer {
   glm::dvec3 vase_base_center_m_{0.0};
   std::optional<engine::HoopSpec> hoop_;
   int fabric_resolution_ = 0;
+  glm::vec2 thread_decode_{1.0f, 0.0f};   // u_thread_code_decode for the thread map's format
   std::vector<Vertex> fabric_vertices_;   // CPU copy of the fabric's vertex buffer
   std::vector<float> fabric_heights_;     // scratch for displace_fabric_vertices
   std::vector<float> drawn_displacement_m_;  // the field the buffer holds (empty: flat)

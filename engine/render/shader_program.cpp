@@ -68,6 +68,9 @@ void ShaderProgram::set(const std::string& name, float value) const {
 void ShaderProgram::set(const std::string& name, int value) const {
   glProgramUniform1i(program_.get(), location(name), value);
 }
+void ShaderProgram::set(const std::string& name, const glm::vec2& value) const {
+  glProgramUniform2fv(program_.get(), location(name), 1, glm::value_ptr(value));
+}
 void ShaderProgram::set(const std::string& name, const glm::vec3& value) const {
   glProgramUniform3fv(program_.get(), location(name), 1, glm::value_ptr(value));
 }

@@ -30,6 +30,7 @@ class ShaderProgram {
   GLint location(const std::string& name) const;
   void set(const std::string& name, float value) const;
   void set(const std::string& name, int value) const;
+  void set(const std::string& name, const glm::vec2& value) const;
   void set(const std::string& name, const glm::vec3& value) const;
   void set(const std::string& name, const glm::mat3& value) const;
   void set(const std::string& name, const glm::mat4& value) const;

@@ -138,13 +138,48 @@ GlTexture upload_srgb_texture(const RgbaImage& image) {
   return tex;
 }
 
-GlTexture upload_thread_map(const ThreadMap& map) {
+glm::vec2 thread_code_decode(ThreadMapFormat format) {
+  return format == ThreadMapFormat::rgba8_mipmapped ? glm::vec2(2.0f, -1.0f) : glm::vec2(1.0f, 0.0f);
+}
+
+namespace {
+std::uint8_t unorm8(float x) { return static_cast<std::uint8_t>(std::lround(std::clamp(x, 0.0f, 1.0f) * 255.0f)); }
+}  // namespace
+
+glm::vec4 stored_thread_texel(const glm::vec4& t, ThreadMapFormat format) {
+  if (format == ThreadMapFormat::rgba16f) return t;  // half floats: ~1e-3 relative, below the filtering error
+  const glm::vec4 enc(0.5f + 0.5f * t.x, 0.5f + 0.5f * t.y, t.z, t.w);
+  glm::vec4 out;
+  for (int c = 0; c < 4; ++c) out[c] = static_cast<float>(unorm8(enc[c])) / 255.0f;
+  const glm::vec2 d = thread_code_decode(format);
+  return {out.x * d.x + d.y, out.y * d.x + d.y, out.z, out.w};
+}
+
+GlTexture upload_thread_map(const ThreadMap& map, ThreadMapFormat format) {
   CHECK_EQ(map.texels.size(), static_cast<std::size_t>(map.width) * static_cast<std::size_t>(map.height));
   GlTexture tex = GlTexture::create();
-  glTextureStorage2D(tex.get(), 1, GL_RGBA16F, map.width, map.height);
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-  glTextureSubImage2D(tex.get(), 0, 0, 0, map.width, map.height, GL_RGBA, GL_FLOAT, map.texels.data());
-  glTextureParameteri(tex.get(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  if (format == ThreadMapFormat::rgba16f) {
+    glTextureStorage2D(tex.get(), 1, GL_RGBA16F, map.width, map.height);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    glTextureSubImage2D(tex.get(), 0, 0, 0, map.width, map.height, GL_RGBA, GL_FLOAT, map.texels.data());
+    glTextureParameteri(tex.get(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  } else {
+    std::vector<std::uint8_t> bytes(map.texels.size() * 4);
+    for (std::size_t i = 0; i < map.texels.size(); ++i) {
+      const glm::vec4& t = map.texels[i];
+      bytes[4 * i + 0] = unorm8(0.5f + 0.5f * t.x);
+      bytes[4 * i + 1] = unorm8(0.5f + 0.5f * t.y);
+      bytes[4 * i + 2] = unorm8(t.z);
+      bytes[4 * i + 3] = unorm8(t.w);
+    }
+    int levels = 1;
+    for (int s = std::max(map.width, map.height); s > 1; s /= 2) ++levels;
+    glTextureStorage2D(tex.get(), levels, GL_RGBA8, map.width, map.height);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    glTextureSubImage2D(tex.get(), 0, 0, 0, map.width, map.height, GL_RGBA, GL_UNSIGNED_BYTE, bytes.data());
+    glGenerateTextureMipmap(tex.get());
+    glTextureParameteri(tex.get(), GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_NEAREST);
+  }
   glTextureParameteri(tex.get(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   glTextureParameteri(tex.get(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
   glTextureParameteri(tex.get(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);

@@ -42,10 +42,24 @@ RgbaImage solid_image(const glm::vec3& linear);
 
 // Uploads with mipmaps and trilinear, repeat-in-u filtering.
 GlTexture upload_srgb_texture(const RgbaImage& image);
-// Uploads as RGBA16F with bilinear filtering (no mipmaps: averaging the code
-// over large footprints is what cancels crossing threads to zero length,
-// which the shader handles, but a mip chain would do it everywhere).
-GlTexture upload_thread_map(const ThreadMap& map);
+// How the thread map is stored on the GPU.
+//  - rgba8_mipmapped (default): 8-bit unorm, the code as 0.5 + 0.5 c, with a
+//    mip chain sampled GL_LINEAR_MIPMAP_NEAREST (one bilinear fetch from the
+//    level that fits the footprint). A quarter of rgba16f's memory, the
+//    cheapest format to filter on llvmpipe, and no aliasing when minified.
+//    Averaging codes in the chain shortens them where threads cross, which
+//    decode_thread_tangent handles; 8 bits put the thread angle within
+//    ~0.25 deg (bench/render/tangent_map_bench.cpp measures the error).
+//  - rgba16f: half floats, the code as is, one level, bilinear (the old way).
+enum class ThreadMapFormat { rgba8_mipmapped, rgba16f };
+
+// The shader's code = texel.rg * scale + bias for a format (u_thread_code_decode).
+glm::vec2 thread_code_decode(ThreadMapFormat format);
+// The texel a format stores for a map texel, read back as floats (what
+// bilinear filtering of the GPU texture interpolates), for CPU models of it.
+glm::vec4 stored_thread_texel(const glm::vec4& texel, ThreadMapFormat format);
+
+GlTexture upload_thread_map(const ThreadMap& map, ThreadMapFormat format = ThreadMapFormat::rgba8_mipmapped);
 
 // The glaze thickness map [m] (row-major, row 0 at v = 0: engine::Snapshot's
 // layout) as R32F with bilinear filtering, repeat around the vase (u) and

@@ -23,11 +23,15 @@ void glaze_blinn_phong(float coverage, inout vec3 diffuse_color, inout float ks,
 // diffuse_color: u_bp_color times the albedo (and glazed); ks, shininess:
 // u_bp_ks and u_bp_shininess (or their glazed blend).
 vec3 shade_blinn_phong(vec3 n, vec3 v, vec3 l, vec3 diffuse_color, float ks, float shininess, vec3 light_color) {
+  float n_dot_l_raw = dot(n, l);
+  // Light behind the surface: only the ambient term remains (the same value
+  // the full expression gives, without its cost).
+  if (n_dot_l_raw <= 0.0) return light_color * (diffuse_color * u_bp_ka);
   vec3 h = safe_normalize(l + v, n);  // l = -v has no half vector
-  // Clamp: below the horizon a negative n.l must not subtract light, and
-  // pow() of a negative base is undefined (s >= 1 keeps a zero base defined).
-  float n_dot_l = saturate(dot(n, l));
+  // Clamp: rounding can put n.l a hair above 1, and pow() of a negative base
+  // is undefined (s >= 1 keeps a zero base defined).
+  float n_dot_l = saturate(n_dot_l_raw);
   float n_dot_h = saturate(dot(n, h));
-  float specular = pow(n_dot_h, max(shininess, 1.0)) * terminator(dot(n, l));
+  float specular = pow(n_dot_h, max(shininess, 1.0)) * terminator(n_dot_l_raw);
   return light_color * (diffuse_color * (u_bp_ka + u_bp_kd * n_dot_l) + u_bp_specular_color * (ks * specular));
 }

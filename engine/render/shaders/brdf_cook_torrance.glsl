@@ -51,23 +51,28 @@ vec3 environment(vec3 r, vec3 sky, vec3 ground) { return mix(ground, sky, satura
 // Eq. (2) and Blinn-Phong use too, hence the factor pi on the BRDF.
 vec3 shade_cook_torrance(vec3 n, vec3 v, vec3 l, vec3 albedo, vec3 f0, float roughness, vec3 light_color,
                          vec3 ambient, vec3 env_sky, vec3 env_ground) {
+  float r = max(roughness, MIN_PERCEPTUAL_ROUGHNESS);
+  // The environment's Fresnel-weighted mirror image, blurred away with roughness.
+  vec3 reflection = schlick_fresnel(f0, saturate(dot(n, v))) * environment(reflect(-v, n), env_sky, env_ground) *
+                    (1.0 - min(r, 1.0));
+  float n_dot_l_raw = dot(n, l);
+  // Light behind the surface: D V F and the diffuse term are multiplied by
+  // n.l = 0, so only ambient and reflection remain (the same value).
+  if (n_dot_l_raw <= 0.0) return ambient * albedo + reflection;
   vec3 h = safe_normalize(l + v, n);  // l = -v has no half vector
   // |n.v| keeps back-facing interpolated normals from zeroing the lobe; the
   // offset keeps V finite at grazing view.
   float n_dot_v = abs(dot(n, v)) + MIN_N_DOT_V;
   // Clamp: rounding can put these a hair outside [0, 1], and below the
   // horizon they must contribute nothing.
-  float n_dot_l = saturate(dot(n, l));
+  float n_dot_l = saturate(n_dot_l_raw);
   float n_dot_h = saturate(dot(n, h));
   float v_dot_h = saturate(dot(v, h));
-  float r = max(roughness, MIN_PERCEPTUAL_ROUGHNESS);
   float alpha = r * r;
   float d = ggx_distribution(alpha, n_dot_h, n, h);
   float vis = smith_ggx_correlated_visibility(alpha, n_dot_v, n_dot_l);
   vec3 f = schlick_fresnel(f0, v_dot_h);
   vec3 specular = d * vis * f;
   vec3 diffuse = (vec3(1.0) - f) * albedo * (1.0 / PI);
-  vec3 reflection = schlick_fresnel(f0, saturate(dot(n, v))) * environment(reflect(-v, n), env_sky, env_ground) *
-                    (1.0 - min(r, 1.0));
   return (diffuse + specular) * (PI * light_color) * n_dot_l + ambient * albedo + reflection;
 }

@@ -58,29 +58,38 @@ float pow5(float x) {
   return x2 * x2 * x;
 }
 
-// Thread tangent from the tangent map's doubled-angle encoding (cos 2t, sin 2t):
-// a thread is a line, not an arrow, so t and -t must filter to the same value.
-// Returns (0, 0) where the filtered code cancels (crossing threads). Half
-// angles by sqrt rather than atan/cos/sin, which cost a software rasterizer
-// dearly; the sign branch takes t in (-90, 90] deg, and +-t are the same line.
+// Thread direction from the tangent map's doubled-angle code (cos 2t, sin 2t)
+// (times any length the filtering left): a thread is a line, not an arrow,
+// so t and -t must filter to the same value. The half angle without
+// atan/cos/sin and without normalizing: (|c| + c.x, c.y) = 2|c| cos t (cos t,
+// sin t) and (c.y, |c| - c.x) = 2|c| sin t (cos t, sin t); the branch takes
+// the one away from zero (|result| >= sqrt(2)|c|), and the sign does not
+// matter for a line. The result is NOT unit length: thread_tangent()
+// normalizes once at the end. Returns (0, 0) where the filtered code cancels
+// (crossing threads).
 vec2 decode_thread_tangent(vec2 code) {
   float len_sq = dot(code, code);
   if (len_sq < MIN_LENGTH_SQ) return vec2(0.0);
-  vec2 cs = code * inversesqrt(len_sq);
-  float c = sqrt(max(0.0, 0.5 * (1.0 + cs.x)));
-  float s = sqrt(max(0.0, 0.5 * (1.0 - cs.x)));
-  return vec2(c, cs.y >= 0.0 ? s : -s);
+  float len = sqrt(len_sq);
+  return code.x >= 0.0 ? vec2(len + code.x, code.y) : vec2(code.y, len - code.x);
 }
 
 // The thread tangent in world space: the map's direction in the (tangent,
 // bitangent) frame, else the mesh tangent, else any vector orthogonal to n.
 // A zero-length tangent would make every T.x term 0 and the fibre invisible.
+// Gram-Schmidt without normalizing: tg is orthogonal to unit n, so n x tg has
+// tg's length and one normalize at the end serves both.
 vec3 thread_tangent(vec3 n, vec3 geometric_tangent, vec2 tangent_space_dir) {
-  vec3 tg = safe_normalize(geometric_tangent - n * dot(n, geometric_tangent), vec3(0.0));
-  if (dot(tg, tg) == 0.0) tg = any_orthogonal(n);
-  vec3 bt = cross(n, tg);
-  vec3 t = tangent_space_dir.x * tg + tangent_space_dir.y * bt;
-  return safe_normalize(t, tg);
+  vec3 tg = geometric_tangent - n * dot(n, geometric_tangent);
+  float tg_len_sq = dot(tg, tg);
+  if (tg_len_sq <= MIN_LENGTH_SQ) {
+    tg = any_orthogonal(n);
+    tg_len_sq = dot(tg, tg);
+  }
+  vec3 t = tangent_space_dir.x * tg + tangent_space_dir.y * cross(n, tg);
+  float t_len_sq = dot(t, t);
+  // |t|^2 = |dir|^2 |tg|^2: a zero direction (crossing threads) falls back to tg.
+  return t_len_sq > MIN_LENGTH_SQ * tg_len_sq ? t * inversesqrt(t_len_sq) : tg * inversesqrt(tg_len_sq);
 }
 
 float srgb_encode_channel(float c) {

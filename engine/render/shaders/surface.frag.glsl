@@ -19,7 +19,8 @@ uniform sampler2D u_albedo_map;        // sRGB texture, sampled linear
 uniform sampler2D u_glaze_map;         // r: glaze thickness [m] (engine::Snapshot::glaze_thickness_m)
 #endif
 #ifdef TANGENT_MAP
-uniform sampler2D u_thread_map;        // rg: (cos 2t, sin 2t) of the thread angle t in uv; b: thread shade
+uniform sampler2D u_thread_map;        // rg: (cos 2t, sin 2t) of the thread angle t in uv, stored; b: thread shade
+uniform vec2 u_thread_code_decode;     // code = stored rg * x + y (the storage format's scale and bias)
 #endif
 
 layout(location = 0) out vec4 o_color;
@@ -37,7 +38,7 @@ void main() {
   float thread_shade = 1.0;
 #ifdef TANGENT_MAP
   vec4 thread = texture(u_thread_map, v_uv);
-  thread_dir = decode_thread_tangent(thread.rg);
+  thread_dir = decode_thread_tangent(thread.rg * u_thread_code_decode.x + u_thread_code_decode.y);
   thread_shade = thread.b;
 #endif
 #ifdef GLAZE_MAP

@@ -75,7 +75,7 @@ TEST_F(RenderSceneTest, SatinThreadMapFollowsTheStencilDirections) {
       const int y = static_cast<int>((r - mid.y) / (2.0f * r) * 512.0f);
       const glm::vec4 t = map.texels[static_cast<std::size_t>(y * 512 + x)];
       EXPECT_EQ(t.w, 1.0f) << "stitch " << k / 2 << " not covered";
-      const glm::vec2 dir = brdf::decode_thread_tangent(glm::vec2(t));
+      const glm::vec2 dir = glm::normalize(brdf::decode_thread_tangent(glm::vec2(t)));
       const float want = uv_thread_angle(stencil[k].stitch_direction);
       // Threads are lines: compare up to sign.
       EXPECT_NEAR(std::abs(dir.x * std::cos(want) + dir.y * std::sin(want)), 1.0f, 1e-3f);
@@ -85,7 +85,7 @@ TEST_F(RenderSceneTest, SatinThreadMapFollowsTheStencilDirections) {
     // Away from the stencil: the ground, woven along the hoop's thread direction.
     const glm::vec4 ground = map.texels[static_cast<std::size_t>(10 * 512 + 256)];
     EXPECT_EQ(ground.w, 0.0f);
-    const glm::vec2 gdir = brdf::decode_thread_tangent(glm::vec2(ground));
+    const glm::vec2 gdir = glm::normalize(brdf::decode_thread_tangent(glm::vec2(ground)));
     const float gwant = uv_thread_angle(glm::dvec3(std::cos(scene.hoop->thread_direction_rad), 0.0,
                                                    std::sin(scene.hoop->thread_direction_rad)));
     EXPECT_NEAR(std::abs(gdir.x * std::cos(gwant) + gdir.y * std::sin(gwant)), 1.0f, 1e-3f);

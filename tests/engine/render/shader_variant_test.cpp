@@ -52,7 +52,7 @@ TEST_F(ShaderVariantTest, EveryShaderFileIsEmbedded) {
   // Only the selected model's BRDF file goes into a program.
   const auto p = assemble_program(make_variant(ShadingModel::blinn_phong, {}));
   EXPECT_NE(p.fragment.find("uniform float u_bp_shininess"), std::string::npos);
-  EXPECT_EQ(p.fragment.find("uniform float u_kk_p"), std::string::npos);
+  EXPECT_EQ(p.fragment.find("uniform float u_kk_half_p"), std::string::npos);
   EXPECT_EQ(p.fragment.find("float ggx_distribution"), std::string::npos);
 }
 
