@@ -30,13 +30,13 @@ common::Result<Units> collect_units(const Dataset& data, const std::vector<std::
                                     const std::vector<std::string>& cell_names) {
   Units u;
   // Every row has a subject code, so as many subjects as rows means one row each.
-  if (!data.subject || data.subject->levels.size() == data.rows()) {
+  if (!data.subject || data.subject->size() == data.rows()) {
     u.value = data.dv;
     u.cell = row_cell;
     return u;
   }
-  const Factor& s = *data.subject;
-  const size_t n_subj = s.levels.size();
+  const SubjectIds& s = *data.subject;
+  const size_t n_subj = s.size();
   std::vector<std::uint32_t> cell(n_subj, kNone), count(n_subj, 0), first_row(n_subj, 0);
   std::vector<double> first(n_subj, 0.0), shifted_sum(n_subj, 0.0);
   for (size_t r = 0; r < data.rows(); ++r) {
@@ -48,7 +48,7 @@ common::Result<Units> collect_units(const Dataset& data, const std::vector<std::
     } else if (cell[subj] != row_cell[r]) {
       return common::bad_input(
           data.source, s.name,
-          "subject '" + s.levels[subj] + "' is in two between-subjects cells (" + cell_names[cell[subj]] + " at line " +
+          "subject '" + std::string(s.id(subj)) + "' is in two between-subjects cells (" + cell_names[cell[subj]] + " at line " +
               std::to_string(data.lines[first_row[subj]]) + ", " + cell_names[row_cell[r]] + " at line " +
               std::to_string(data.lines[r]) + ")");
     }

@@ -11,6 +11,7 @@
 
 #include "analysis/bulk_memory.hpp"
 #include "analysis/decimal.hpp"
+#include "common/check.hpp"
 
 namespace heritage::analysis {
 
@@ -60,17 +61,24 @@ class FactorBuilder {
     }
   }
 
-  // sorted: levels in lexicographic order (as R's factor()); otherwise in
-  // order of first appearance (cheaper, used for subject identifiers).
-  Factor finish(std::string name, bool sorted = true) {
+  // Subject identifiers in order of first appearance.
+  SubjectIds finish_ids(std::string name) {
+    SubjectIds ids;
+    ids.name = std::move(name);
+    size_t bytes = 0;
+    for (auto l : levels_) bytes += l.size();
+    reserve_bulk(ids.ids_text, bytes);
+    reserve_bulk(ids.ids_end, levels_.size());
+    for (auto l : levels_) ids.add_id(l);
+    ids.codes = std::move(codes_);
+    return ids;
+  }
+
+  // Levels in lexicographic order, as R's factor().
+  Factor finish(std::string name) {
     Factor f;
     f.name = std::move(name);
-    reserve_bulk(f.levels, levels_.size());
-    if (!sorted) {
-      for (auto l : levels_) f.levels.emplace_back(l);
-      f.codes = std::move(codes_);
-      return f;
-    }
+    f.levels.reserve(levels_.size());
     std::vector<std::uint32_t> order(levels_.size());
     std::iota(order.begin(), order.end(), 0u);
     std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return levels_[a] < levels_[b]; });
@@ -149,8 +157,8 @@ class FactorBuilder {
 // has the same width, or none has a leading zero), and whose numbers are
 // dense: coded by a direct table over the numbers, with no hashing and no
 // string comparison. nullopt when the column is not like that.
-std::optional<Factor> numbered_factor(const CsvTable& table, std::span<const std::uint32_t> rows, size_t col,
-                                      std::string name) {
+std::optional<SubjectIds> numbered_ids(const CsvTable& table, std::span<const std::uint32_t> rows, size_t col,
+                                       std::string name) {
   struct Id {
     std::string_view prefix;
     std::uint64_t number = 0;
@@ -185,9 +193,9 @@ std::optional<Factor> numbered_factor(const CsvTable& table, std::span<const std
   std::vector<std::uint32_t> code_of;
   reserve_bulk(code_of, hi - lo + 1);
   code_of.assign(hi - lo + 1, kNoCode);
-  Factor f;
-  f.name = std::move(name);
-  reserve_bulk(f.codes, rows.size());
+  SubjectIds ids;
+  ids.name = std::move(name);
+  reserve_bulk(ids.codes, rows.size());
   for (std::uint32_t r : rows) {
     const std::string_view cell = trim_cell(table.cell(r, col));
     std::uint64_t number = 0;
@@ -195,21 +203,40 @@ std::optional<Factor> numbered_factor(const CsvTable& table, std::span<const std
       number = number * 10 + static_cast<unsigned>(cell[i] - '0');
     std::uint32_t& code = code_of[number - lo];
     if (code == kNoCode) {
-      if (f.levels.empty()) reserve_bulk(f.levels, rows.size());
-      code = static_cast<std::uint32_t>(f.levels.size());
-      f.levels.emplace_back(cell);
+      if (ids.ids_end.empty()) {
+        // At most one id per row, each no longer than the longest possible.
+        reserve_bulk(ids.ids_end, std::min(rows.size(), static_cast<size_t>(hi - lo + 1)));
+        reserve_bulk(ids.ids_text, ids.ids_end.capacity() * (first->prefix.size() + 19));
+      }
+      code = static_cast<std::uint32_t>(ids.size());
+      ids.add_id(cell);
     }
-    f.codes.push_back(code);
+    ids.codes.push_back(code);
   }
-  return f;
+  return ids;
 }
 
 }  // namespace
+
+void SubjectIds::add_id(std::string_view id) {
+  CHECK_LE(ids_text.size() + id.size(), std::numeric_limits<std::uint32_t>::max());
+  ids_text.append(id);
+  ids_end.push_back(static_cast<std::uint32_t>(ids_text.size()));
+}
 
 Factor make_factor(std::string name, const std::vector<std::string>& values) {
   FactorBuilder b(values.size());
   for (const auto& v : values) b.add(v);
   return b.finish(std::move(name));
+}
+
+SubjectIds make_subject_ids(std::string name, const std::vector<std::string>& values) {
+  Factor f = make_factor(std::move(name), values);
+  SubjectIds ids;
+  ids.name = std::move(f.name);
+  for (const auto& l : f.levels) ids.add_id(l);
+  ids.codes = std::move(f.codes);
+  return ids;
 }
 
 common::Result<Dataset> dataset_from_csv(const CsvTable& table, const DatasetSpec& spec) {
@@ -287,18 +314,18 @@ common::Result<Dataset> dataset_from_csv(const CsvTable& table, const DatasetSpe
     }
   }
 
-  auto build = [&](size_t col, const std::string& name, bool sorted) {
+  auto builder = [&](size_t col) {
     FactorBuilder b(keep.size());
     for (std::uint32_t r : keep) b.add(trim_cell(table.cell(r, col)));
-    return b.finish(name, sorted);
+    return b;
   };
   size_t k = 0;
-  for (const auto& b : spec.between) ds.between.push_back(build(factor_cols[k++], b, true));
-  if (spec.within) ds.within = build(factor_cols[k++], *spec.within, true);
+  for (const auto& b : spec.between) ds.between.push_back(builder(factor_cols[k++]).finish(b));
+  if (spec.within) ds.within = builder(factor_cols[k++]).finish(*spec.within);
   if (spec.subject) {
     const size_t col = factor_cols[k++];
-    auto numbered = numbered_factor(table, keep, col, *spec.subject);
-    ds.subject = numbered ? std::move(*numbered) : build(col, *spec.subject, false);
+    auto numbered = numbered_ids(table, keep, col, *spec.subject);
+    ds.subject = numbered ? std::move(*numbered) : builder(col).finish_ids(*spec.subject);
   }
   return ds;
 }

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "analysis/csv.hpp"
@@ -20,13 +21,30 @@ enum class NumericInput {
   plain_double,   // std::from_chars straight to double
 };
 
-// A categorical column; codes[i] indexes levels. Design factors have their
-// levels sorted (as R sorts factor levels); a subject factor keeps the order
-// of first appearance.
+// A categorical design column; codes[i] indexes levels, which are sorted
+// (as R sorts factor levels) unless a protocol gives their order.
 struct Factor {
   std::string name;
   std::vector<std::string> levels;
   std::vector<std::uint32_t> codes;
+};
+
+// The subject column: codes[i] is row i's subject, and each subject's
+// identifier is kept as written, packed into one buffer (a million ids take
+// 12 MB instead of 32 MB of std::string). From a CSV the subjects are
+// numbered in order of first appearance.
+struct SubjectIds {
+  std::string name;
+  std::vector<std::uint32_t> codes;
+  std::string ids_text;                 // every identifier, back to back
+  std::vector<std::uint32_t> ids_end;   // identifier k ends at ids_end[k] in ids_text
+
+  size_t size() const { return ids_end.size(); }
+  std::string_view id(size_t k) const {
+    const std::uint32_t begin = k == 0 ? 0 : ids_end[k - 1];
+    return std::string_view(ids_text).substr(begin, ids_end[k] - begin);
+  }
+  void add_id(std::string_view id);  // the next subject code's identifier
 };
 
 struct Dataset {
@@ -39,7 +57,7 @@ struct Dataset {
   NumericInput input = NumericInput::exact_decimal;
   std::vector<Factor> between;         // 0, 1 or 2 factors
   std::optional<Factor> within;
-  std::optional<Factor> subject;
+  std::optional<SubjectIds> subject;
   std::vector<std::uint32_t> lines;    // source line of each row (0 when not from a file)
   size_t dropped_missing = 0;          // rows dropped because the dv or a factor was missing
 
@@ -60,5 +78,7 @@ common::Result<Dataset> dataset_from_csv(const CsvTable& table, const DatasetSpe
 
 // Builds a factor from level names given row by row (levels sorted).
 Factor make_factor(std::string name, const std::vector<std::string>& values);
+// Builds a subject column from identifiers given row by row (sorted too).
+SubjectIds make_subject_ids(std::string name, const std::vector<std::string>& values);
 
 }  // namespace heritage::analysis

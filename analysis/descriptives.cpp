@@ -53,12 +53,12 @@ CellData cell_data(const Dataset& data) {
   };
   std::vector<std::vector<double>> values(n_cells);
   // As many subjects as rows: one row each, so the rows are the subject means.
-  if (data.subject && data.subject->levels.size() != data.rows()) {
+  if (data.subject && data.subject->size() != data.rows()) {
     // Per-subject means within each cell. Between factors are constant per
     // subject (the ANOVA checks it), so a subject's cell is fixed by its
     // within level: dense arrays over subject x within level, no hashing.
     const size_t nw = data.within ? data.within->levels.size() : 1;
-    const size_t slots = data.subject->levels.size() * nw;
+    const size_t slots = data.subject->size() * nw;
     std::vector<double> first(slots, 0.0), sum(slots, 0.0);
     std::vector<std::uint32_t> count(slots, 0);
     std::vector<size_t> cell(slots, 0);

@@ -72,12 +72,12 @@ common::Result<AnovaTable> mixed_anova(const Dataset& data, SsType type) {
     return common::bad_input(data.source, "--between",
                              "a design with a within factor takes at most one between-subjects factor");
   const Factor& w = *data.within;
-  const Factor& s = *data.subject;
+  const SubjectIds& s = *data.subject;
   const Factor* g = data.between.empty() ? nullptr : &data.between[0];
   if (w.levels.size() < 2)
     return common::bad_input(data.source, w.name, "factor '" + w.name + "' has only one level ('" + w.levels[0] + "')");
   const size_t nb = w.levels.size();
-  const size_t n_subj = s.levels.size();
+  const size_t n_subj = s.size();
 
   std::vector<std::uint32_t> group(n_subj, kNone), group_row(n_subj, 0);
   std::vector<double> sum(n_subj * nb, 0.0), first(n_subj * nb, 0.0);
@@ -90,7 +90,7 @@ common::Result<AnovaTable> mixed_anova(const Dataset& data, SsType type) {
       group_row[subj] = static_cast<std::uint32_t>(r);
     } else if (group[subj] != gl) {
       return common::bad_input(data.source, g->name,
-                               "subject '" + s.levels[subj] + "' has " + g->name + "=" + g->levels[group[subj]] +
+                               "subject '" + std::string(s.id(subj)) + "' has " + g->name + "=" + g->levels[group[subj]] +
                                    " at line " + std::to_string(data.lines[group_row[subj]]) + " but " + g->name + "=" +
                                    g->levels[gl] + " at line " + std::to_string(data.lines[r]));
     }
@@ -133,7 +133,7 @@ common::Result<AnovaTable> mixed_anova(const Dataset& data, SsType type) {
       }
     }
     if (!missing.empty()) {
-      t.excluded.push_back(Exclusion{s.levels[subj], "no observation for " + missing});
+      t.excluded.push_back(Exclusion{std::string(s.id(subj)), "no observation for " + missing});
       continue;
     }
     CompensatedSum ms;

@@ -159,7 +159,7 @@ common::Result<Dataset> study_dataset(const StudyData& data, const std::string& 
     ds.dv.push_back(r.value);
     ds.lines.push_back(0);
   }
-  ds.subject = make_factor("participant", subj);
+  ds.subject = make_subject_ids("participant", subj);
   ds.between.push_back(make_factor(data.design.between, between));
   order_levels(ds.between.back(), data.design.between_levels);
   if (data.design.within) {

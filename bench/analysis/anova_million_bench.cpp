@@ -3,6 +3,10 @@
 // dataset with exact-decimal or double input, fit). Issue 3's goal: <= 0.3 s
 // on the 2-core CI machine (R: 5.2 s, statsmodels: 4.0 s on the same
 // machine, as the issue reports). The stages are also timed separately.
+// On the project's VMs most of the cost is first-touch page faults, so the
+// CPU time column is the one to read when the machine is shared; run it under
+// a wrapper that calls prctl(PR_SET_THP_DISABLE) to see it without the
+// huge-page hint of analysis/bulk_memory.hpp.
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
@@ -89,7 +93,7 @@ void BM_stage_subject_ids_hashed(benchmark::State& state) {
     auto ds = dataset_from_csv(*table, DatasetSpec{"y", "id", {}, std::nullopt, NumericInput::plain_double});
     benchmark::DoNotOptimize(ds);
   }
-  state.counters["subjects"] = static_cast<double>(dataset_from_csv(*table, DatasetSpec{"y", "id", {}, std::nullopt, NumericInput::plain_double})->subject->levels.size());
+  state.counters["subjects"] = static_cast<double>(dataset_from_csv(*table, DatasetSpec{"y", "id", {}, std::nullopt, NumericInput::plain_double})->subject->size());
 }
 
 void BM_stage_build_dataset_exact(benchmark::State& state) {

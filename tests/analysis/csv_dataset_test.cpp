@@ -99,7 +99,9 @@ TEST_F(CsvTest, SubjectIdsAreCodedByFirstAppearanceWhateverTheirForm) {
     EXPECT_TRUE(t.ok());
     auto ds = dataset_from_csv(*t, DatasetSpec{"y", "id", {}, std::nullopt, NumericInput::exact_decimal});
     EXPECT_TRUE(ds.ok());
-    return *ds->subject;
+    std::vector<std::string> names;
+    for (size_t k = 0; k < ds->subject->size(); ++k) names.emplace_back(ds->subject->id(k));
+    return Factor{ds->subject->name, names, ds->subject->codes};
   };
   const Factor numbered = codes_of({"P003", "P001", "P003", " P002 ", "P001"});
   EXPECT_EQ(numbered.levels, (std::vector<std::string>{"P003", "P001", "P002"}));

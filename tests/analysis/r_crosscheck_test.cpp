@@ -123,6 +123,10 @@ class RCrossCheckTest : public testing::HeritageTest {
   void SetUp() override {
     if (!have_r()) GTEST_SKIP() << "Rscript with car and afex not found (optional: apt-get install r-base-core r-cran-car r-cran-afex)";
     write_data();
+  }
+
+  // Runs kRScript on both files and keeps what it printed.
+  void run_reference() {
     std::ofstream(scratch() / "cross.R") << kRScript;
     auto r = testing::run_command("Rscript " + (scratch() / "cross.R").string() + " " + between_csv_ + " " + mixed_csv_);
     ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -207,12 +211,15 @@ class RCrossCheckTest : public testing::HeritageTest {
   std::map<std::string, double> r_;
 };
 
-// Measured on Debian 12 (R 4.2.2, car 3.1-1, afex 1.2-1): see the report
-// for the figures; the bounds are about 10x the largest difference seen.
-constexpr double kSsTolerance = 1e-10;
-constexpr double kPTolerance = 1e-8;
+// Largest relative differences measured on Debian 12 (R 4.2.2, car 3.1-1,
+// afex 1.2-1): SS, F, error SS, ges, partial eta^2, epsilons 2.9e-15 or
+// less, Mauchly W equal; p (plain, GG, HF, Mauchly) 2.3e-14. Bounds: 10x.
+constexpr double kSsTolerance = 3e-14;
+constexpr double kPTolerance = 3e-13;
 
 TEST_F(RCrossCheckTest, BetweenTypesOneTwoThreeMatchCarAndAnovaLm) {
+  run_reference();
+  if (HasFatalFailure()) return;
   Diffs d;
   for (int type : {1, 2, 3}) {
     const json t = heritage_json(between_csv_, "--between mode,material", type);
@@ -234,6 +241,8 @@ TEST_F(RCrossCheckTest, BetweenTypesOneTwoThreeMatchCarAndAnovaLm) {
 }
 
 TEST_F(RCrossCheckTest, MixedMatchesAfexAndAov) {
+  run_reference();
+  if (HasFatalFailure()) return;
   Diffs d;
   for (int type : {2, 3}) {
     const json t = heritage_json(mixed_csv_, "--between mode --within material", type);
