@@ -17,7 +17,8 @@ constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
 
 // One observation per subject (rows averaged) with its between cell. Views
 // of the rows themselves when every subject has one row (or there is no
-// subject column), so a million-row table is not copied.
+// subject column), so a million-row table is not copied. Otherwise views of
+// own_*, which stay valid when Units moves (a vector's move keeps its buffer).
 struct Units {
   std::span<const double> value;
   std::span<const std::uint32_t> cell;
