@@ -47,6 +47,16 @@ class SessionAppE2E : public HeritageTest {
     HeritageTest::SetUp();
     if (!have_program("xdotool") || !have_program("Xvfb")) GTEST_SKIP() << "xdotool or Xvfb not installed";
     protocol_path_ = source_dir() / "protocols/session-test.json";
+    if (std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()).find("Device") != std::string::npos) {
+      // The same protocol without the simulated device: the multimodal arm needs a real (or the fake) runtime.
+      std::ifstream in(protocol_path_);
+      auto j = nlohmann::ordered_json::parse(in);
+      j["id"] = "session-test-no-sim";
+      j["haptics"]["allow_simulated_device"] = false;
+      for (auto& t : j["tasks"]) t["scene"] = (source_dir() / "protocols" / t["scene"].get<std::string>()).string();
+      protocol_path_ = scratch() / "session-test-no-sim.json";
+      std::ofstream(protocol_path_) << j.dump(2);
+    }
     db_ = scratch() / "study.db";
     const auto init = run_command(heritage_bin().string() + " study init --protocol " + protocol_path_.string() +
                                   " --db " + db_.string() + " 2>&1");
@@ -337,6 +347,38 @@ TEST_F(SessionAppE2E, KilledMidTrialResumesAsANewAttempt) {
   const auto verify = run_command(heritage_bin().string() + " study verify --db " + db_.string() + " 2>&1");
   EXPECT_EQ(verify.exit_code, 0) << verify.output;
 }
+
+TEST_F(SessionAppE2E, MultimodalArmWithoutADeviceRefusesToStart) {
+  const std::string code = code_of("multimodal");
+  ASSERT_FALSE(code.empty());
+  auto app = start_app(code, {"--libhd", (scratch() / "no-such-libHD.so").string()});
+  EXPECT_EQ(app->wait_exit(60), 1) << app->output();
+  EXPECT_NE(app->output().find("run `heritage devices`"), std::string::npos) << app->output();
+  EXPECT_EQ(app->output().find("participant window open"), std::string::npos) << "no window before the refusal";
+  EXPECT_EQ(count("SELECT COUNT(*) FROM trial"), 0);
+  EXPECT_EQ(count("SELECT COUNT(*) FROM session WHERE state = 'created'"), 2);
+}
+
+#ifdef HERITAGE_FAKE_LIBHD
+TEST_F(SessionAppE2E, MultimodalArmRunsOnTheOpenHapticsDevice) {
+  const std::string code = code_of("multimodal");
+  ASSERT_FALSE(code.empty());
+  auto app = start_app(code, {"--no-console", "--libhd", HERITAGE_FAKE_LIBHD, "--measure-seconds", "1.5"});
+  ASSERT_TRUE(app->wait_line("instructions", 60)) << app->output();
+  EXPECT_NE(app->output().find("servo thread running on OpenHaptics device"), std::string::npos) << app->output();
+  const std::string window = xdo_->find_window("Heritage - participant", 10);
+  xdo_->run("windowfocus --sync " + window);
+  xdo_->move(window, kWidth / 4, kHeight / 2);
+  sleep_s(0.3);
+  xdo_->tap("Return");
+  ASSERT_TRUE(app->wait_line("started (trial 1, attempt 1)", 30)) << app->output();
+  EXPECT_EQ(app->wait_exit(60), 1) << app->output();
+  EXPECT_EQ(count("SELECT COUNT(*) FROM trial WHERE status = 'running'"), 1);
+  EXPECT_GT(count("SELECT COUNT(*) FROM telemetry_chunk"), 0) << "the vendor scheduler drove the servo core";
+  EXPECT_EQ(count("SELECT COUNT(*) FROM event WHERE kind = 'session_flag' AND json_extract(data_json, '$.index') = 1"), 0)
+      << "no simulated-device flag on the real device path";
+}
+#endif
 
 }  // namespace
 }  // namespace heritage::testing
