@@ -210,6 +210,22 @@ TEST_F(TlxScreenTest, KeyboardFocusScrollsTheScaleIntoViewOnASmallDisplay) {
   EXPECT_EQ(s.rating(TlxDimension::frustration), 25);
 }
 
+TEST_F(TlxScreenTest, DrawsInsideTheAreaTheAppGives) {
+  TlxScreen s("Glazing", 5, false);
+  const UiRect area{200, 40, 900, 760};
+  UiDriver ui([&] { s.draw(area); });
+  for (const UiRect& line : s.layout().scale_lines) {
+    EXPECT_GT(line.x0, area.x0);
+    EXPECT_LT(line.x1, area.x1);
+    EXPECT_GT(line.y0, area.y0);
+    EXPECT_LT(line.y1, area.y1);
+  }
+  ui.click(mark_x(s, 1, 30), s.layout().scale_lines[1].cy());
+  EXPECT_EQ(s.rating(TlxDimension::physical), 30);
+  ui.click(10, s.layout().scale_lines[0].cy());  // left of the area: not the screen's
+  EXPECT_FALSE(s.rating(TlxDimension::mental).has_value());
+}
+
 TEST_F(TlxScreenTest, BackspaceRevisesAnEarlierChoiceAndTheRatings) {
   TlxScreen s("Glazing", 1234, true);
   UiDriver ui([&] { s.draw(); });
