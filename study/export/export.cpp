@@ -359,9 +359,21 @@ ExportColumn corrected_column() {
   return {"corrected", "Columns of this row whose values are corrections (';'-separated)", ExportColumn::Type::text, {}};
 }
 
-std::string joined(const std::vector<std::string>& names) {
+// The names, in the order their columns stand in the table, joined by ';'.
+std::string joined(std::vector<std::string> names, const std::map<std::string, size_t>& order) {
+  auto at = [&](const std::string& n) {
+    const auto it = order.find(n);
+    return it == order.end() ? order.size() : it->second;
+  };
+  std::stable_sort(names.begin(), names.end(), [&](const std::string& a, const std::string& b) { return at(a) < at(b); });
   std::string out;
   for (const auto& n : names) out += (out.empty() ? "" : ";") + n;
+  return out;
+}
+
+std::map<std::string, size_t> column_index(const std::vector<ExportColumn>& columns) {
+  std::map<std::string, size_t> out;
+  for (size_t i = 0; i < columns.size(); ++i) out.emplace(columns[i].name, i);
   return out;
 }
 
@@ -378,6 +390,7 @@ ExportTable long_table(const ExportData& d) {
   for (const auto& [name, unit] : d.metric_units) t.columns.push_back({name, metric_label(name, unit), Type::number, {}});
   for (const auto& s : score_columns()) t.columns.push_back({s.suffix, s.label, Type::number, {}});
   t.columns.push_back(corrected_column());
+  const auto index = column_index(t.columns);
   for (const auto& p : d.participants) {
     const auto base = participant_cells(d, p);
     for (const auto& task : p.tasks) {
@@ -398,7 +411,7 @@ ExportTable long_table(const ExportData& d) {
         if (trial) names.insert(names.end(), trial->corrected.begin(), trial->corrected.end());
         for (const auto& item : task.corrected)
           for (auto& n : score_columns_of(item)) names.push_back(std::move(n));
-        row.push_back(joined(names));
+        row.push_back(joined(std::move(names), index));
         t.rows.push_back(std::move(row));
       };
       if (task.trials.empty()) emit(nullptr);
@@ -424,6 +437,7 @@ ExportTable wide_table(const ExportData& d) {
     for (const auto& s : scores) t.columns.push_back({task + "_" + s.suffix, task + ": " + s.label, Type::number, {}});
   }
   t.columns.push_back(corrected_column());
+  const auto index = column_index(t.columns);
   for (const auto& p : d.participants) {
     auto row = participant_cells(d, p);
     std::string order;
@@ -455,7 +469,7 @@ ExportTable wide_table(const ExportData& d) {
         for (const auto& item : task->corrected)
           for (const auto& n : score_columns_of(item)) names.push_back(task_id + "_" + n);
     }
-    row.push_back(joined(names));
+    row.push_back(joined(std::move(names), index));
     t.rows.push_back(std::move(row));
   }
   return t;

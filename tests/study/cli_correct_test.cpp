@@ -1,7 +1,7 @@
 // `heritage study correct` end to end through the real executable: an
 // audited, append-only correction that the export then shows and flags and
 // `study verify` accepts; bad input exits 2 with one line naming the flag and
-// writes nothing; a correction row edited behind heritage's back fails verify.
+// writes nothing (the full matrix of refusals is in correction_test.cpp); a correction row edited behind heritage's back fails verify.
 #include <sqlite3.h>
 
 #include <fstream>
@@ -78,7 +78,7 @@ TEST_F(CliCorrectTest, ACorrectionIsAppendedExportedFlaggedAndVerified) {
   EXPECT_NE(csv.substr(0, csv.find('\n')).find(",corrected"), std::string::npos);
   EXPECT_NE(csv.find(",47.25,"), std::string::npos) << csv;
   EXPECT_NE(csv.find(",tct_s\n"), std::string::npos) << csv;
-  EXPECT_NE(csv.find("tlx_mental;tlx_effort;tlx_raw"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",tlx_mental;tlx_effort;tlx_raw;tlx_weighted;tlx_raw_0_10;tlx_weighted_0_10\n"), std::string::npos) << csv;
   const auto json = scratch() / "out.json";
   ASSERT_EQ(run("study export --db " + db_ + " --format json --out " + json.string()).exit_code, 0);
   EXPECT_NE(slurp(json).find("stopwatch misread, see the video"), std::string::npos);
@@ -110,8 +110,6 @@ TEST_F(CliCorrectTest, BadCorrectionsExit2WithOneLineNamingTheFlagAndWriteNothin
       {"--table trial_metric --row " + row + " --column tct_s --value fast --reason r", "--value"},
       {"--table trial_metric --row " + row + " --column tct_s --value 1 --reason ''", "--reason"},
       {"--table trial_metric --row " + row + " --column tct_s --column error_rate_percent --value 1 --reason r", "--value"},
-      {"--table questionnaire_response --row " + code_ + "/glazing/nasa_tlx --column mental --value 42 --reason r", "--value"},
-      {"--table participant --row " + code_ + " --column gender --value female --reason r", "--value"},
   };
   for (const auto& c : cases) {
     auto r = run(base + c.args);

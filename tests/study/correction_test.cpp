@@ -182,7 +182,16 @@ TEST_F(CorrectionTest, ATlxRatingCorrectionRecomputesTheScores) {
   EXPECT_DOUBLE_EQ(t.nasa_tlx.at("raw_0_100"), expected.raw_0_100);
   EXPECT_DOUBLE_EQ(t.nasa_tlx.at("weighted_0_100"), *expected.weighted_0_100);
   const ExportTable table = long_table(*data);
-  EXPECT_EQ(std::get<std::string>(table.rows[0].back()), "tlx_mental;tlx_raw;tlx_raw_0_10;tlx_weighted;tlx_weighted_0_10");
+  size_t task_col = 0;
+  for (size_t i = 0; i < table.columns.size(); ++i)
+    if (table.columns[i].name == "task") task_col = i;
+  int glazing_rows = 0;
+  for (const auto& r : table.rows) {
+    const bool mine = std::get<std::string>(r[0]) == code_ && std::get<std::string>(r[task_col]) == "glazing";
+    EXPECT_EQ(std::get<std::string>(r.back()), mine ? "tlx_mental;tlx_raw;tlx_weighted;tlx_raw_0_10;tlx_weighted_0_10" : "");
+    glazing_rows += mine;
+  }
+  EXPECT_EQ(glazing_rows, 2);  // the task's scores stand on each of its trial rows
   // The derived scores are not corrected directly.
   auto derived = correct("questionnaire_response", row, {{"raw_0_100", "50"}});
   ASSERT_FALSE(derived.ok());
@@ -232,7 +241,7 @@ TEST_F(CorrectionTest, AParticipantCorrectionKeepsTheAllocationStratum) {
   EXPECT_EQ(data->participants[0].age_years, 41);
   EXPECT_EQ(data->participants[0].allocation.stratum, p0.allocation.stratum);
   EXPECT_EQ(data->participants[0].corrected, (std::set<std::string>{"age_years", "gender"}));
-  EXPECT_EQ(std::get<std::string>(long_table(*data).rows[0].back()).rfind("age_years;gender", 0), 0u);
+  EXPECT_EQ(std::get<std::string>(long_table(*data).rows[0].back()).rfind("gender;age_years", 0), 0u);
   EXPECT_EQ(count("SELECT count(*) FROM participant WHERE code = '" + code_ + "' AND gender = '" + std::string(1, p0.gender) + "'"), 1);
   expect_verified();
 }
