@@ -6,7 +6,8 @@
 //     use; no force is displayed.
 //   - MouseDrivenTouch: the multimodal arm on the simulated Touch (pilots and
 //     tests, when the protocol allows it): the mouse moves the hand, the
-//     plant feels the engine's force, the tool is where the plant's tip is.
+//     plant feels the engine's force, the tool is where the plant's tip is
+//     (the hand follows the mouse with a 50 ms lag: no hand teleports).
 // Neither allocates, locks, logs or throws on the servo thread.
 #pragma once
 
@@ -51,8 +52,10 @@ class MouseDrivenTouch final : public engine::haptics::Device {
   void end_tick(const engine::ForceCommand& command) noexcept override { touch_.end_tick(command); }
 
  private:
+  static constexpr double kHandLag_s = 0.05;  // [s] time constant of the hand following the mouse
   const common::Seqlock<HandInput>& input_;
   engine::haptics::SimulatedTouch touch_;
+  glm::dvec3 hand_m_{0.0};  // [m] the lagged hand target
 };
 
 }  // namespace heritage::study::app

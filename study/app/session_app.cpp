@@ -642,8 +642,6 @@ void SessionApp::draw_trial_overlay(TaskAssets& task, const LiveStatus& status) 
     const glm::dvec3 c = task.scene.hoop->center_m;
     const int eyes = stereo_ ? 2 : 1;
     const float half = static_cast<float>(options_.width_px) / 2.0f;
-    const int next = world_ ? static_cast<int>(status.trial_id ? 0 : 0) : 0;
-    (void)next;
     for (std::size_t i = 0; i < stencil.size(); ++i) {
       const glm::dvec3 p{c.x + stencil[i].plane_m.x, c.y, c.z + stencil[i].plane_m.y};
       const glm::dvec2 px = control_->viewport_px_of(p);
@@ -801,7 +799,7 @@ void SessionApp::frame_console() {
               static_cast<unsigned long long>(status.step_warnings));
   std::vector<float> plot(force_plot_.size());
   for (std::size_t i = 0; i < plot.size(); ++i) plot[i] = force_plot_[(force_plot_next_ + i) % force_plot_.size()];
-  ImGui::PlotLines("|F| sent [N]", plot.data(), static_cast<int>(plot.size()), 0, nullptr, 0.0f, 3.5f, ImVec2(-90, 60));
+  ImGui::PlotLines("|F| sent [N]", plot.data(), static_cast<int>(plot.size()), 0, nullptr, 0.0f, 3.5f, ImVec2(ImGui::GetContentRegionAvail().x - 110.0f, 60));
   const hx::SafetyCounters& sc = servo.safety;
   ImGui::Text("Safety: clamp %llu  impulse %llu  watchdog %llu/%llu",
               static_cast<unsigned long long>(sc.force_clamp), static_cast<unsigned long long>(sc.impulse_limit),
@@ -907,7 +905,6 @@ Result<SessionAppReport> SessionApp::run() {
   report_.interrupted_trials = resumed->interrupted_trials;
   if (resumed->interrupted_trials > 0)
     say("resumed: " + std::to_string(resumed->interrupted_trials) + " interrupted trial(s) marked interrupted");
-  for (const auto& t : tasks_) (void)t;
   Status status = [&]() -> Status {
     HERITAGE_TRY(open_windows());
     HERITAGE_TRY(start_threads());
@@ -959,7 +956,7 @@ Result<SessionAppReport> SessionApp::run() {
         phase_ = Phase::done;
         break;
       }
-      if (phase_ == Phase::instructions && (start_requested_ || (console_input_.done_key && false))) {
+      if (phase_ == Phase::instructions && start_requested_) {
         start_requested_ = false;
         HERITAGE_TRY(begin_trial());
       }
