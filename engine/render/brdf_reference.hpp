@@ -95,17 +95,28 @@ inline glm::vec2 encode_thread_tangent(float theta_rad) {
   return {std::cos(2.0f * theta_rad), std::sin(2.0f * theta_rad)};
 }
 
+struct ThreadFrame {
+  glm::vec3 tangent;    // not normalized
+  glm::vec3 bitangent;  // n x tangent, the same length
+};
+
+inline ThreadFrame thread_frame(const glm::vec3& n, const glm::vec3& geometric_tangent) {
+  glm::vec3 tg = geometric_tangent - n * glm::dot(n, geometric_tangent);
+  if (glm::dot(tg, tg) <= kMinLengthSq) tg = any_orthogonal(n);
+  return {tg, glm::cross(n, tg)};
+}
+
+inline glm::vec3 thread_tangent_in_frame(const glm::vec3& tg, const glm::vec3& bt, const glm::vec2& tangent_space_dir) {
+  const glm::vec3 t = tangent_space_dir.x * tg + tangent_space_dir.y * bt;
+  const float t_len_sq = glm::dot(t, t);
+  const float tg_len_sq = glm::dot(tg, tg);
+  return t_len_sq > kMinLengthSq * tg_len_sq ? t * (1.0f / std::sqrt(t_len_sq)) : tg * (1.0f / std::sqrt(tg_len_sq));
+}
+
 inline glm::vec3 thread_tangent(const glm::vec3& n, const glm::vec3& geometric_tangent,
                                 const glm::vec2& tangent_space_dir) {
-  glm::vec3 tg = geometric_tangent - n * glm::dot(n, geometric_tangent);
-  float tg_len_sq = glm::dot(tg, tg);
-  if (tg_len_sq <= kMinLengthSq) {
-    tg = any_orthogonal(n);
-    tg_len_sq = glm::dot(tg, tg);
-  }
-  const glm::vec3 t = tangent_space_dir.x * tg + tangent_space_dir.y * glm::cross(n, tg);
-  const float t_len_sq = glm::dot(t, t);
-  return t_len_sq > kMinLengthSq * tg_len_sq ? t * (1.0f / std::sqrt(t_len_sq)) : tg * (1.0f / std::sqrt(tg_len_sq));
+  const ThreadFrame f = thread_frame(n, geometric_tangent);
+  return thread_tangent_in_frame(f.tangent, f.bitangent, tangent_space_dir);
 }
 
 inline float srgb_encode_channel(float c) {
@@ -185,7 +196,6 @@ inline glm::vec3 shade_cook_torrance(const glm::vec3& n, const glm::vec3& v, con
   const glm::vec3 reflection = schlick_fresnel(m.f0, saturate(glm::dot(n, v))) *
                                environment(glm::reflect(-v, n), env_sky, env_ground) * (1.0f - std::min(r, 1.0f));
   const float n_dot_l_raw = glm::dot(n, l);
-  if (n_dot_l_raw <= 0.0f) return ambient * albedo + reflection;
   const glm::vec3 h = safe_normalize(l + v, n);
   const float n_dot_v = std::abs(glm::dot(n, v)) + kMinNDotV;
   const float n_dot_l = saturate(n_dot_l_raw);
@@ -229,7 +239,6 @@ inline float kajiya_kay_half_exponent(const KajiyaKay& m) { return 0.5f * std::m
 inline glm::vec3 shade_kajiya_kay(const glm::vec3& n, const glm::vec3& v, const glm::vec3& l, const glm::vec3& t,
                                   const KajiyaKay& m, float thread_shade, const glm::vec3& light_color) {
   const float n_dot_l = glm::dot(n, l);
-  if (n_dot_l <= 0.0f) return thread_shade * light_color * (m.color * m.k_a);
   const glm::vec3 h = safe_normalize(l + v, n);
   const float t_dot_l = std::clamp(glm::dot(t, l), -1.0f, 1.0f);
   const float t_dot_h = std::clamp(glm::dot(t, h), -1.0f, 1.0f);
@@ -250,7 +259,6 @@ inline float kajiya_kay_intensity(float k_a, float k_d, float k_s, float p, floa
 inline glm::vec3 shade_blinn_phong(const glm::vec3& n, const glm::vec3& v, const glm::vec3& l, const BlinnPhong& m,
                                    const glm::vec3& albedo, const glm::vec3& light_color) {
   const float n_dot_l_raw = glm::dot(n, l);
-  if (n_dot_l_raw <= 0.0f) return light_color * (m.color * albedo * m.k_a);
   const glm::vec3 h = safe_normalize(l + v, n);
   const float n_dot_l = saturate(n_dot_l_raw);
   const float n_dot_h = saturate(glm::dot(n, h));

@@ -75,7 +75,9 @@ AssembledProgram assemble_program(ShaderVariant variant) {
   const bool probe = variant.has(ShaderVariant::kProbe);
   const std::string header = "#version 450 core\n" + variant_defines(variant);
   AssembledProgram out;
-  out.vertex = header + "#line 1 1\n" + std::string(shader_source(probe ? "probe.vert.glsl" : "surface.vert.glsl"));
+  // The vertex stage shares lighting.glsl's helpers (the thread frame).
+  out.vertex = header + "#line 1 2\n" + std::string(shader_source("lighting.glsl")) + "#line 1 1\n" +
+               std::string(shader_source(probe ? "probe.vert.glsl" : "surface.vert.glsl"));
   out.fragment = header + "#line 1 2\n" + std::string(shader_source("lighting.glsl")) + "#line 1 3\n" +
                  std::string(shader_source(brdf)) + "#line 1 4\n" +
                  std::string(shader_source(probe ? "probe.frag.glsl" : "surface.frag.glsl"));

@@ -23,10 +23,7 @@ void glaze_blinn_phong(float coverage, inout vec3 diffuse_color, inout float ks,
 // diffuse_color: u_bp_color times the albedo (and glazed); ks, shininess:
 // u_bp_ks and u_bp_shininess (or their glazed blend).
 vec3 shade_blinn_phong(vec3 n, vec3 v, vec3 l, vec3 diffuse_color, float ks, float shininess, vec3 light_color) {
-  float n_dot_l_raw = dot(n, l);
-  // Light behind the surface: only the ambient term remains (the same value
-  // the full expression gives, without its cost).
-  if (n_dot_l_raw <= 0.0) return light_color * (diffuse_color * u_bp_ka);
+  float n_dot_l_raw = dot(n, l);  // no early-out: see shade_kajiya_kay
   vec3 h = safe_normalize(l + v, n);  // l = -v has no half vector
   // Clamp: rounding can put n.l a hair above 1, and pow() of a negative base
   // is undefined (s >= 1 keeps a zero base defined).

@@ -55,10 +55,7 @@ vec3 shade_cook_torrance(vec3 n, vec3 v, vec3 l, vec3 albedo, vec3 f0, float rou
   // The environment's Fresnel-weighted mirror image, blurred away with roughness.
   vec3 reflection = schlick_fresnel(f0, saturate(dot(n, v))) * environment(reflect(-v, n), env_sky, env_ground) *
                     (1.0 - min(r, 1.0));
-  float n_dot_l_raw = dot(n, l);
-  // Light behind the surface: D V F and the diffuse term are multiplied by
-  // n.l = 0, so only ambient and reflection remain (the same value).
-  if (n_dot_l_raw <= 0.0) return ambient * albedo + reflection;
+  float n_dot_l_raw = dot(n, l);  // no early-out: see brdf_kajiya_kay.glsl
   vec3 h = safe_normalize(l + v, n);  // l = -v has no half vector
   // |n.v| keeps back-facing interpolated normals from zeroing the lobe; the
   // offset keeps V finite at grazing view.

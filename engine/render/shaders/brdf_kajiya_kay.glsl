@@ -10,10 +10,10 @@ uniform float u_kk_ks;             // specular coefficient
 uniform float u_kk_half_p;         // p/2 with p floored at 1 (set on the CPU): the sqrt-free exponent
 
 vec3 shade_kajiya_kay(vec3 n, vec3 v, vec3 l, vec3 t, float thread_shade, vec3 light_color) {
+  // No early-out for light behind the surface: on llvmpipe (a SIMD software
+  // rasterizer that runs both sides of a branch under a mask) it measured
+  // slower, and the terminator already zeroes the lit terms there.
   float n_dot_l = dot(n, l);
-  // Light behind the surface: the terminator is 0 and only the ambient term
-  // remains (the same value the full expression gives, without its cost).
-  if (n_dot_l <= 0.0) return thread_shade * light_color * (u_kk_color * u_kk_ka);
   vec3 h = safe_normalize(l + v, n);  // l = -v has no half vector
   // Clamp: rounding can push a dot of unit vectors past +-1.
   float t_dot_l = clamp(dot(t, l), -1.0, 1.0);

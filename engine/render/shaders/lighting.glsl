@@ -74,22 +74,32 @@ vec2 decode_thread_tangent(vec2 code) {
   return code.x >= 0.0 ? vec2(len + code.x, code.y) : vec2(code.y, len - code.x);
 }
 
-// The thread tangent in world space: the map's direction in the (tangent,
-// bitangent) frame, else the mesh tangent, else any vector orthogonal to n.
-// A zero-length tangent would make every T.x term 0 and the fibre invisible.
-// Gram-Schmidt without normalizing: tg is orthogonal to unit n, so n x tg has
-// tg's length and one normalize at the end serves both.
-vec3 thread_tangent(vec3 n, vec3 geometric_tangent, vec2 tangent_space_dir) {
-  vec3 tg = geometric_tangent - n * dot(n, geometric_tangent);
-  float tg_len_sq = dot(tg, tg);
-  if (tg_len_sq <= MIN_LENGTH_SQ) {
-    tg = any_orthogonal(n);
-    tg_len_sq = dot(tg, tg);
-  }
-  vec3 t = tangent_space_dir.x * tg + tangent_space_dir.y * cross(n, tg);
+// The (tangent, bitangent) frame the thread map's directions live in: the
+// mesh tangent made orthogonal to n, else any vector orthogonal to n (a
+// zero-length tangent would make every T.x term 0 and the fibre invisible).
+// Not normalized: tg is orthogonal to unit n, so bt = n x tg has tg's length
+// and thread_tangent_in_frame's one normalize serves both. The surface pass
+// evaluates it per vertex (the frame is interpolated), the probe per pixel.
+void thread_frame(vec3 n, vec3 geometric_tangent, out vec3 tg, out vec3 bt) {
+  tg = geometric_tangent - n * dot(n, geometric_tangent);
+  if (dot(tg, tg) <= MIN_LENGTH_SQ) tg = any_orthogonal(n);
+  bt = cross(n, tg);
+}
+
+// The thread tangent in world space: the map's direction in the frame, else
+// (a zero direction: crossing threads) the frame's tangent.
+vec3 thread_tangent_in_frame(vec3 tg, vec3 bt, vec2 tangent_space_dir) {
+  vec3 t = tangent_space_dir.x * tg + tangent_space_dir.y * bt;
   float t_len_sq = dot(t, t);
-  // |t|^2 = |dir|^2 |tg|^2: a zero direction (crossing threads) falls back to tg.
+  float tg_len_sq = dot(tg, tg);
+  // |t|^2 = |dir|^2 |tg|^2 for an orthogonal frame.
   return t_len_sq > MIN_LENGTH_SQ * tg_len_sq ? t * inversesqrt(t_len_sq) : tg * inversesqrt(tg_len_sq);
+}
+
+vec3 thread_tangent(vec3 n, vec3 geometric_tangent, vec2 tangent_space_dir) {
+  vec3 tg, bt;
+  thread_frame(n, geometric_tangent, tg, bt);
+  return thread_tangent_in_frame(tg, bt, tangent_space_dir);
 }
 
 float srgb_encode_channel(float c) {

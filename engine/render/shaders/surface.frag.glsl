@@ -5,6 +5,10 @@ in vec3 v_position_world;
 in vec3 v_normal_world;
 in vec3 v_tangent_world;
 in vec2 v_uv;
+#if defined(KAJIYA_KAY)
+in vec3 v_thread_tangent_world;
+in vec3 v_thread_bitangent_world;
+#endif
 
 uniform vec3 u_camera_position_world;  // [m]
 uniform vec3 u_light_direction_world;  // unit, towards the light
@@ -57,7 +61,10 @@ void main() {
   vec3 radiance = shade_cook_torrance(n, v, l, ct_albedo, f0, roughness, u_light_color, u_ambient_color, u_env_sky,
                                       u_env_ground);
 #elif defined(KAJIYA_KAY)
-  vec3 t = thread_tangent(n, v_tangent_world, thread_dir);
+  // The frame was built with the front-face normal: seen from behind, n and
+  // with it n x tg flip.
+  vec3 t = thread_tangent_in_frame(v_thread_tangent_world,
+                                   gl_FrontFacing ? v_thread_bitangent_world : -v_thread_bitangent_world, thread_dir);
   vec3 radiance = shade_kajiya_kay(n, v, l, t, thread_shade, u_light_color);
 #else
   vec3 diffuse_color = u_bp_color * (albedo * thread_shade);

@@ -12,23 +12,19 @@
 #include "engine/scene/scene.hpp"
 #include "engine/snapshot.hpp"
 #include "tests/engine/render/gl_test.hpp"
+#include "tests/engine/render/test_scenes.hpp"
 
 namespace heritage::render {
 namespace {
 
 constexpr int kWidth = 200, kHeight = 150;
 
-engine::Scene load(const char* name) {
-  auto s = engine::load_scene(heritage::testing::source_dir() / "protocols" / "scenes" / name);
-  EXPECT_TRUE(s.ok()) << (s.ok() ? "" : s.error().message());
-  return s.ok() ? std::move(s).value() : engine::Scene{};
-}
+engine::Scene load(const char* name) { return testing::load_test_scene(name); }
 
 RenderSceneOptions small() {
-  RenderSceneOptions o;
-  o.fabric_resolution = 64;
-  o.thread_map_resolution = 256;
-  o.albedo_width = 256;
+  RenderSceneOptions o = testing::small_render_options();
+  o.fabric_resolution = 64;  // the dent spans a few fabric quads
+  o.albedo_width = 256;      // the pattern resolves at this picture size
   o.albedo_height = 128;
   return o;
 }

@@ -11,24 +11,13 @@
 #include "engine/scene/scene.hpp"
 #include "engine/tasks/stencil.hpp"
 #include "tests/engine/render/gl_test.hpp"
+#include "tests/engine/render/test_scenes.hpp"
 
 namespace heritage::render {
 namespace {
 
-engine::Scene load(const char* name) {
-  auto s = engine::load_scene(heritage::testing::source_dir() / "protocols" / "scenes" / name);
-  EXPECT_TRUE(s.ok()) << (s.ok() ? "" : s.error().message());
-  return s.ok() ? std::move(s).value() : engine::Scene{};
-}
-
-RenderSceneOptions small() {
-  RenderSceneOptions o;
-  o.fabric_resolution = 48;
-  o.thread_map_resolution = 256;
-  o.albedo_width = 128;
-  o.albedo_height = 64;
-  return o;
-}
+engine::Scene load(const char* name) { return testing::load_test_scene(name); }
+RenderSceneOptions small() { return testing::small_render_options(); }
 
 class RenderSceneTest : public heritage::testing::HeritageTest {};
 
