@@ -100,6 +100,45 @@ TEST_F(SimulateTest, SmallStudyIsCompleteAndAnalysable) {
   EXPECT_TRUE(db->check_integrity().ok());
 }
 
+// The protocol's Blinn-Phong sub-arm (the seed's shading ablation: n = 2 of
+// the pilot's multimodal arm see Blinn-Phong silk) goes protocol -> scene
+// override -> model -> the response model -> Session -> store, and the
+// realism ratings read back from the database are lower than the
+// physically based (Kajiya-Kay) silk's in the same arm.
+TEST_F(SimulateTest, TheBlinnPhongSubArmRatesRealismLowerInTheStore) {
+  const auto db_path = scratch() / "s.db";
+  ASSERT_TRUE(simulate(db_path, 12, 3, 2).ok());
+  auto db = store::open_study(db_path, true);
+  ASSERT_TRUE(db.ok());
+  auto data = load_export_data(*db);
+  ASSERT_TRUE(data.ok());
+  std::vector<double> blinn_phong, physically_based;
+  for (const auto& p : data->participants) {
+    bool multimodal = false;
+    for (const auto& [factor, level] : p.allocation.arm) multimodal |= factor == "mode" && level == "multimodal";
+    if (!multimodal) continue;
+    for (const auto& t : p.tasks) {
+      if (t.task_id != "embroidery") continue;
+      ASSERT_TRUE(t.realism.has_value()) << p.code;
+      EXPECT_TRUE(!t.shader_override || *t.shader_override == "blinn_phong") << *t.shader_override;
+      (t.shader_override ? blinn_phong : physically_based).push_back(*t.realism);
+    }
+  }
+  ASSERT_EQ(blinn_phong.size(), 2u);  // the protocol's n
+  ASSERT_GE(physically_based.size(), 2u);
+  auto mean = [](const std::vector<double>& v) {
+    double s = 0;
+    for (double x : v) s += x;
+    return s / static_cast<double>(v.size());
+  };
+  // The response model puts Blinn-Phong silk 2.4 points below Kajiya-Kay
+  // (per-person SD about 0.8); at least one point of that must survive the
+  // whole pipeline, and no Blinn-Phong rating may reach the other mean.
+  EXPECT_LT(mean(blinn_phong), mean(physically_based) - 1.0)
+      << "Blinn-Phong " << mean(blinn_phong) << ", Kajiya-Kay " << mean(physically_based);
+  for (double r : blinn_phong) EXPECT_LT(r, mean(physically_based));
+}
+
 TEST_F(SimulateTest, ExportDependsOnTheSeedOnly) {
   ASSERT_TRUE(simulate(scratch() / "a.db", 4, 5, 1).ok());
   ASSERT_TRUE(simulate(scratch() / "b.db", 4, 5, 2).ok());
@@ -206,16 +245,36 @@ class MechanismTest : public testing::HeritageTest {
   std::unique_ptr<engine::Model> model_;
 };
 
+// Without force perception the stylus still pushes back, but the participant
+// feels neither the contact nor the pop: the hand no longer braces against
+// the needle (contact anchoring needs a felt force), so it drifts through the
+// whole push as the mouse arm's does, and puncture is judged from a visual
+// depth goal under stereo depth noise instead of the pop. The same 16
+// participants run all three conditions; every stitch and push draws its
+// noise from its own stream (common random numbers), so the conditions
+// differ by the mechanism, not by reshuffled draws.
 TEST_F(MechanismTest, WithoutHapticDetectionTheMultimodalArmLosesItsAdvantage) {
-  const Means felt = run(population_, true);
+  const Means felt = run(population_, true, 16);
   Population numb = population_;
   numb.haptic_detection = false;
-  const Means unfelt = run(numb, true);
-  const Means visual = run(population_, false);
-  EXPECT_LT(felt.tct_s, visual.tct_s);
-  // Without the felt pop they push to a visual depth goal: slower, toward the visual arm.
-  EXPECT_GT(unfelt.tct_s, felt.tct_s);
-  EXPECT_GE(unfelt.mean_error_mm, felt.mean_error_mm * 0.9);
+  const Means unfelt = run(numb, true, 16);
+  const Means visual = run(population_, false, 16);
+  ASSERT_LT(felt.tct_s, visual.tct_s);
+  ASSERT_LT(felt.error_percent, visual.error_percent);
+  ASSERT_LT(felt.mean_error_mm, visual.mean_error_mm);
+  const auto share = [&](double Means::*m) { return (unfelt.*m - felt.*m) / (visual.*m - felt.*m); };
+  // Measured (4 seeds x 16 participants, Release): the error rate moves 28-57 %
+  // of the way to the visual arm's, the mean puncture error 44-63 %, TCT +0.4-0.5 s.
+  EXPECT_GE(share(&Means::error_percent), 0.25)
+      << "error rate: felt " << felt.error_percent << ", unfelt " << unfelt.error_percent << ", visual " << visual.error_percent;
+  EXPECT_GE(share(&Means::mean_error_mm), 1.0 / 3.0)
+      << "mean error: felt " << felt.mean_error_mm << ", unfelt " << unfelt.mean_error_mm << ", visual " << visual.mean_error_mm;
+  EXPECT_LT(unfelt.error_percent, visual.error_percent);  // stereo still beats the monoscopic view
+  // Waiting for a visual depth goal instead of the pop makes every push longer;
+  // most of the arm's time advantage (fewer camera checks in stereo, a faster
+  // push than the wheel) does not depend on force perception.
+  EXPECT_GT(unfelt.tct_s, felt.tct_s + 0.2) << "felt " << felt.tct_s << " s, unfelt " << unfelt.tct_s << " s";
+  EXPECT_LT(unfelt.tct_s, visual.tct_s);
 }
 
 TEST_F(MechanismTest, PerfectDepthPerceptionShrinksTheVisualArmsErrors) {
@@ -272,6 +331,7 @@ TEST_F(SimulateTest, ReplicatesTheSeedsEmbroideryEffectsAtN120) {
   auto data = load_export_data(*db);
   ASSERT_TRUE(data.ok());
   std::map<std::pair<std::string, std::string>, Cell> cells;  // (mode, task) -> values
+  std::vector<double> realism_blinn_phong, realism_kajiya_kay;  // multimodal embroidery, from the store
   for (const auto& p : data->participants) {
     std::string mode;
     for (const auto& [f, level] : p.allocation.arm)
@@ -280,6 +340,8 @@ TEST_F(SimulateTest, ReplicatesTheSeedsEmbroideryEffectsAtN120) {
       ASSERT_EQ(t.trials.size(), 1u);
       cells[{mode, t.task_id}].tct.push_back(t.trials[0].metrics.at("tct_s").first);
       cells[{mode, t.task_id}].error.push_back(t.trials[0].metrics.at("error_rate_percent").first);
+      if (mode == "multimodal" && t.task_id == "embroidery" && t.realism)
+        (t.shader_override ? realism_blinn_phong : realism_kajiya_kay).push_back(*t.realism);
     }
   }
   const Cell& a = cells[{"visual_only", "embroidery"}];
@@ -301,6 +363,11 @@ TEST_F(SimulateTest, ReplicatesTheSeedsEmbroideryEffectsAtN120) {
     ASSERT_TRUE(cells.count(cell)) << cell.first << " " << cell.second;
     EXPECT_NEAR(mean(cells[cell].tct), seed, 0.15 * seed) << cell.first << " " << cell.second;
   }
+  // The protocol's Blinn-Phong sub-arm (n = 20) rates the silk less realistic
+  // than the rest of its arm (measured 3.65 vs 5.97).
+  ASSERT_EQ(realism_blinn_phong.size(), 20u);
+  EXPECT_LT(mean(realism_blinn_phong), mean(realism_kajiya_kay) - 1.5);
+  EXPECT_LT(welch_p(realism_blinn_phong, realism_kajiya_kay), 1e-3);
 }
 
 }  // namespace
