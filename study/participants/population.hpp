@@ -57,7 +57,7 @@ struct Population {
   Trait tlx_bias{0.0, 8.0, -100.0};                // [TLX points] individual offset
   Trait tlx_noise{6.0, 1.0, 0.0};                  // [TLX points] per-item SD
   Trait realism_bias{0.0, 0.5, -7.0};              // [Likert points]
-  bool haptic_detection = true;                    // ablation: false = the pop cannot be felt
+  bool haptic_detection = true;                    // ablation: false = no force perception (neither the contact nor the pop is felt)
   double depth_noise_scale = 1.0;                  // ablation: 0 = perfect depth perception
 };
 
