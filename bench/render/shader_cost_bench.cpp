@@ -80,7 +80,7 @@ void BM_ShaderFrameTime(benchmark::State& state) {
   bench::bench_context().make_current();
   const auto model = static_cast<ShadingModel>(state.range(0));
   const int w = static_cast<int>(state.range(1)), h = w * 3 / 4;
-  const auto format = state.range(2) == 0 ? ThreadMapFormat::rgba8_mipmapped : ThreadMapFormat::rgba16f;
+  const auto format = state.range(2) == 0 ? ThreadMapFormat::rgba16f : ThreadMapFormat::rgba8;
   Setup subject = make(model, w, h, format);
   Setup baseline = make(ShadingModel::blinn_phong, w, h, format);
   OffscreenTarget target(w, h, ColorFormat::rgba8);
@@ -109,7 +109,7 @@ void BM_ShaderFrameTime(benchmark::State& state) {
   state.counters["gpu_timer_ratio"] =
       subject.renderer->surface_timer().median_ms().value_or(0.0) /
       std::max(1e-9, baseline.renderer->surface_timer().median_ms().value_or(0.0));
-  state.SetLabel(std::string(to_string(model)) + (format == ThreadMapFormat::rgba16f ? " rgba16f" : " rgba8+mips") +
+  state.SetLabel(std::string(to_string(model)) + (format == ThreadMapFormat::rgba16f ? " rgba16f" : " rgba8") +
                  (bench::bench_context().is_software() ? " (llvmpipe: CPU)" : ""));
 }
 

@@ -3,8 +3,8 @@
 // GL_LINEAR does) at 512 x 512 points over the stencil, and the Kajiya-Kay
 // highlight (Eq. 2, specular term) computed with the sampled tangent is
 // compared with the one from the analytic tangent field (satin_thread_at at
-// the point itself). Second argument: the GPU storage (0: rgba8, 1:
-// rgba16f), modelled by quantizing the texels as that format stores them
+// the point itself). Second argument: the GPU storage (0: rgba16f, 1:
+// rgba8), modelled by quantizing the texels as that format stores them
 // before filtering (the mip chain is not modelled: these samples are at
 // about one texel per sample or coarser). Reported: mean and
 // 99th-percentile absolute error of the highlight, the map's GPU memory, and
@@ -45,7 +45,7 @@ void BM_TangentMapResolution(benchmark::State& state) {
   engine::EmbroideryTaskSpec task = *scene->embroidery;
   const auto stencil = engine::tasks::make_stencil(hoop, task);
   const int res = static_cast<int>(state.range(0));
-  const auto format = state.range(1) == 0 ? ThreadMapFormat::rgba8_mipmapped : ThreadMapFormat::rgba16f;
+  const auto format = state.range(1) == 0 ? ThreadMapFormat::rgba16f : ThreadMapFormat::rgba8;
   const SatinStitchOptions opts;
   ThreadMap map;
   for (auto _ : state) {
@@ -53,9 +53,9 @@ void BM_TangentMapResolution(benchmark::State& state) {
     benchmark::DoNotOptimize(map.texels.data());
   }
   for (glm::vec4& t : map.texels) t = stored_thread_texel(t, format);
-  // GPU bytes: 4 per texel (+1/3 for the mips) or 8.
+  // GPU bytes: 8 or 4 per texel, +1/3 for the mips.
   const double gpu_bytes = static_cast<double>(map.texels.size()) *
-                           (format == ThreadMapFormat::rgba16f ? 8.0 : 4.0 * 4.0 / 3.0);
+                           (format == ThreadMapFormat::rgba16f ? 8.0 : 4.0) * 4.0 / 3.0;
   // The stencil's bounding box, padded by a stitch.
   glm::vec2 lo(1e9f), hi(-1e9f);
   for (const auto& t : stencil) {

@@ -69,7 +69,7 @@ struct RenderSceneOptions {
   std::optional<ShadingModel> shader_override;  // the ablation: every material in one model
   int fabric_resolution = 160;      // quads per side of the fabric mesh
   int thread_map_resolution = 1024; // texels per side of the satin thread map
-  ThreadMapFormat thread_map_format = ThreadMapFormat::rgba8_mipmapped;  // its GPU storage
+  ThreadMapFormat thread_map_format = ThreadMapFormat::rgba16f;  // its GPU storage
   int albedo_width = 1024;          // blue-and-white pattern
   int albedo_height = 512;
   VaseMeshOptions vase;
@@ -88,7 +88,7 @@ struct RenderScene {
   glm::dvec3 vase_base_center_m{0.0};   // vase and turntable pivot (when has_vase)
   std::optional<engine::HoopSpec> hoop;  // the fabric's hoop (when has_hoop)
   int fabric_resolution = 0;            // quads per side the fabric mesh was built with
-  ThreadMapFormat thread_map_format = ThreadMapFormat::rgba8_mipmapped;
+  ThreadMapFormat thread_map_format = ThreadMapFormat::rgba16f;
 };
 
 // The scene's shading parameters for a material as the renderer's

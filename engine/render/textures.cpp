@@ -139,7 +139,7 @@ GlTexture upload_srgb_texture(const RgbaImage& image) {
 }
 
 glm::vec2 thread_code_decode(ThreadMapFormat format) {
-  return format == ThreadMapFormat::rgba8_mipmapped ? glm::vec2(2.0f, -1.0f) : glm::vec2(1.0f, 0.0f);
+  return format == ThreadMapFormat::rgba8 ? glm::vec2(2.0f, -1.0f) : glm::vec2(1.0f, 0.0f);
 }
 
 namespace {
@@ -158,11 +158,12 @@ glm::vec4 stored_thread_texel(const glm::vec4& t, ThreadMapFormat format) {
 GlTexture upload_thread_map(const ThreadMap& map, ThreadMapFormat format) {
   CHECK_EQ(map.texels.size(), static_cast<std::size_t>(map.width) * static_cast<std::size_t>(map.height));
   GlTexture tex = GlTexture::create();
+  int levels = 1;
+  for (int s = std::max(map.width, map.height); s > 1; s /= 2) ++levels;
   if (format == ThreadMapFormat::rgba16f) {
-    glTextureStorage2D(tex.get(), 1, GL_RGBA16F, map.width, map.height);
+    glTextureStorage2D(tex.get(), levels, GL_RGBA16F, map.width, map.height);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
     glTextureSubImage2D(tex.get(), 0, 0, 0, map.width, map.height, GL_RGBA, GL_FLOAT, map.texels.data());
-    glTextureParameteri(tex.get(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
   } else {
     std::vector<std::uint8_t> bytes(map.texels.size() * 4);
     for (std::size_t i = 0; i < map.texels.size(); ++i) {
@@ -172,14 +173,12 @@ GlTexture upload_thread_map(const ThreadMap& map, ThreadMapFormat format) {
       bytes[4 * i + 2] = unorm8(t.z);
       bytes[4 * i + 3] = unorm8(t.w);
     }
-    int levels = 1;
-    for (int s = std::max(map.width, map.height); s > 1; s /= 2) ++levels;
     glTextureStorage2D(tex.get(), levels, GL_RGBA8, map.width, map.height);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
     glTextureSubImage2D(tex.get(), 0, 0, 0, map.width, map.height, GL_RGBA, GL_UNSIGNED_BYTE, bytes.data());
-    glGenerateTextureMipmap(tex.get());
-    glTextureParameteri(tex.get(), GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_NEAREST);
   }
+  glGenerateTextureMipmap(tex.get());
+  glTextureParameteri(tex.get(), GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_NEAREST);
   glTextureParameteri(tex.get(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   glTextureParameteri(tex.get(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
   glTextureParameteri(tex.get(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);

@@ -42,16 +42,18 @@ RgbaImage solid_image(const glm::vec3& linear);
 
 // Uploads with mipmaps and trilinear, repeat-in-u filtering.
 GlTexture upload_srgb_texture(const RgbaImage& image);
-// How the thread map is stored on the GPU.
-//  - rgba8_mipmapped (default): 8-bit unorm, the code as 0.5 + 0.5 c, with a
-//    mip chain sampled GL_LINEAR_MIPMAP_NEAREST (one bilinear fetch from the
-//    level that fits the footprint). A quarter of rgba16f's memory, the
-//    cheapest format to filter on llvmpipe, and no aliasing when minified.
-//    Averaging codes in the chain shortens them where threads cross, which
-//    decode_thread_tangent handles; 8 bits put the thread angle within
-//    ~0.25 deg (bench/render/tangent_map_bench.cpp measures the error).
-//  - rgba16f: half floats, the code as is, one level, bilinear (the old way).
-enum class ThreadMapFormat { rgba8_mipmapped, rgba16f };
+// How the thread map is stored on the GPU. Both keep a mip chain sampled
+// GL_LINEAR_MIPMAP_NEAREST (one bilinear fetch from the level that fits the
+// footprint: no aliasing of the stitches when minified). Averaging codes in
+// the chain shortens them where threads cross, which decode_thread_tangent
+// handles.
+//  - rgba16f (default): half floats, the code as is. At 1024^2 the
+//    Kajiya-Kay highlight error against the analytic field is mean 0.0030,
+//    p99 2e-7 (bench/render/tangent_map_bench.cpp).
+//  - rgba8: 8-bit unorm, the code as 0.5 + 0.5 c: half the memory, but the
+//    quantized angle (~0.25 deg) raises that error to mean 0.0047, p99 0.026;
+//    on llvmpipe it measured no faster within the noise of this machine.
+enum class ThreadMapFormat { rgba16f, rgba8 };
 
 // The shader's code = texel.rg * scale + bias for a format (u_thread_code_decode).
 glm::vec2 thread_code_decode(ThreadMapFormat format);
@@ -59,7 +61,7 @@ glm::vec2 thread_code_decode(ThreadMapFormat format);
 // bilinear filtering of the GPU texture interpolates), for CPU models of it.
 glm::vec4 stored_thread_texel(const glm::vec4& texel, ThreadMapFormat format);
 
-GlTexture upload_thread_map(const ThreadMap& map, ThreadMapFormat format = ThreadMapFormat::rgba8_mipmapped);
+GlTexture upload_thread_map(const ThreadMap& map, ThreadMapFormat format = ThreadMapFormat::rgba16f);
 
 // The glaze thickness map [m] (row-major, row 0 at v = 0: engine::Snapshot's
 // layout) as R32F with bilinear filtering, repeat around the vase (u) and
