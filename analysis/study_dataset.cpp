@@ -1,6 +1,8 @@
 #include "analysis/study_dataset.hpp"
 
 #include <algorithm>
+#include <charconv>
+#include <cmath>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -83,39 +85,77 @@ common::Result<StudyData> load_study_data(const std::filesystem::path& path) {
     if (!design) return design.error();
     out.design = *design;
   }
+  // One row per completed trial and metric, with the latest correction of
+  // that cell (row key CODE/TASK/TRIAL_INDEX, as study/session/correction.hpp
+  // defines it) when there is one. Replicates are averaged here rather than in
+  // SQL so a corrected value is parsed exactly (from_chars), not by SQLite.
   auto st = prepare(raw, file,
-                    "SELECT p.code, a.arm, t.within_level, m.name, AVG(m.value), MIN(m.unit) "
+                    "SELECT p.code, a.arm, t.within_level, m.name, m.value, m.unit, "
+                    "  (SELECT c.new_value FROM correction c "
+                    "   WHERE c.table_name = 'trial_metric' AND c.column_name = m.name "
+                    "     AND c.row_key = p.code || '/' || t.task || '/' || t.trial_index "
+                    "   ORDER BY c.id DESC LIMIT 1) "
                     "FROM trial t "
                     "JOIN session s ON s.id = t.session_id "
                     "JOIN participant p ON p.id = s.participant_id "
                     "JOIN allocation a ON a.participant_id = p.id "
                     "JOIN trial_metric m ON m.trial_id = t.id "
                     "WHERE t.status = 'completed' AND t.practice = 0 "
-                    "GROUP BY p.code, t.within_level, m.name "
-                    "ORDER BY p.code, t.within_level, m.name");
+                    "ORDER BY p.code, t.within_level, m.name, t.trial_index");
   if (!st) return st.error();
   std::set<std::string> metrics;
+  double sum = 0.0;
+  int count = 0;
+  auto close_group = [&] {
+    if (count == 0) return;
+    out.rows.back().value = sum / count;
+    sum = 0.0;
+    count = 0;
+  };
   for (;;) {
     const int s = sqlite3_step(st->get());
     if (s == SQLITE_DONE) break;
     if (s != SQLITE_ROW) return common::failure(file, "trial", std::string("query failed: ") + sqlite3_errmsg(raw));
-    StudyRow r;
-    r.participant = column_text(st->get(), 0);
-    const std::string arm_text = column_text(st->get(), 1);
-    const nlohmann::json arm = nlohmann::json::parse(arm_text, nullptr, false);
-    if (arm.is_discarded() || !arm.is_object() || !arm.contains(out.design.between) ||
-        !arm[out.design.between].is_string())
-      return common::bad_input(file, "allocation.arm",
-                               "participant " + r.participant + ": arm " + arm_text + " has no string '" +
-                                   out.design.between + "'");
-    r.between_level = arm[out.design.between].get<std::string>();
-    r.within_level = column_text(st->get(), 2);
-    r.metric = column_text(st->get(), 3);
-    r.value = sqlite3_column_double(st->get(), 4);
-    r.unit = column_text(st->get(), 5);
-    metrics.insert(r.metric);
-    out.rows.push_back(std::move(r));
+    const std::string code = column_text(st->get(), 0);
+    const std::string within_level = column_text(st->get(), 2);
+    const std::string metric = column_text(st->get(), 3);
+    double value = sqlite3_column_double(st->get(), 4);
+    bool corrected = false;
+    if (sqlite3_column_type(st->get(), 6) != SQLITE_NULL) {
+      const std::string text = column_text(st->get(), 6);
+      const char* end = text.data() + text.size();
+      const auto parsed = std::from_chars(text.data(), end, value);
+      if (parsed.ec != std::errc() || parsed.ptr != end || !std::isfinite(value))
+        return common::bad_input(file, "correction.new_value",
+                                 "correction of " + code + " " + metric + " holds '" + text + "', not a finite number");
+      corrected = true;
+      ++out.corrected_values;
+    }
+    const bool same_group = !out.rows.empty() && out.rows.back().participant == code &&
+                            out.rows.back().within_level == within_level && out.rows.back().metric == metric;
+    if (!same_group) {
+      close_group();
+      StudyRow r;
+      r.participant = code;
+      const std::string arm_text = column_text(st->get(), 1);
+      const nlohmann::json arm = nlohmann::json::parse(arm_text, nullptr, false);
+      if (arm.is_discarded() || !arm.is_object() || !arm.contains(out.design.between) ||
+          !arm[out.design.between].is_string())
+        return common::bad_input(file, "allocation.arm",
+                                 "participant " + r.participant + ": arm " + arm_text + " has no string '" +
+                                     out.design.between + "'");
+      r.between_level = arm[out.design.between].get<std::string>();
+      r.within_level = within_level;
+      r.metric = metric;
+      r.unit = column_text(st->get(), 5);
+      metrics.insert(r.metric);
+      out.rows.push_back(std::move(r));
+    }
+    sum += value;
+    ++count;
+    if (corrected) ++out.rows.back().corrected_trials;
   }
+  close_group();
   out.metrics.assign(metrics.begin(), metrics.end());
   return out;
 }

@@ -2,8 +2,11 @@
 // one row per participant x within level x metric, from completed,
 // non-practice trials (replicate trials averaged), joined to the allocation's
 // arm, and the design that the study's protocol snapshot declares (between
-// factor from design.between[0], within factor from design.within[0]). Opens
-// the database read-only and never writes to it.
+// factor from design.between[0], within factor from design.within[0]). A
+// metric that `heritage study correct` corrected enters with its latest
+// corrected value (the correction table appends; the original stays stored),
+// exactly as the exports show it. Opens the database read-only and never
+// writes to it.
 #pragma once
 
 #include <filesystem>
@@ -31,6 +34,7 @@ struct StudyRow {
   std::string metric;
   double value = 0.0;  // mean over the participant's completed trials of that level
   std::string unit;
+  int corrected_trials = 0;  // trials whose value came from a correction
 };
 
 struct StudyData {
@@ -38,6 +42,7 @@ struct StudyData {
   StudyDesign design;
   std::vector<std::string> metrics;  // metric names present, sorted
   std::vector<StudyRow> rows;
+  int corrected_values = 0;  // trial metric values taken from corrections, all metrics
 };
 
 // Failure (exit 1) when the database cannot be opened or has no protocol;

@@ -204,6 +204,9 @@ int run_analyze_command(Context& ctx, const AnalyzeOptions& o) {
   if (data->rows.empty())
     return ctx.fail(common::failure(o.db, "trial_metric",
                                     "the study has no completed trials with metrics yet: nothing to analyse"));
+  if (data->corrected_values > 0)
+    ctx.err << o.db << ": " << data->corrected_values
+            << " trial metric value(s) taken from corrections (heritage study correct); originals stay stored\n";
   std::vector<std::string> metrics = data->metrics;
   if (!o.dv.empty()) metrics = {o.dv};
   std::vector<std::pair<std::string, AnalysisOutput>> outputs;
@@ -227,11 +230,13 @@ int run_analyze_command(Context& ctx, const AnalyzeOptions& o) {
     if (!o.dv.empty()) {
       nlohmann::json j = to_json(outputs[0].second);
       j["db"] = o.db;
+      j["corrected_values"] = data->corrected_values;
       ctx.out << j.dump(2) << '\n';
     } else {
       nlohmann::json arr = nlohmann::json::array();
       for (const auto& [m, a] : outputs) arr.push_back(to_json(a));
-      ctx.out << nlohmann::json{{"db", o.db}, {"protocol_id", data->design.protocol_id}, {"analyses", arr}}.dump(2)
+      ctx.out << nlohmann::json{{"db", o.db}, {"protocol_id", data->design.protocol_id},
+                                 {"corrected_values", data->corrected_values}, {"analyses", arr}}.dump(2)
               << '\n';
     }
     return 0;

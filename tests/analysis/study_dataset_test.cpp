@@ -92,6 +92,50 @@ TEST_F(StudyDatasetTest, LoadsTheDesignAndCompletedNonPracticeTrials) {
   EXPECT_EQ(missing.error().exit_code(), 2);
 }
 
+// `heritage study correct` appends to the correction table; the dataset takes
+// the latest correction of a trial's metric (row key CODE/TASK/TRIAL_INDEX),
+// as the exports do, and leaves other cells alone.
+TEST_F(StudyDatasetTest, CorrectedMetricsEnterWithTheirLatestValue) {
+  const auto path = make_db(2, true);
+  auto before = load_study_data(path);
+  ASSERT_TRUE(before.ok());
+  EXPECT_EQ(before->corrected_values, 0);
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(path.string().c_str(), &db), SQLITE_OK);
+  exec(db, "INSERT INTO correction VALUES (1, 'trial_metric', 'P1/ceramic/0', 'tct_s', '45', '50.25', 'typo', 't')");
+  exec(db, "INSERT INTO correction VALUES (2, 'trial_metric', 'P1/ceramic/0', 'tct_s', '50.25', '0.1', 'video', 't')");
+  // A correction of another column or table must not leak into tct_s.
+  exec(db, "INSERT INTO correction VALUES (3, 'participant', 'P1', 'age_years', '25', '26', 'id card', 't')");
+  sqlite3_close(db);
+  auto after = load_study_data(path);
+  ASSERT_TRUE(after.ok()) << after.error().message();
+  EXPECT_EQ(after->corrected_values, 1);
+  ASSERT_EQ(after->rows.size(), before->rows.size());
+  for (size_t i = 0; i < after->rows.size(); ++i) {
+    const auto& a = after->rows[i];
+    const auto& b = before->rows[i];
+    if (a.participant == "P1" && a.within_level == "ceramic" && a.metric == "tct_s") {
+      EXPECT_EQ(a.value, 0.1);  // the latest, parsed exactly
+      EXPECT_EQ(a.corrected_trials, 1);
+    } else {
+      EXPECT_EQ(a.value, b.value) << a.participant << " " << a.within_level << " " << a.metric;
+      EXPECT_EQ(a.corrected_trials, 0);
+    }
+  }
+}
+
+TEST_F(StudyDatasetTest, ACorrectionThatIsNotANumberIsBadInput) {
+  const auto path = make_db(2, true);
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(path.string().c_str(), &db), SQLITE_OK);
+  exec(db, "INSERT INTO correction VALUES (1, 'trial_metric', 'P2/embroidery/0', 'tct_s', '88', '7x', 'bad', 't')");
+  sqlite3_close(db);
+  auto data = load_study_data(path);
+  ASSERT_FALSE(data.ok());
+  EXPECT_EQ(data.error().exit_code(), 2);
+  EXPECT_NE(data.error().message().find("correction.new_value"), std::string::npos) << data.error().message();
+}
+
 TEST_F(StudyDatasetTest, NoCompletedTrialsGivesNoRows) {
   auto data = load_study_data(make_db(3, false));
   ASSERT_TRUE(data.ok());
