@@ -32,3 +32,15 @@ vec3 shade_blinn_phong(vec3 n, vec3 v, vec3 l, vec3 diffuse_color, float ks, flo
   float specular = pow(n_dot_h, max(shininess, 1.0)) * terminator(n_dot_l_raw);
   return light_color * (diffuse_color * (u_bp_ka + u_bp_kd * n_dot_l) + u_bp_specular_color * (ks * specular));
 }
+
+// The material's own parameters (u_bp_*), under coverage `glaze` of the glaze
+// layer in a GLAZE_MAP variant, shaded: what the surface and probe passes call.
+vec3 shade_blinn_phong_material(vec3 n, vec3 v, vec3 l, vec3 albedo, float glaze, vec3 light_color) {
+  vec3 diffuse_color = u_bp_color * albedo;
+  float ks = u_bp_ks;
+  float shininess = u_bp_shininess;
+#ifdef GLAZE_MAP
+  glaze_blinn_phong(glaze, diffuse_color, ks, shininess);
+#endif
+  return shade_blinn_phong(n, v, l, diffuse_color, ks, shininess, light_color);
+}

@@ -73,3 +73,16 @@ vec3 shade_cook_torrance(vec3 n, vec3 v, vec3 l, vec3 albedo, vec3 f0, float rou
   vec3 diffuse = (vec3(1.0) - f) * albedo * (1.0 / PI);
   return (diffuse + specular) * (PI * light_color) * n_dot_l + ambient * albedo + reflection;
 }
+
+// The material's own parameters (u_ct_*), under coverage `glaze` of the glaze
+// layer in a GLAZE_MAP variant, shaded: what the surface and probe passes call.
+vec3 shade_cook_torrance_material(vec3 n, vec3 v, vec3 l, vec3 albedo, float glaze, vec3 light_color, vec3 ambient,
+                                  vec3 env_sky, vec3 env_ground) {
+  vec3 ct_albedo = u_ct_albedo * albedo;
+  vec3 f0 = u_ct_f0;
+  float roughness = u_ct_roughness;
+#ifdef GLAZE_MAP
+  glaze_cook_torrance(glaze, ct_albedo, f0, roughness);
+#endif
+  return shade_cook_torrance(n, v, l, ct_albedo, f0, roughness, light_color, ambient, env_sky, env_ground);
+}

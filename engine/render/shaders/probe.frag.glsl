@@ -21,29 +21,18 @@ void main() {
   vec3 l = texelFetch(u_probe_l, p, 0).xyz;
   vec3 tg = texelFetch(u_probe_t, p, 0).xyz;
   vec4 code = texelFetch(u_probe_code, p, 0);
+  float glaze = 0.0;
 #ifdef GLAZE_MAP
-  float glaze = glaze_coverage(code.w);
+  glaze = glaze_coverage(code.w);
 #endif
 #if defined(COOK_TORRANCE)
-  vec3 ct_albedo = u_ct_albedo * code.z;
-  vec3 f0 = u_ct_f0;
-  float roughness = u_ct_roughness;
-#ifdef GLAZE_MAP
-  glaze_cook_torrance(glaze, ct_albedo, f0, roughness);
-#endif
-  vec3 radiance = shade_cook_torrance(n, v, l, ct_albedo, f0, roughness, u_light_color, u_ambient_color, u_env_sky,
-                                      u_env_ground);
+  vec3 radiance = shade_cook_torrance_material(n, v, l, vec3(code.z), glaze, u_light_color, u_ambient_color, u_env_sky,
+                                               u_env_ground);
 #elif defined(KAJIYA_KAY)
   vec3 t = thread_tangent(n, tg, decode_thread_tangent(code.xy));
   vec3 radiance = shade_kajiya_kay(n, v, l, t, code.z, u_light_color);
 #else
-  vec3 diffuse_color = u_bp_color * vec3(code.z);
-  float ks = u_bp_ks;
-  float shininess = u_bp_shininess;
-#ifdef GLAZE_MAP
-  glaze_blinn_phong(glaze, diffuse_color, ks, shininess);
-#endif
-  vec3 radiance = shade_blinn_phong(n, v, l, diffuse_color, ks, shininess, u_light_color);
+  vec3 radiance = shade_blinn_phong_material(n, v, l, vec3(code.z), glaze, u_light_color);
 #endif
   o_color = encode_output(radiance);
 }

@@ -45,21 +45,16 @@ void main() {
   thread_dir = decode_thread_tangent(thread.rg * u_thread_code_decode.x + u_thread_code_decode.y);
   thread_shade = thread.b;
 #endif
+  float glaze = 0.0;
 #ifdef GLAZE_MAP
   // The engine's map runs u the other way round the vase than the mesh's
   // chart (body angle atan2(z, x) against the lathe's angle about the axis):
   // -u with repeat wrapping is the same texel.
-  float glaze = glaze_coverage(texture(u_glaze_map, vec2(-v_uv.x, v_uv.y)).r);
+  glaze = glaze_coverage(texture(u_glaze_map, vec2(-v_uv.x, v_uv.y)).r);
 #endif
 #if defined(COOK_TORRANCE)
-  vec3 ct_albedo = u_ct_albedo * albedo * thread_shade;
-  vec3 f0 = u_ct_f0;
-  float roughness = u_ct_roughness;
-#ifdef GLAZE_MAP
-  glaze_cook_torrance(glaze, ct_albedo, f0, roughness);
-#endif
-  vec3 radiance = shade_cook_torrance(n, v, l, ct_albedo, f0, roughness, u_light_color, u_ambient_color, u_env_sky,
-                                      u_env_ground);
+  vec3 radiance = shade_cook_torrance_material(n, v, l, albedo * thread_shade, glaze, u_light_color, u_ambient_color,
+                                               u_env_sky, u_env_ground);
 #elif defined(KAJIYA_KAY)
   // The frame was built with the front-face normal: seen from behind, n and
   // with it n x tg flip.
@@ -67,13 +62,7 @@ void main() {
                                    gl_FrontFacing ? v_thread_bitangent_world : -v_thread_bitangent_world, thread_dir);
   vec3 radiance = shade_kajiya_kay(n, v, l, t, thread_shade, u_light_color);
 #else
-  vec3 diffuse_color = u_bp_color * (albedo * thread_shade);
-  float ks = u_bp_ks;
-  float shininess = u_bp_shininess;
-#ifdef GLAZE_MAP
-  glaze_blinn_phong(glaze, diffuse_color, ks, shininess);
-#endif
-  vec3 radiance = shade_blinn_phong(n, v, l, diffuse_color, ks, shininess, u_light_color);
+  vec3 radiance = shade_blinn_phong_material(n, v, l, albedo * thread_shade, glaze, u_light_color);
 #endif
   o_color = encode_output(radiance);
 }
