@@ -10,7 +10,6 @@
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
-#include <regex>
 #include <set>
 #include <thread>
 
@@ -35,6 +34,15 @@ namespace {
 constexpr int kWidth = 640, kHeight = 400;
 
 void sleep_s(double s) { std::this_thread::sleep_for(std::chrono::duration<double>(s)); }
+
+// The whitespace-delimited word after the first `prefix` in `text` ("" when absent).
+std::string word_after(const std::string& text, const std::string& prefix) {
+  const auto at = text.find(prefix);
+  if (at == std::string::npos) return "";
+  const auto begin = at + prefix.size();
+  const auto end = text.find_first_of(" \t\n", begin);
+  return text.substr(begin, end == std::string::npos ? std::string::npos : end - begin);
+}
 
 struct Enrolled {
   std::string code;
@@ -65,9 +73,10 @@ class SessionAppE2E : public HeritageTest {
     for (int i = 0; i < 2; ++i) {
       const auto e = run_command(heritage_bin().string() + " study enroll --gender F --db " + db_.string() + " 2>&1");
       ASSERT_EQ(e.exit_code, 0) << e.output;
-      std::smatch m;
-      ASSERT_TRUE(std::regex_search(e.output, m, std::regex("participant (\\S+)\\s+arm: mode=(\\S+)"))) << e.output;
-      enrolled_.push_back({m[1], m[2]});
+      const auto code = word_after(e.output, "participant ");
+      const auto arm = word_after(e.output, "arm: mode=");
+      ASSERT_FALSE(code.empty() || arm.empty()) << e.output;
+      enrolled_.push_back({code, arm});
     }
     auto x = Xvfb::start();
     ASSERT_TRUE(x.has_value()) << "could not start Xvfb";
@@ -241,11 +250,9 @@ TEST_F(SessionAppE2E, VisualArmSessionDrivenByMouseAndKeys) {
     xdo_->tap("Return");
     ASSERT_TRUE(app->wait_line(" 0 started (trial", 30, t)) << app->output();
     const std::string out = app->output();
-    std::string last;
-    const std::regex started("trial (\\w+) 0 started");
-    for (std::sregex_iterator it(out.begin(), out.end(), started), end; it != end; ++it)
-      last = (*it)[1];
-    const bool glazing = last == "glazing";
+    const auto started = out.rfind(" 0 started (trial");
+    const bool glazing = out.rfind("trial glazing", started) != std::string::npos &&
+                         out.rfind("trial glazing", started) + std::string("trial glazing").size() == started;
     if (glazing) do_glazing(*app, window);
     else do_embroidery(*app, window, false);
   }
