@@ -2,7 +2,7 @@
 # `heritage session run` driven end to end with xdotool in a private Xvfb.
 heritage_add_test_suite(heritage_app_tests
   SOURCES triple_buffer_test.cpp mouse_control_test.cpp live_engine_test.cpp
-          x_session_driver.cpp session_e2e_test.cpp
+          x_session_driver.cpp session_e2e_test.cpp ../support/no_leak_check.cpp
   LIBS heritage_app)
 # The fake OpenHaptics runtime of the haptics tests: the multimodal arm's real
 # OpenHapticsDevice path in a session.
