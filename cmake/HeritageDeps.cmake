@@ -14,6 +14,10 @@ pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 if(HERITAGE_WITH_RENDER)
   include(${CMAKE_CURRENT_LIST_DIR}/ImGui.cmake)  # the session app's UI
+  # The session app's headset display: Debian's OpenXR loader (libopenxr-dev)
+  # and Xlib for its GLX graphics binding.
+  pkg_check_modules(OPENXR REQUIRED IMPORTED_TARGET openxr)
+  find_package(X11 REQUIRED)
 endif()
 # Debian's libreadstat-dev ships no pkg-config or CMake file.
 find_path(READSTAT_INCLUDE_DIR readstat.h REQUIRED)

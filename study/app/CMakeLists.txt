@@ -6,9 +6,11 @@ add_library(heritage_app STATIC
   mouse_control.cpp
   task_view.cpp
   imgui_layer.cpp
+  xr_display.cpp
   session_app.cpp)
 target_include_directories(heritage_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(heritage_app PUBLIC heritage_study heritage_render heritage_imgui PRIVATE heritage_warnings)
+target_link_libraries(heritage_app PRIVATE PkgConfig::OPENXR X11::X11 glfw)
 if(TARGET heritage_app_ui)
   target_link_libraries(heritage_app PUBLIC heritage_app_ui)
 endif()
