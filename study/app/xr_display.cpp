@@ -13,65 +13,19 @@
 #include "common/check.hpp"
 #include "engine/render/gl_handle.hpp"
 
-// The GLX side of the binding: epoxy's glx.h first (it stands in for
-// GL/glx.h), then GLFW's native access, then OpenXR's platform header.
-#include <epoxy/gl.h>
-#include <epoxy/glx.h>
+// OpenXR and GLX first (epoxy's glx.h stands in for GL/glx.h), then GLFW's native access.
+#include "study/app/openxr_api.hpp"
 #define GLFW_EXPOSE_NATIVE_X11
 #define GLFW_EXPOSE_NATIVE_GLX
 #include <GLFW/glfw3.h>
 #include <GLFW/glfw3native.h>
-#define XR_USE_PLATFORM_XLIB
-#define XR_USE_GRAPHICS_API_OPENGL
-#include <openxr/openxr.h>
-#include <openxr/openxr_platform.h>
-#include <openxr/openxr_reflection.h>
-// Xlib's macros that collide with ordinary names.
-#undef Status
-#undef None
-#undef Bool
-#undef True
-#undef False
 
 namespace heritage::study::app {
 
 namespace {
 
-// An OpenXR struct with its type set and everything else zero.
-template <typename T>
-T xr_struct(XrStructureType type) {
-  T v{};
-  v.type = type;
-  return v;
-}
-
 using common::Result;
 using common::Status;
-
-// XrResult as its name, without an instance (xrResultToString needs one).
-std::string result_name(XrResult r) {
-  switch (r) {
-#define HERITAGE_XR_RESULT_CASE(name, value) \
-  case name:                                 \
-    return #name;
-    XR_LIST_ENUM_XrResult(HERITAGE_XR_RESULT_CASE)
-#undef HERITAGE_XR_RESULT_CASE
-    default:
-      return "XrResult " + std::to_string(static_cast<int>(r));
-  }
-}
-
-std::string state_name(XrSessionState s) {
-  switch (s) {
-#define HERITAGE_XR_STATE_CASE(name, value) \
-  case name:                                \
-    return #name;
-    XR_LIST_ENUM_XrSessionState(HERITAGE_XR_STATE_CASE)
-#undef HERITAGE_XR_STATE_CASE
-    default:
-      return "XrSessionState " + std::to_string(static_cast<int>(s));
-  }
-}
 
 struct InstanceDeleter {
   void operator()(XrInstance h) const { xrDestroyInstance(h); }
@@ -147,7 +101,7 @@ struct XrDisplay::Impl {
       char buffer[XR_MAX_RESULT_STRING_SIZE] = {};
       if (XR_SUCCEEDED(xrResultToString(instance.get(), r, buffer))) name = buffer;
     }
-    if (name.empty()) name = result_name(r);
+    if (name.empty()) name = xr_result_name(r);
     return std::string(call) + ": " + name;
   }
   // Failures are errors and make the session lost; XR_SESSION_LOSS_PENDING
@@ -355,7 +309,7 @@ Status XrDisplay::Impl::on_state(XrSessionState s) {
       return check("xrEndSession", xrEndSession(session.get()));
     case XR_SESSION_STATE_EXITING:
     case XR_SESSION_STATE_LOSS_PENDING:
-      mark_lost("the runtime ended the headset session (" + state_name(s) + ")");
+      mark_lost("the runtime ended the headset session (" + xr_session_state_name(s) + ")");
       return {};
     default:
       return {};
@@ -381,7 +335,7 @@ Result<std::unique_ptr<XrDisplay>> XrDisplay::open(GLFWwindow* window, const XrD
     if (steady_ns() > deadline_ns)
       return common::failure("", "", "OpenXR: the session did not become READY within " +
                                          std::to_string(options.ready_timeout_s) + " s (state " +
-                                         state_name(display->impl_->state) + "); is the headset connected?");
+                                         xr_session_state_name(display->impl_->state) + "); is the headset connected?");
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   return display;

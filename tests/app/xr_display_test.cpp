@@ -15,9 +15,11 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 
+#include <chrono>
 #include <cstdlib>
 #include <fstream>
 #include <set>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -273,6 +275,137 @@ TEST_F(XrDisplayTest, NoRuntimeIsAOneLineError) {
   EXPECT_NE(m.find("xrCreateInstance"), std::string::npos) << m;
   EXPECT_NE(m.find("XR_ERROR_"), std::string::npos) << m;
   EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+  EXPECT_FALSE(std::filesystem::exists(report_path()));
+}
+
+// `heritage session run` for the multimodal participant of a fresh
+// session-test study (the simulated Touch is allowed), in a private Xvfb.
+class XrSessionAppTest : public HeritageTest {
+ protected:
+  void SetUp() override {
+    HeritageTest::SetUp();
+    if (!have_program("xdotool") || !have_program("Xvfb")) GTEST_SKIP() << "xdotool or Xvfb not installed";
+    db_ = scratch() / "study.db";
+    const std::string bin = heritage_bin().string();
+    const auto init = run_command(bin + " study init --protocol " + (source_dir() / "protocols/session-test.json").string() +
+                                  " --db " + db_.string() + " 2>&1");
+    ASSERT_EQ(init.exit_code, 0) << init.output;
+    for (int i = 0; i < 2 && code_.empty(); ++i) {  // one block of two: one of each arm
+      const auto e = run_command(bin + " study enroll --gender F --db " + db_.string() + " 2>&1");
+      ASSERT_EQ(e.exit_code, 0) << e.output;
+      if (e.output.find("arm: mode=multimodal") == std::string::npos) continue;
+      const auto at = e.output.find("participant ") + std::string("participant ").size();
+      code_ = e.output.substr(at, e.output.find_first_of(" \t\n", at) - at);
+    }
+    ASSERT_FALSE(code_.empty());
+    auto x = Xvfb::start();
+    ASSERT_TRUE(x.has_value()) << "could not start Xvfb";
+    x_.emplace(std::move(*x));
+    xdo_.emplace(x_->display());
+  }
+
+  // Runs the participant's first trial for `seconds`, then the app closes its
+  // window (--measure-seconds) and exits 1 with the trial left running.
+  std::string run_first_trial(const std::vector<std::string>& env, double seconds) {
+    std::vector<std::string> argv = {"/usr/bin/env", std::string(fx::kReportEnv) + "=" + report_path().string()};
+    argv.insert(argv.end(), env.begin(), env.end());
+    const std::vector<std::string> args = {heritage_bin().string(), "session", "run", "--db", db_.string(),
+                                           "--participant", code_, "--size",
+                                           std::to_string(kWidth) + "x" + std::to_string(kHeight), "--no-console",
+                                           "--measure", measure_path().string(), "--measure-seconds",
+                                           std::to_string(seconds)};
+    argv.insert(argv.end(), args.begin(), args.end());
+    Process app(argv, x_->display());
+    EXPECT_TRUE(app.wait_line("instructions", 60)) << app.output();
+    const std::string window = xdo_->find_window("Heritage - participant", 10);
+    EXPECT_FALSE(window.empty());
+    xdo_->run("windowfocus --sync " + window);
+    xdo_->move(window, kWidth / 4, kHeight / 2);
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    xdo_->tap("Return");
+    EXPECT_TRUE(app.wait_line("started (trial 1, attempt 1)", 30)) << app.output();
+    EXPECT_EQ(app.wait_exit(60), 1) << app.output();
+    return app.output();
+  }
+
+  std::int64_t flag_events(study::app::SessionFlag flag) {
+    auto db = study::store::open_study(db_, true);
+    EXPECT_TRUE(db.ok());
+    if (!db.ok()) return -1;
+    auto q = db->prepare("SELECT COUNT(*) FROM event WHERE kind = 'session_flag' AND json_extract(data_json, '$.index') = " +
+                         std::to_string(static_cast<int>(flag)));
+    EXPECT_TRUE(q.ok());
+    if (!q.ok()) return -1;
+    auto row = q->step();
+    EXPECT_TRUE(row.ok() && *row);
+    return q->column_int(0);
+  }
+
+  std::filesystem::path report_path() const { return scratch() / "fake-openxr-report.json"; }
+  std::filesystem::path measure_path() const { return scratch() / "measure.json"; }
+
+  std::filesystem::path db_;
+  std::string code_;
+  std::optional<Xvfb> x_;
+  std::optional<Xdo> xdo_;
+};
+
+using study::app::SessionFlag;
+
+TEST_F(XrSessionAppTest, MultimodalSessionUsesTheHeadsetThroughOpenXR) {
+  const std::string out = run_first_trial({std::string("XR_RUNTIME_JSON=") + HERITAGE_FAKE_OPENXR_JSON}, 2.0);
+  EXPECT_NE(out.find(std::string("display: OpenXR headset session on ") + fx::kRuntimeName), std::string::npos) << out;
+  EXPECT_EQ(out.find("session ended"), std::string::npos) << out;
+  EXPECT_GT(flag_events(SessionFlag::openxr_session), 0) << "the OpenXR session is logged";
+  EXPECT_EQ(flag_events(SessionFlag::stereo_preview), 0) << "no stereo-preview flag";
+  const json m = read_json(measure_path());
+  ASSERT_TRUE(m.is_object());
+  EXPECT_TRUE(m.at("openxr_session").get<bool>());
+  EXPECT_FALSE(m.at("stereo_preview").get<bool>());
+  const json r = read_json(report_path());
+  ASSERT_TRUE(r.is_object()) << out;
+  EXPECT_TRUE(r.at("errors").empty()) << r.at("errors").dump();
+  const int layers = r.value("projection_layers", 0);
+  EXPECT_GT(layers, 3) << "the trial's frames went to the headset";
+  EXPECT_EQ(r.value("layers_matching_located_views", 0), layers) << "every layer carries the located poses and FOVs";
+  EXPECT_GT(r.at("frames_ended").get<int>(), layers) << "the instructions' frames are submitted empty";
+  EXPECT_GT(r.at("fewest_distinct_colours").get<int>(), 50) << "each eye's image holds the task's scene";
+  EXPECT_EQ(r.at("last_layer").at("view_count"), 2);
+  EXPECT_EQ(r.at("sessions_ended"), 1) << "the app ended the session when its window closed";
+  EXPECT_EQ(r.at("instances_destroyed"), 1);
+}
+
+TEST_F(XrSessionAppTest, HeadsetLossMidTrialFallsBackToThePreview) {
+  const std::string out = run_first_trial({std::string("XR_RUNTIME_JSON=") + HERITAGE_FAKE_OPENXR_JSON,
+                                           std::string(fx::kLossAfterFramesEnv) + "=3"},
+                                          3.0);
+  EXPECT_NE(out.find("display: the OpenXR headset session ended"), std::string::npos) << out;
+  EXPECT_NE(out.find("LOSS_PENDING"), std::string::npos) << out;
+  EXPECT_GT(flag_events(SessionFlag::openxr_session), 0);
+  EXPECT_GT(flag_events(SessionFlag::stereo_preview), 0) << "the fallback is logged in the trial";
+  const json m = read_json(measure_path());
+  ASSERT_TRUE(m.is_object());
+  EXPECT_TRUE(m.at("openxr_session").get<bool>());
+  EXPECT_TRUE(m.at("stereo_preview").get<bool>());
+  const json r = read_json(report_path());
+  ASSERT_TRUE(r.is_object()) << out;
+  EXPECT_TRUE(r.at("errors").empty()) << r.at("errors").dump();
+  EXPECT_EQ(r.at("projection_layers"), 3) << "nothing was submitted after the loss";
+  EXPECT_EQ(r.at("instances_destroyed"), 1);
+}
+
+TEST_F(XrSessionAppTest, NoRuntimeShowsThePreviewAndLogsTheFlag) {
+  const std::string out =
+      run_first_trial({"XR_RUNTIME_JSON=" + (scratch() / "no-such-runtime.json").string()}, 1.0);
+  EXPECT_NE(out.find("display: stereo side-by-side preview, no OpenXR headset session (no OpenXR runtime"),
+            std::string::npos)
+      << out;
+  EXPECT_GT(flag_events(SessionFlag::stereo_preview), 0);
+  EXPECT_EQ(flag_events(SessionFlag::openxr_session), 0);
+  const json m = read_json(measure_path());
+  ASSERT_TRUE(m.is_object());
+  EXPECT_FALSE(m.at("openxr_session").get<bool>());
+  EXPECT_TRUE(m.at("stereo_preview").get<bool>());
   EXPECT_FALSE(std::filesystem::exists(report_path()));
 }
 

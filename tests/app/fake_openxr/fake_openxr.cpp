@@ -10,18 +10,7 @@
 // submitted poses and FOVs, how many colours each eye's image held) as JSON
 // to $HERITAGE_FAKE_XR_REPORT. With $HERITAGE_FAKE_XR_LOSS_AFTER_FRAMES=N
 // it sends LOSS_PENDING after the N-th frame that carried a projection layer.
-#include <epoxy/gl.h>
-#include <epoxy/glx.h>
-#define XR_USE_PLATFORM_XLIB
-#define XR_USE_GRAPHICS_API_OPENGL
-#include <openxr/openxr.h>
-#include <openxr/openxr_platform.h>
-#include <openxr/openxr_reflection.h>
-#undef Status
-#undef None
-#undef Bool
-#undef True
-#undef False
+#include "study/app/openxr_api.hpp"
 
 #include <time.h>
 
@@ -73,15 +62,8 @@ __attribute__((visibility("default"))) XrResult xrNegotiateLoaderRuntimeInterfac
 
 namespace {
 
-// An OpenXR struct with its type set and everything else zero.
-template <typename T>
-T xr_struct(XrStructureType type) {
-  T v{};
-  v.type = type;
-  return v;
-}
-
 namespace fx = heritage::testing::fake_xr;
+using heritage::study::app::xr_struct;
 using nlohmann::json;
 
 constexpr std::uint32_t kLoaderRuntimeInterfaceVersion = 1;
@@ -255,18 +237,7 @@ XRAPI_ATTR XrResult XRAPI_CALL GetInstanceProperties(XrInstance h, XrInstancePro
 
 XRAPI_ATTR XrResult XRAPI_CALL ResultToString(XrInstance h, XrResult r, char buffer[XR_MAX_RESULT_STRING_SIZE]) {
   if (!instance_of(h)) return XR_ERROR_HANDLE_INVALID;
-  const char* name = nullptr;
-  switch (r) {
-#define FAKE_XR_RESULT_CASE(n, v) \
-  case n:                         \
-    name = #n;                    \
-    break;
-    XR_LIST_ENUM_XrResult(FAKE_XR_RESULT_CASE)
-#undef FAKE_XR_RESULT_CASE
-    default:
-      break;
-  }
-  std::snprintf(buffer, XR_MAX_RESULT_STRING_SIZE, "%s", name ? name : "XR_UNKNOWN_RESULT");
+  std::snprintf(buffer, XR_MAX_RESULT_STRING_SIZE, "%s", heritage::study::app::xr_result_name(r).c_str());
   return XR_SUCCESS;
 }
 
@@ -355,18 +326,7 @@ XRAPI_ATTR XrResult XRAPI_CALL PollEvent(XrInstance h, XrEventDataBuffer* event)
   changed->session = reinterpret_cast<XrSession>(e.session);
   changed->state = e.state;
   changed->time = now_ns();
-  const char* name = "?";
-  switch (e.state) {
-#define FAKE_XR_STATE_CASE(n, v) \
-  case n:                        \
-    name = #n;                   \
-    break;
-    XR_LIST_ENUM_XrSessionState(FAKE_XR_STATE_CASE)
-#undef FAKE_XR_STATE_CASE
-    default:
-      break;
-  }
-  inst->states.push_back(name);
+  inst->states.push_back(heritage::study::app::xr_session_state_name(e.state));
   return XR_SUCCESS;
 }
 
