@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "engine/haptics/device_limits.hpp"
+#include "study/questionnaire/instrument.hpp"  // Questionnaire
 
 namespace heritage::study {
 
@@ -109,7 +110,6 @@ struct HapticsPolicy {
   engine::haptics::WallCheck wall_check; // the protocol's contact K, B against the device
 };
 
-enum class Questionnaire { nasa_tlx, realism_likert7 };
 enum class InterruptedTrialPolicy { rerun, skip };
 
 struct Protocol {

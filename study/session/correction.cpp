@@ -6,6 +6,7 @@
 #include <cmath>
 #include <set>
 
+#include "study/questionnaire/instrument.hpp"
 #include "study/questionnaire/likert.hpp"
 #include "study/questionnaire/nasa_tlx.hpp"
 #include "study/store/audit.hpp"
@@ -20,8 +21,6 @@ using common::Status;
 using store::Database;
 using Json = nlohmann::ordered_json;
 
-constexpr const char* kTlx = "nasa_tlx";
-constexpr const char* kRealism = "realism_likert7";
 constexpr const char* kRawScore = "raw_0_100";
 constexpr const char* kWeightedScore = "weighted_0_100";
 
@@ -94,7 +93,8 @@ Result<Row> resolve_row(Database& db, const std::string& table, const std::strin
     if (!parts || !index) return bad_input(file, "--row", "a trial_metric row is CODE/TASK/TRIAL_INDEX, not '" + key + "'");
     auto session = session_of(db, (*parts)[0]);
     HERITAGE_TRY(session);
-    auto t = db.prepare("SELECT id FROM trial WHERE session_id = ?1 AND task = ?2 AND trial_index = ?3 AND status = 'completed'");
+    auto t = db.prepare(
+        "SELECT id, practice FROM trial WHERE session_id = ?1 AND task = ?2 AND trial_index = ?3 AND status = 'completed'");
     HERITAGE_TRY(t);
     t->bind(1, *session).bind(2, (*parts)[1]).bind(3, *index);
     auto r = t->step();
@@ -102,6 +102,9 @@ Result<Row> resolve_row(Database& db, const std::string& table, const std::strin
     if (!*r)
       return bad_input(file, "--row", "participant '" + (*parts)[0] + "' has no completed trial " + (*parts)[2] + " of task '" +
                                           (*parts)[1] + "'");
+    if (t->column_int(1) != 0)
+      return bad_input(file, "--row", "trial " + (*parts)[2] + " of task '" + (*parts)[1] + "' is the practice trial of '" +
+                                          (*parts)[0] + "'; it is never analysed or exported, so there is nothing to correct");
     const std::int64_t trial_id = t->column_int(0);
     row.locator["trial_id"] = trial_id;
     auto m = db.prepare("SELECT name, value FROM trial_metric WHERE trial_id = ?1 ORDER BY name");
@@ -119,7 +122,7 @@ Result<Row> resolve_row(Database& db, const std::string& table, const std::strin
     const auto parts = split_key(key, 3);
     if (!parts) return bad_input(file, "--row", "a questionnaire_response row is CODE/TASK/INSTRUMENT, not '" + key + "'");
     row.instrument = (*parts)[2];
-    if (row.instrument != kTlx && row.instrument != kRealism)
+    if (row.instrument != kTlxInstrument && row.instrument != kRealismInstrument)
       return bad_input(file, "--row", "instrument '" + row.instrument + "' is not nasa_tlx or realism_likert7");
     auto session = session_of(db, (*parts)[0]);
     HERITAGE_TRY(session);
@@ -142,7 +145,7 @@ Result<Row> resolve_row(Database& db, const std::string& table, const std::strin
 }
 
 bool is_derived(const Row& row, const std::string& column) {
-  return row.instrument == kTlx && (column == kRawScore || column == kWeightedScore);
+  return row.instrument == kTlxInstrument && (column == kRawScore || column == kWeightedScore);
 }
 
 // The value a new cell text must have, normalised (e.g. "52.50" -> "52.5").
@@ -160,11 +163,11 @@ Result<std::string> check_value(const std::string& file, const std::string& tabl
   }
   const auto v = parse_number(text);
   if (!v) return bad_input(file, "--value", what + " is not a finite number");
-  if (row.instrument == kRealism) {
+  if (row.instrument == kRealismInstrument) {
     if (std::floor(*v) != *v || *v < -1e6 || *v > 1e6) return bad_input(file, "--value", what + " is not a whole rating");
     if (auto s = validate_realism(static_cast<int>(*v)); !s.ok()) return bad_input(file, "--value", s.error().reason);
   }
-  if (row.instrument == kTlx && column.rfind("weight_", 0) == 0 && (std::floor(*v) != *v || *v < 0 || *v > 5))
+  if (row.instrument == kTlxInstrument && column.rfind("weight_", 0) == 0 && (std::floor(*v) != *v || *v < 0 || *v > 5))
     return bad_input(file, "--value", what + " is not a weight: a whole number of pairwise choices 0..5");
   return correction_number_text(*v);
 }
@@ -193,7 +196,7 @@ Result<std::vector<std::pair<std::string, std::string>>> rescore_tlx(const std::
     else has_weights = false;
   }
   if (has_weights) r.weights = weights;
-  if (auto s = validate_tlx(r, has_weights, kTlx); !s.ok()) return bad_input(file, "--value", "the corrected response is refused: " + s.error().field + ": " + s.error().reason);
+  if (auto s = validate_tlx(r, has_weights, kTlxInstrument); !s.ok()) return bad_input(file, "--value", "the corrected response is refused: " + s.error().field + ": " + s.error().reason);
   const TlxScores scores = score_tlx(r);
   std::vector<std::pair<std::string, std::string>> out = {{kRawScore, correction_number_text(scores.raw_0_100)}};
   if (scores.weighted_0_100) out.emplace_back(kWeightedScore, correction_number_text(*scores.weighted_0_100));
@@ -280,7 +283,7 @@ Result<std::vector<CorrectionRecord>> append_correction(Database& db, const Corr
     cells[column] = *value;
     edited += (edited.empty() ? "" : ", ") + column;
   }
-  if (row->instrument == kTlx) {
+  if (row->instrument == kTlxInstrument) {
     auto scores = rescore_tlx(file, cells);
     HERITAGE_TRY(scores);
     for (const auto& [column, value] : *scores)

@@ -21,10 +21,6 @@ using store::Database;
 using store::Statement;
 using Json = nlohmann::ordered_json;
 
-constexpr const char* kTlx = "nasa_tlx";
-constexpr const char* kRealism = "realism_likert7";
-
-const char* instrument_name(Questionnaire q) { return q == Questionnaire::nasa_tlx ? kTlx : kRealism; }
 
 Status write_transition(Database& db, std::int64_t session_id, const std::string& code, SessionState from,
                         SessionState to, int step_index, const std::string& at_utc, const std::string& note,
@@ -102,6 +98,35 @@ Status terminate_session(Database& db, std::int64_t session_id, std::int64_t par
   return tx->commit();
 }
 
+// The presentation rows and their audit row (the response's transaction is open).
+Status store_tlx_presentation(Database& db, std::int64_t session_id, const std::string& code, const std::string& task_id,
+                              const TlxPresentationRecord& p, const std::string& at_utc, const std::string& actor) {
+  auto ins = db.prepare_cached(
+      "INSERT INTO tlx_presentation (session_id, task, position, pair_index, left_item, right_item, chosen, order_seed) "
+      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
+  HERITAGE_TRY(ins);
+  const std::string seed = std::to_string(p.order_seed);
+  auto name = [](TlxDimension d) { return std::string(kTlxNames[static_cast<size_t>(d)]); };
+  Json pairs = Json::array();
+  for (size_t k = 0; k < p.pairs.size(); ++k) {
+    const TlxPresentedPair& pair = p.pairs[k];
+    ins->get().bind(1, session_id)
+        .bind(2, task_id)
+        .bind(3, static_cast<int>(k + 1))
+        .bind(4, pair.pair_index)
+        .bind(5, name(pair.left))
+        .bind(6, name(pair.right))
+        .bind(7, name(p.chosen[k]))
+        .bind(8, seed);
+    HERITAGE_TRY(ins->get().run());
+    pairs.push_back({name(pair.left), name(pair.right), name(p.chosen[k])});
+  }
+  Json details = {{"task", task_id}, {"order_seed", seed}, {"pairs", pairs}};
+  auto audit = store::append_audit(db, {at_utc, actor, "tlx_presentation", code, details.dump()});
+  if (!audit.ok()) return audit.error();
+  return {};
+}
+
 Status validate_metrics(const std::vector<Metric>& metrics) {
   std::set<std::string> seen;
   for (const auto& m : metrics) {
@@ -175,6 +200,7 @@ Result<NextStep> Session::compute_next() {
   if (is_terminal(state_)) return next;
   if (state_ == SessionState::created) {
     next.kind = NextStep::Kind::trial;
+    next.practice = !condition_.tasks.empty() && condition_.tasks.front().is_practice(0);
     return next;
   }
   if (state_ == SessionState::questionnaires) {
@@ -197,6 +223,7 @@ Result<NextStep> Session::compute_next() {
   next.kind = NextStep::Kind::trial;
   next.task_position = step_index_;
   next.trial_index = **index;
+  next.practice = condition_.tasks[static_cast<size_t>(step_index_)].is_practice(**index);
   return next;
 }
 
@@ -216,6 +243,15 @@ Result<std::optional<int>> Session::next_trial_index() {
     HERITAGE_TRY(row);
     if (!*row) break;
     done.insert(static_cast<int>(q->get().column_int(0)));
+  }
+  if (t.practice_trial) {
+    auto skipped = db_->prepare_cached("SELECT 1 FROM practice_skip WHERE session_id = ?1 AND task = ?2");
+    HERITAGE_TRY(skipped);
+    skipped->get().bind(1, session_id_).bind(2, t.task_id);
+    auto row = skipped->get().step();
+    HERITAGE_TRY(row);
+    skipped->get().reset();
+    if (*row) done.insert(0);
   }
   for (int i = 0; i < t.total_trials(); ++i)
     if (!done.count(i)) return std::optional<int>(i);
@@ -337,6 +373,36 @@ Result<TrialRef> Session::begin_trial(const std::string& at_utc) {
   return ref;
 }
 
+Status Session::skip_practice(const std::string& task_id, const std::string& at_utc) {
+  Status s = [&]() -> Status {
+    auto tx = store::Transaction::begin(*db_);
+    HERITAGE_TRY(tx);
+    auto next = this->next();
+    HERITAGE_TRY(next);
+    if (next->kind != NextStep::Kind::trial)
+      return bad_input("practice", task_id, "participant '" + code() + "' has no trial to run (state " +
+                                                std::string(to_string(state_)) + ")");
+    const TaskCondition& t = condition_.tasks[static_cast<size_t>(next->task_position)];
+    if (t.task_id != task_id)
+      return bad_input("practice", task_id, "the next task of '" + code() + "' is '" + t.task_id + "'");
+    if (!next->practice)
+      return bad_input("practice", task_id,
+                       t.practice_trial ? "the practice trial is already done or declined; the next trial is a counted one"
+                                        : "the protocol gives this task no practice trial");
+    if (state_ == SessionState::created) HERITAGE_TRY(transition(SessionState::task, 0, at_utc, "first task"));
+    auto ins = db_->prepare_cached("INSERT INTO practice_skip (session_id, task, at_utc) VALUES (?1, ?2, ?3)");
+    HERITAGE_TRY(ins);
+    ins->get().bind(1, session_id_).bind(2, task_id).bind(3, at_utc);
+    HERITAGE_TRY(ins->get().run());
+    Json details = {{"task", task_id}, {"trial_index", next->trial_index}};
+    HERITAGE_TRY(store::append_audit(*db_, {at_utc, actor_, "practice_skipped", code(), details.dump()}));
+    HERITAGE_TRY(advance_if_task_done(at_utc));
+    return tx->commit();
+  }();
+  (void)reload();
+  return s;
+}
+
 Status Session::end_trial(const TrialRef& trial, const std::vector<Metric>& metrics, const std::string& at_utc,
                           const FlushFn& flush) {
   HERITAGE_TRY(validate_metrics(metrics));
@@ -390,10 +456,11 @@ Status Session::end_trial(const TrialRef& trial, const std::vector<Metric>& metr
 }
 
 Status Session::record_items(const std::string& instrument, const std::string& task_id,
-                             const std::vector<std::pair<std::string, double>>& items, const std::string& at_utc) {
+                             const std::vector<std::pair<std::string, double>>& items, const std::string& at_utc,
+                             const std::function<Status()>& also) {
   const auto it = std::find_if(condition_.tasks.begin(), condition_.tasks.end(), [&](const TaskCondition& t) { return t.task_id == task_id; });
   if (it == condition_.tasks.end()) return bad_input(instrument, "task", "'" + task_id + "' is not a task of this session");
-  const Questionnaire q = instrument == kTlx ? Questionnaire::nasa_tlx : Questionnaire::realism_likert7;
+  const Questionnaire q = instrument == kTlxInstrument ? Questionnaire::nasa_tlx : Questionnaire::realism_likert7;
   if (std::find(protocol_->questionnaires.begin(), protocol_->questionnaires.end(), q) == protocol_->questionnaires.end())
     return bad_input(instrument, "", "the protocol does not include this questionnaire");
   Status s = [&]() -> Status {
@@ -418,14 +485,18 @@ Status Session::record_items(const std::string& instrument, const std::string& t
       ins->bind(1, session_id_).bind(2, instrument).bind(3, task_id).bind(4, item).bind(5, value).bind(6, at_utc);
       HERITAGE_TRY(ins->run());
     }
+    if (also) HERITAGE_TRY(also());
     return tx->commit();
   }();
   if (!s.ok()) (void)reload();
   return s;
 }
 
-Status Session::record_tlx(const std::string& task_id, const TlxResponse& r, const std::string& at_utc) {
-  HERITAGE_TRY(validate_tlx(r, protocol_->nasa_tlx_weighted, std::string(kTlx) + "[" + task_id + "]"));
+Status Session::record_tlx(const std::string& task_id, const TlxResponse& r, const std::string& at_utc,
+                           const std::optional<TlxPresentationRecord>& presentation) {
+  const std::string field = std::string(kTlxInstrument) + "[" + task_id + "]";
+  HERITAGE_TRY(validate_tlx(r, protocol_->nasa_tlx_weighted, field));
+  if (presentation) HERITAGE_TRY(validate_tlx_presentation(*presentation, r, field));
   const TlxScores scores = score_tlx(r);
   std::vector<std::pair<std::string, double>> items;
   for (size_t i = 0; i < kTlxDimensions; ++i) items.emplace_back(std::string(kTlxNames[i]), r.ratings[i]);
@@ -433,12 +504,14 @@ Status Session::record_tlx(const std::string& task_id, const TlxResponse& r, con
     for (size_t i = 0; i < kTlxDimensions; ++i) items.emplace_back("weight_" + std::string(kTlxNames[i]), (*r.weights)[i]);
   items.emplace_back("raw_0_100", scores.raw_0_100);
   if (scores.weighted_0_100) items.emplace_back("weighted_0_100", *scores.weighted_0_100);
-  return record_items(kTlx, task_id, items, at_utc);
+  if (!presentation) return record_items(kTlxInstrument, task_id, items, at_utc);
+  return record_items(kTlxInstrument, task_id, items, at_utc,
+                      [&]() -> Status { return store_tlx_presentation(*db_, session_id_, code(), task_id, *presentation, at_utc, actor_); });
 }
 
 Status Session::record_realism(const std::string& task_id, int rating, const std::string& at_utc) {
-  HERITAGE_TRY(validate_realism(rating, std::string(kRealism) + "[" + task_id + "]"));
-  return record_items(kRealism, task_id, {{"realism", static_cast<double>(rating)}}, at_utc);
+  HERITAGE_TRY(validate_realism(rating, std::string(kRealismInstrument) + "[" + task_id + "]"));
+  return record_items(kRealismInstrument, task_id, {{"realism", static_cast<double>(rating)}}, at_utc);
 }
 
 Status Session::complete(const std::string& at_utc) {

@@ -8,7 +8,14 @@
 // commit together when it ends (after the logger has flushed its events), so
 // a crash leaves either the whole trial or a `running` row. resume() marks a
 // running trial `interrupted` and, per the protocol's policy, reruns it as a
-// new attempt or skips it. Callers never write SQL. Each Session borrows a
+// new attempt or skips it. Callers never write SQL.
+//
+// Practice: when the protocol gives a task a practice trial, it is that
+// task's trial_index 0 (trial.practice = 1), and next() offers it first. The
+// participant either runs it (begin_trial) or declines it (skip_practice,
+// stored and audited, so it is not offered again after a resume). The
+// counted trials are trial_index 1.. either way; exports and the analysis
+// never count a practice trial. Each Session borrows a
 // Database it does not own; timestamps are passed in (system or virtual clock).
 #pragma once
 
@@ -23,6 +30,7 @@
 #include "study/enrollment/enrollment.hpp"
 #include "study/protocol/protocol.hpp"
 #include "study/questionnaire/nasa_tlx.hpp"
+#include "study/questionnaire/tlx_presentation.hpp"
 #include "study/session/condition.hpp"
 #include "study/store/database.hpp"
 
@@ -55,6 +63,7 @@ struct NextStep {
   Kind kind = Kind::finished;
   int task_position = 0;  // for Kind::trial
   int trial_index = 0;    // for Kind::trial
+  bool practice = false;  // for Kind::trial: it is the task's practice trial (skip_practice may decline it)
   // For Kind::questionnaires: the (task, instrument) pairs still unanswered.
   std::vector<std::pair<std::string, Questionnaire>> pending;
 };
@@ -98,9 +107,18 @@ class Session {
   common::Status end_trial(const TrialRef& trial, const std::vector<Metric>& metrics, const std::string& at_utc,
                            const FlushFn& flush = {});
 
+  // Declines the practice trial of `task_id`, which must be the next step
+  // (created -> task on the first task). Stored and audited in one
+  // transaction; next() then offers the task's first counted trial.
+  common::Status skip_practice(const std::string& task_id, const std::string& at_utc);
+
   // Questionnaires (state questionnaires), one per task and instrument; a
   // second answer to the same item is refused (corrections append instead).
-  common::Status record_tlx(const std::string& task_id, const TlxResponse& response, const std::string& at_utc);
+  // `presentation`: the order, sides and choices of the 15 comparisons as
+  // shown (weighted TLX only), validated against the response and stored and
+  // audited in the response's transaction.
+  common::Status record_tlx(const std::string& task_id, const TlxResponse& response, const std::string& at_utc,
+                            const std::optional<TlxPresentationRecord>& presentation = std::nullopt);
   common::Status record_realism(const std::string& task_id, int rating, const std::string& at_utc);
   common::Status complete(const std::string& at_utc);
 
@@ -117,8 +135,10 @@ class Session {
   common::Result<std::optional<int>> next_trial_index();  // of the current task; empty when it is done
   common::Status transition(SessionState to, int step_index, const std::string& at_utc, const std::string& note);
   common::Status advance_if_task_done(const std::string& at_utc);
+  // `also` runs inside the response's transaction, after its rows.
   common::Status record_items(const std::string& instrument, const std::string& task_id,
-                              const std::vector<std::pair<std::string, double>>& items, const std::string& at_utc);
+                              const std::vector<std::pair<std::string, double>>& items, const std::string& at_utc,
+                              const std::function<common::Status()>& also = {});
   common::Status terminate(SessionState to, const std::string& reason, const std::string& at_utc);
 
   store::Database* db_;

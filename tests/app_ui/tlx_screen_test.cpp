@@ -102,6 +102,18 @@ TEST_F(TlxScreenTest, KeyboardOnlyCompletesTheWeightedTlx) {
     EXPECT_EQ(log["pairs"][k]["chosen"], kTlxNames[idx(winner)]);
   }
   EXPECT_EQ(log["order_seed"].get<std::uint64_t>(), tlx_order_seed(20261212, "P007", "embroidery"));
+  // The record for the questionnaire API says the same and passes its validation.
+  const auto record = s.presentation_record();
+  ASSERT_TRUE(record.has_value());
+  EXPECT_EQ(record->order_seed, tlx_order_seed(20261212, "P007", "embroidery"));
+  for (std::size_t k = 0; k < 15; ++k) {
+    const auto& p = s.presentation()[k];
+    EXPECT_EQ(record->pairs[k].pair_index, p.pair_index);
+    EXPECT_EQ(record->pairs[k].left, p.left);
+    EXPECT_EQ(record->pairs[k].right, p.right);
+    EXPECT_EQ(record->chosen[k], rank[idx(p.left)] < rank[idx(p.right)] ? p.left : p.right);
+  }
+  EXPECT_TRUE(validate_tlx_presentation(*record, r).ok());
 }
 
 TEST_F(TlxScreenTest, MouseOnlyCompletesTheWeightedTlx) {
@@ -284,6 +296,7 @@ TEST_F(TlxScreenTest, RawTlxSkipsTheComparisons) {
   EXPECT_TRUE(validate_tlx(s.response(), false).ok());
   EXPECT_EQ(s.response().ratings[5], 60);
   EXPECT_TRUE(s.presentation_log()["pairs"].empty());
+  EXPECT_FALSE(s.presentation_record().has_value());
 }
 
 TEST_F(TlxScreenTest, ShowsTheOfficialScalesAnchorsAndThePairOnScreen) {

@@ -10,16 +10,13 @@
 #include <string_view>
 
 #include "study/questionnaire/nasa_tlx.hpp"
+#include "study/questionnaire/tlx_presentation.hpp"
 
 namespace heritage::study::ui {
 
-struct TlxPresentedPair {
-  int pair_index = 0;  // index into study::tlx_pairs()
-  TlxDimension left = TlxDimension::mental;
-  TlxDimension right = TlxDimension::physical;
-};
-
-using TlxPresentation = std::array<TlxPresentedPair, 15>;  // [k] = the k-th comparison shown
+// The types are the questionnaire API's (stored with the response).
+using study::TlxPresentedPair;
+using study::TlxPresentation;
 
 // The per-participant, per-task seed, derived from the protocol's seed like
 // every other stream of the study ("nasa_tlx/pair_order/<code>/<task>").

@@ -305,6 +305,19 @@ void TlxScreen::submit() {
   page_ = TlxPage::finished;
 }
 
+std::optional<TlxPresentationRecord> TlxScreen::presentation_record() const {
+  CHECK(done());
+  if (!weights_required_) return std::nullopt;
+  TlxPresentationRecord r;
+  r.order_seed = order_seed_;
+  r.pairs = presentation_;
+  for (std::size_t k = 0; k < presentation_.size(); ++k) {
+    CHECK(choices_[k].has_value());
+    r.chosen[k] = *choices_[k];
+  }
+  return r;
+}
+
 nlohmann::json TlxScreen::presentation_log() const {
   nlohmann::json pairs = nlohmann::json::array();
   for (std::size_t k = 0; weights_required_ && k < presentation_.size(); ++k) {

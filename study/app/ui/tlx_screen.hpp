@@ -6,8 +6,8 @@
 // response that study::validate_tlx accepted. Draws with Dear ImGui into the
 // current frame (call draw() between ImGui::NewFrame and ImGui::Render); it
 // makes no GL calls and does not touch the session or the database: the app
-// records response() through study::Session::record_tlx and logs
-// presentation_log() as an event.
+// records response() with presentation_record() through
+// study::Session::record_tlx, which stores both together.
 //
 // Mouse: click or drag on a scale's line; click a side of a pair; buttons.
 // Keyboard: Up/Down or Tab/Shift+Tab choose a scale; Left/Right move its mark
@@ -89,6 +89,10 @@ class TlxScreen {
   // "left", "right", "chosen"}...] in presented order} (chosen null until
   // made; pairs empty for the raw TLX).
   nlohmann::json presentation_log() const;
+  // The order, sides and choices for the questionnaire API (stored with the
+  // response by study::Session::record_tlx). A contract: only once done();
+  // empty for the raw TLX (no comparisons were shown).
+  std::optional<TlxPresentationRecord> presentation_record() const;
 
  private:
   void draw_ratings();
