@@ -87,5 +87,11 @@ using hdGetError_t = HDErrorInfo (*)();
 // what to do about it). Unknown codes say so, with the number.
 std::string_view error_name(HDerror code) noexcept;
 std::string error_message(HDerror code, int internal_code);
+// Whether the code means the device is gone or faulted (not a warning about
+// one frame's force or velocity): a device fault, a communication error or a
+// handle the runtime no longer knows.
+constexpr bool is_device_loss(HDerror code) noexcept {
+  return code == kDeviceFault || code == kCommError || code == kCommConfigError || code == kBadHandle;
+}
 
 }  // namespace heritage::engine::haptics::hd

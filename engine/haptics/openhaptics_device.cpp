@@ -257,18 +257,38 @@ hd::HDCallbackCode OpenHapticsDevice::servo_callback(void* self_ptr) noexcept {
   return hd::kCallbackContinue;
 }
 
+void OpenHapticsDevice::note_frame_error() noexcept {
+  const hd::HDErrorInfo e = api_->hdGetError();
+  if (e.errorCode == hd::kSuccess) return;
+  frame_error_ = true;
+  servo_errors_.fetch_add(1, std::memory_order_relaxed);
+  last_servo_error_.store(e.errorCode, std::memory_order_relaxed);
+  if (hd::is_device_loss(e.errorCode)) {
+    loss_error_.store(e.errorCode, std::memory_order_relaxed);
+    if (!lost_.exchange(true, std::memory_order_acq_rel)) losses_.fetch_add(1, std::memory_order_relaxed);
+  }
+}
+
 engine::DeviceSample OpenHapticsDevice::begin_tick() noexcept {
   const Api& a = *api_;
+  frame_error_ = false;
   a.hdBeginFrame(handle_);
   double p_mm[3] = {0, 0, 0}, v_mm[3] = {0, 0, 0};
   int buttons = 0;
   a.hdGetDoublev(hd::kCurrentPosition, p_mm);
   a.hdGetDoublev(hd::kCurrentVelocity, v_mm);
   a.hdGetIntegerv(hd::kCurrentButtons, &buttons);
+  note_frame_error();
   engine::DeviceSample s;
-  s.position_m = glm::dvec3(p_mm[0], p_mm[1], p_mm[2]) * 1e-3;
-  s.velocity_m_per_s = glm::dvec3(v_mm[0], v_mm[1], v_mm[2]) * 1e-3;
-  s.buttons = static_cast<std::uint32_t>(buttons);
+  if (lost_.load(std::memory_order_relaxed) || frame_error_) {
+    // What a lost device returns is not a position: hold the last good one, at rest.
+    s.position_m = last_position_m_;
+  } else {
+    s.position_m = glm::dvec3(p_mm[0], p_mm[1], p_mm[2]) * 1e-3;
+    s.velocity_m_per_s = glm::dvec3(v_mm[0], v_mm[1], v_mm[2]) * 1e-3;
+    s.buttons = static_cast<std::uint32_t>(buttons);
+    last_position_m_ = s.position_m;
+  }
   s.time_s = static_cast<double>(monotonic_ns() - start_ns_) * 1e-9;
   s.tick = tick_++;
   return s;
@@ -276,14 +296,13 @@ engine::DeviceSample OpenHapticsDevice::begin_tick() noexcept {
 
 void OpenHapticsDevice::end_tick(const engine::ForceCommand& command) noexcept {
   const Api& a = *api_;
-  const double f[3] = {command.force_N.x, command.force_N.y, command.force_N.z};
+  const bool lost = lost_.load(std::memory_order_relaxed);
+  const double f[3] = {lost ? 0.0 : command.force_N.x, lost ? 0.0 : command.force_N.y, lost ? 0.0 : command.force_N.z};
   a.hdSetDoublev(hd::kCurrentForce, f);
   a.hdEndFrame(handle_);
-  const hd::HDErrorInfo e = a.hdGetError();
-  if (e.errorCode != hd::kSuccess) {
-    servo_errors_.fetch_add(1, std::memory_order_relaxed);
-    last_servo_error_.store(e.errorCode, std::memory_order_relaxed);
-  }
+  note_frame_error();
+  clean_frames_ = frame_error_ ? 0 : clean_frames_ + 1;
+  if (lost && clean_frames_ >= kRecoveryFrames) lost_.store(false, std::memory_order_release);
 }
 
 }  // namespace heritage::engine::haptics

@@ -5,6 +5,13 @@
 // 1 kHz scheduler calls the ServoCore (start()), so no ServoLoop thread runs
 // with this device. It is not an implementation of the Touch's USB protocol,
 // which is unpublished.
+//
+// Device loss: an HD error that means the device is gone or faulted
+// (is_device_loss) marks it lost on the servo thread, in the frame it is
+// seen. While lost, end_tick() sends zero force whatever it is given and
+// begin_tick() repeats the last good position at rest; it is found again
+// after kRecoveryFrames error-free frames. lost() is what the other threads
+// (and LiveEngine, on the servo thread) read.
 #pragma once
 
 #include <atomic>
@@ -55,12 +62,18 @@ class OpenHapticsDevice final : public Device {
   std::uint64_t servo_errors() const noexcept { return servo_errors_.load(std::memory_order_relaxed); }
   hd::HDerror last_servo_error() const noexcept { return last_servo_error_.load(std::memory_order_relaxed); }
   std::uint64_t callbacks() const noexcept { return callbacks_.load(std::memory_order_relaxed); }
+  // Device loss (any thread).
+  bool lost() const noexcept { return lost_.load(std::memory_order_acquire); }
+  std::uint64_t losses() const noexcept { return losses_.load(std::memory_order_relaxed); }  // times it went lost
+  hd::HDerror loss_error() const noexcept { return loss_error_.load(std::memory_order_relaxed); }
+  static constexpr std::uint64_t kRecoveryFrames = 250;  // error-free frames before a lost device counts as back
 
   struct Api;  // the resolved entry points
 
  private:
   OpenHapticsDevice();
   static hd::HDCallbackCode servo_callback(void* self) noexcept;
+  void note_frame_error() noexcept;  // servo thread: reads hdGetError and counts it
 
   std::unique_ptr<Api> api_;
   void* library_ = nullptr;
@@ -74,8 +87,15 @@ class OpenHapticsDevice final : public Device {
   std::atomic<std::uint64_t> servo_errors_{0};
   std::atomic<hd::HDerror> last_servo_error_{hd::kSuccess};
   std::atomic<std::uint64_t> callbacks_{0};
+  std::atomic<bool> lost_{false};
+  std::atomic<std::uint64_t> losses_{0};
+  std::atomic<hd::HDerror> loss_error_{hd::kSuccess};
   std::int64_t start_ns_ = 0;
   std::uint64_t tick_ = 0;
+  // Servo thread only.
+  bool frame_error_ = false;         // an error was reported in the current frame
+  std::uint64_t clean_frames_ = 0;   // consecutive error-free frames
+  glm::dvec3 last_position_m_{0.0};  // [m] the last position read without an error
 };
 
 }  // namespace heritage::engine::haptics

@@ -45,7 +45,10 @@ void LiveEngine::apply(const EngineCommand& c, const engine::DeviceSample& sampl
     case EngineCommand::Kind::start_trial:
       world_ = c.world;
       live_.trial_id = c.trial_id;
-      live_.paused = false;
+      live_.paused = live_.device_lost;  // a trial started on a lost device waits
+      if (live_.device_lost)
+        offer(engine::Event{engine::EventKind::device_lost, 0, 0.0, sample.position_m, 0.0,
+                            static_cast<std::int32_t>(PauseReason::device_lost), false});
       live_.task_done = false;
       live_.task_completed = false;
       live_.retries = 0;
@@ -71,7 +74,7 @@ void LiveEngine::apply(const EngineCommand& c, const engine::DeviceSample& sampl
       }
       break;
     case EngineCommand::Kind::resume:
-      if (live_.paused) {
+      if (live_.paused && !live_.device_lost) {
         live_.paused = false;
         offer(engine::Event{engine::EventKind::resumed, tick, t, sample.position_m, 0.0, -1, false});
       }
@@ -120,13 +123,26 @@ void LiveEngine::time_tick() noexcept {
   }
 }
 
+void LiveEngine::watch_device(const engine::DeviceSample& sample) noexcept {
+  const bool lost = loss_.lost && loss_.lost(loss_.context);
+  if (lost == live_.device_lost) return;
+  live_.device_lost = lost;
+  if (lost) ++live_.device_losses;
+  if (!world_) return;
+  const bool pause = lost && !live_.paused && !live_.task_done;
+  if (pause) live_.paused = true;
+  offer(engine::Event{engine::EventKind::device_lost, world_->state.tick, world_->state.time_s, sample.position_m,
+                      0.0, static_cast<std::int32_t>(PauseReason::device_lost), !lost});
+}
+
 engine::ForceCommand LiveEngine::operator()(const engine::DeviceSample& sample, double dt_s) noexcept {
   time_tick();
   EngineCommand c;
   for (std::size_t i = 0; i < kCommandCapacity && commands_.pop(c); ++i) apply(c, sample);
+  watch_device(sample);
 
   engine::ForceCommand force{};
-  if (world_ && !live_.paused && !live_.task_done) {
+  if (world_ && !live_.paused && !live_.task_done && !live_.device_lost) {
     engine::State& state = world_->state;
     const engine::Model& model = *world_->model;
     force = engine::step(model, state, sample, dt_s);

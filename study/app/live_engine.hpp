@@ -7,6 +7,13 @@
 // queue (start/stop a trial, pause, resume, log an app event) and reads the
 // acknowledgement count before it touches a TrialWorld again. On the servo
 // thread nothing here allocates, locks, logs or throws.
+//
+// Device loss: every tick it asks the DeviceLossSignal whether the haptic
+// device is lost. In the tick it learns so, the force it returns is zero, a
+// running trial is paused (its engine time stops) and a device_lost event is
+// logged (flag false; flag true when the device answers again, the trial
+// staying paused); LiveStatus::device_lost tells the other threads. A
+// resume is refused while the device is lost.
 #pragma once
 
 #include <cstdint>
@@ -44,12 +51,24 @@ struct TrialWorld {
   TripleBuffer<LiveFrame> frames;
 };
 
+// Whether the haptic device is lost, read on the servo thread every tick
+// (e.g. OpenHapticsDevice::lost()); must not allocate, lock or block.
+struct DeviceLossSignal {
+  const void* context = nullptr;
+  bool (*lost)(const void* context) noexcept = nullptr;
+};
+template <typename D>
+DeviceLossSignal loss_signal_of(const D& device) {
+  return DeviceLossSignal{&device, [](const void* d) noexcept { return static_cast<const D*>(d)->lost(); }};
+}
+
 // Values of Event::index for the app's own event kinds.
 enum class PauseReason : std::int32_t { experimenter = 0, device_lost = 1 };
 enum class SessionFlag : std::int32_t {
   stereo_preview = 0,    // vr_stereo condition shown as the desktop side-by-side preview (no OpenXR session)
   simulated_device = 1,  // multimodal arm on the simulated Touch (the protocol allows it)
   practice = 2,          // the trial is the task's practice trial
+  openxr_session = 3,    // vr_stereo condition shown in an OpenXR headset session
 };
 
 struct EngineCommand {
@@ -64,6 +83,8 @@ struct EngineCommand {
 struct LiveStatus {
   std::int64_t trial_id = 0;         // 0: no trial running
   bool paused = false;
+  bool device_lost = false;          // the haptic device is lost now (force zeroed; trial paused)
+  std::uint64_t device_losses = 0;   // times it was lost, since the start
   bool task_done = false;            // the engine reported task_done for the trial
   bool task_completed = false;       // ... by completion, not by its time limit
   double trial_time_s = 0;           // [s] engine time of the trial
@@ -88,6 +109,8 @@ class LiveEngine {
 
   // The core whose last sent force goes into telemetry (set before the loop starts).
   void set_core(const engine::haptics::ServoCore* core) { core_ = core; }
+  // The device's loss signal (set before the loop starts; none: never lost).
+  void set_loss_signal(const DeviceLossSignal& signal) { loss_ = signal; }
 
   // Study thread. False when the queue is full (nothing sent).
   bool send(const EngineCommand& command);
@@ -101,12 +124,14 @@ class LiveEngine {
   void apply(const EngineCommand& c, const engine::DeviceSample& sample) noexcept;
   void time_tick() noexcept;
   void offer(const engine::Event& e) noexcept;
+  void watch_device(const engine::DeviceSample& sample) noexcept;
 
   LoggerChannels& channels_;
   common::SpscRing<EngineCommand> commands_;
   common::Seqlock<LiveStatus> status_;
   std::uint64_t sent_ = 0;  // study thread
   const engine::haptics::ServoCore* core_ = nullptr;
+  DeviceLossSignal loss_{};
   double period_s_;
   std::uint64_t telemetry_every_;
   // Servo thread only:

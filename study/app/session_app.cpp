@@ -29,6 +29,7 @@
 #include "engine/render/renderer.hpp"
 #include "engine/render/stereo.hpp"
 #include "engine/step.hpp"
+#include "study/app/console_layout.hpp"
 #include "study/app/hand_devices.hpp"
 #include "study/app/imgui_layer.hpp"
 #include "study/app/live_engine.hpp"
@@ -236,6 +237,8 @@ class SessionApp {
   Status answer_questionnaire();
   void frame_participant();
   void frame_console();
+  void frame_console_controls(const LiveStatus& status);
+  void watch_device();  // device loss and recovery, every frame
   void draw_scene(TaskAssets& task, const engine::Snapshot& snapshot, int width_px, int height_px);
   void draw_trial_overlay(TaskAssets& task, const LiveStatus& status);
   void log_app_event(engine::EventKind kind, std::int32_t index, double value = 0.0);
@@ -266,8 +269,11 @@ class SessionApp {
   std::unique_ptr<hx::ServoCore> core_;
   std::unique_ptr<hx::ServoLoop> loop_;
   bool servo_running_ = false;
-  std::uint64_t device_errors_seen_ = 0;
-  bool device_lost_ = false;
+  bool device_lost_ = false;        // the servo side reports the device lost, or its scheduler stalled
+  bool device_stalled_ = false;     // the OpenHaptics scheduler stopped calling the servo callback
+  std::uint64_t callbacks_seen_ = 0;
+  std::int64_t callbacks_changed_ns_ = 0;
+  std::string device_loss_detail_;  // the HD error, or "no servo callbacks"
 
   // Windows (destroyed in reverse: layers, console, then the participant context).
   std::optional<render::GlContext> participant_;
@@ -421,6 +427,7 @@ Status SessionApp::start_threads() {
       hx::PassivityParams::for_device(device.limits(), haptics_ && protocol_->haptics.passivity_control), nullptr,
       &servo_snapshot_);
   live_->set_core(core_.get());
+  if (openhaptics_) live_->set_loss_signal(loss_signal_of(*openhaptics_));
   if (openhaptics_) {
     HERITAGE_TRY(openhaptics_->start(*core_));
   } else {
@@ -668,7 +675,7 @@ void SessionApp::draw_trial_overlay(TaskAssets& task, const LiveStatus& status) 
   if (simulated_device_)
     ImGui::TextColored(ImVec4(1.0f, 0.8f, 0.3f, 1.0f), "Simulated Touch driven by the mouse (pilot/test protocol).");
   ImGui::End();
-  if (status.paused) {
+  if (status.paused || device_lost_) {
     const ImVec2 size = ImGui::GetMainViewport()->Size;
     ImGui::SetNextWindowPos(ImVec2(size.x * 0.5f, size.y * 0.5f), 0, ImVec2(0.5f, 0.5f));
     ImGui::Begin("##paused", nullptr,
@@ -752,6 +759,38 @@ void SessionApp::frame_participant() {
   last_swap_ns_ = shown_ns;
 }
 
+// The controls, at the fixed places of console_layout.hpp; a control that
+// does not apply now is drawn disabled rather than hidden, so none moves.
+void SessionApp::frame_console_controls(const LiveStatus& status) {
+  namespace cl = console_layout;
+  auto button = [](const char* label, const cl::Rect& r, bool enabled) {
+    ImGui::SetCursorPos(ImVec2(r.x_px, r.y_px));
+    ImGui::BeginDisabled(!enabled);
+    const bool pressed = ImGui::Button(label, ImVec2(r.width_px, r.height_px));
+    ImGui::EndDisabled();
+    return pressed && enabled;
+  };
+  const bool trial = phase_ == Phase::trial;
+  if (button("Start trial", cl::start, phase_ == Phase::instructions && !device_lost_)) start_requested_ = true;
+  if (button("Pause", cl::pause, trial && !status.paused)) pause_requested_ = true;
+  if (button("Resume", cl::resume, trial && status.paused)) resume_requested_ = true;
+  if (button("Next (end trial now)", cl::next, trial && !device_lost_)) end_requested_ = true;
+  ImGui::SetCursorPos(ImVec2(cl::reason.x_px, cl::reason.y_px));
+  ImGui::SetNextItemWidth(cl::reason.width_px - 56);
+  ImGui::InputText("Reason", reason_, sizeof reason_);
+  const bool open = phase_ != Phase::done;
+  if (button("Abort session", cl::abort, open)) abort_requested_ = true;
+  if (button("Withdraw participant", cl::withdraw, open)) withdraw_requested_ = true;
+  ImGui::SetCursorPos(ImVec2(8, cl::status_y_px));
+  if (!console_message_.empty()) {
+    const ImVec4 colour = device_lost_ ? ImVec4(1, 0.3f, 0.3f, 1) : ImVec4(0.9f, 0.9f, 0.9f, 1);
+    ImGui::PushStyleColor(ImGuiCol_Text, colour);
+    ImGui::TextWrapped("%s", console_message_.c_str());
+    ImGui::PopStyleColor();
+  }
+  ImGui::Separator();
+}
+
 void SessionApp::frame_console() {
   if (!console_) return;
   const LiveStatus status = live_->status();
@@ -768,6 +807,7 @@ void SessionApp::frame_console() {
   ImGui::SetNextWindowSize(ImVec2(static_cast<float>(width), static_cast<float>(height)));
   ImGui::Begin("Experimenter console", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
                                                     ImGuiWindowFlags_NoCollapse);
+  frame_console_controls(status);
   const Condition& c = session_->condition();
   ImGui::Text("Participant %s   stratum %s", c.participant_code.c_str(), c.stratum.c_str());
   std::string arm;
@@ -791,7 +831,12 @@ void SessionApp::frame_console() {
                      ImVec2(-1, 0), (std::to_string(trials_done_) + " / " + std::to_string(trials_total_) + " trials").c_str());
   if (stereo_) ImGui::TextColored(ImVec4(1, 0.8f, 0.3f, 1), "Display: stereo side-by-side preview (no OpenXR session; logged)");
   if (simulated_device_) ImGui::TextColored(ImVec4(1, 0.8f, 0.3f, 1), "Device: simulated Touch (protocol allows it; logged)");
-  if (device_lost_) ImGui::TextColored(ImVec4(1, 0.3f, 0.3f, 1), "DEVICE LOST: force zeroed, trial paused");
+  if (device_lost_)
+    ImGui::TextColored(ImVec4(1, 0.3f, 0.3f, 1), "DEVICE LOST (%s): force zeroed, trial paused. Resume when it is back, or abort / withdraw.",
+                       device_loss_detail_.c_str());
+  else if (status.device_losses > 0)
+    ImGui::TextColored(ImVec4(1, 0.8f, 0.3f, 1), "The haptic device was lost %llu time(s) and answers again.",
+                       static_cast<unsigned long long>(status.device_losses));
   ImGui::Separator();
   ImGui::Text("Haptic loop: %.0f Hz  jitter p50 %.0f us  p99 %.0f us  overruns %llu", status.rate_Hz,
               status.jitter_p50_us, status.jitter_p99_us, static_cast<unsigned long long>(status.overruns));
@@ -821,19 +866,6 @@ void SessionApp::frame_console() {
   ImGui::Text("Logger: events dropped %llu  samples dropped %llu",
               static_cast<unsigned long long>(channels_->events_dropped()),
               static_cast<unsigned long long>(channels_->samples_dropped()));
-  ImGui::Separator();
-  if (phase_ == Phase::instructions && ImGui::Button("Start trial")) start_requested_ = true;
-  if (phase_ == Phase::trial) {
-    if (!status.paused && ImGui::Button("Pause")) pause_requested_ = true;
-    if (status.paused && ImGui::Button("Resume")) resume_requested_ = true;
-    ImGui::SameLine();
-    if (ImGui::Button("End trial now")) end_requested_ = true;
-  }
-  ImGui::InputText("Reason", reason_, sizeof reason_);
-  if (ImGui::Button("Withdraw participant")) withdraw_requested_ = true;
-  ImGui::SameLine();
-  if (ImGui::Button("Abort session")) abort_requested_ = true;
-  if (!console_message_.empty()) ImGui::TextWrapped("%s", console_message_.c_str());
   ImGui::End();
   clear_frame_input(console_input_);
   console_ui_->end_frame();
@@ -841,9 +873,49 @@ void SessionApp::frame_console() {
     const auto path = *options_.screenshot_dir / console_screenshot_name_;
     if (auto s = write_screenshot(path, width, height); !s.ok()) log_.warning(s.error().message());
     console_screenshot_due_ = false;
+    console_screenshot_name_ = "session-console.png";
   }
   glfwSwapBuffers(console_.get());
   participant_->make_current();
+}
+
+void SessionApp::watch_device() {
+  if (!openhaptics_ || !servo_running_) return;
+  // The servo side marks a lost device itself (LiveEngine: zero force, pause,
+  // event); a scheduler that stops calling back is seen only from here.
+  constexpr std::int64_t kStall_ns = 500'000'000;
+  const std::int64_t now_ns = monotonic_ns();
+  const std::uint64_t callbacks = openhaptics_->callbacks();
+  if (callbacks != callbacks_seen_ || callbacks_changed_ns_ == 0) {
+    callbacks_seen_ = callbacks;
+    callbacks_changed_ns_ = now_ns;
+  }
+  const bool stalled = now_ns - callbacks_changed_ns_ > kStall_ns;
+  if (stalled && !device_stalled_ && phase_ == Phase::trial) {
+    // Applied (and logged) by the servo thread if the scheduler comes back.
+    EngineCommand p;
+    p.kind = EngineCommand::Kind::pause;
+    p.event.index = static_cast<std::int32_t>(PauseReason::device_lost);
+    (void)live_->send(p);
+  }
+  device_stalled_ = stalled;
+  const bool lost = live_->status().device_lost || stalled;
+  if (lost == device_lost_) return;
+  device_lost_ = lost;
+  if (lost) {
+    device_loss_detail_ = stalled ? "no servo callbacks for 0.5 s" : std::string(hx::hd::error_name(openhaptics_->loss_error()));
+    console_message_ = "The haptic device stopped answering (" + device_loss_detail_ +
+                       "): force zeroed and the trial paused. When it answers again, Resume; otherwise abort the "
+                       "session or withdraw the participant.";
+    say("device lost (" + device_loss_detail_ + "): force zeroed" + (phase_ == Phase::trial ? ", trial paused" : ""));
+    if (options_.screenshot_dir && !console_screenshot_due_) {
+      console_screenshot_name_ = "session-console-device-lost.png";
+      console_screenshot_due_ = true;
+    }
+  } else {
+    console_message_ = "The haptic device answers again: Resume the trial, or abort / withdraw.";
+    say("device answers again");
+  }
 }
 
 Status SessionApp::write_measurements() const {
@@ -917,19 +989,7 @@ Result<SessionAppReport> SessionApp::run() {
         report_.window_closed = true;
         break;
       }
-      // Device loss: the OpenHaptics scheduler reports errors, or the servo thread stops ticking.
-      if (openhaptics_ && openhaptics_->servo_errors() > device_errors_seen_) {
-        device_errors_seen_ = openhaptics_->servo_errors();
-        if (!device_lost_ && phase_ == Phase::trial) {
-          device_lost_ = true;
-          EngineCommand p;
-          p.kind = EngineCommand::Kind::pause;
-          p.event.index = static_cast<std::int32_t>(PauseReason::device_lost);
-          (void)live_->send(p);
-          console_message_ = "The haptic device stopped answering: force zeroed and the trial paused.";
-          say("device lost: trial paused");
-        }
-      }
+      watch_device();
       if (pause_requested_ && phase_ == Phase::trial) {
         EngineCommand p;
         p.kind = EngineCommand::Kind::pause;
@@ -938,16 +998,30 @@ Result<SessionAppReport> SessionApp::run() {
         say("paused");
       }
       if (resume_requested_ && phase_ == Phase::trial) {
-        EngineCommand r;
-        r.kind = EngineCommand::Kind::resume;
-        (void)live_->send(r);
-        device_lost_ = false;
-        say("resumed");
+        if (device_lost_) {
+          console_message_ = "The haptic device is still lost: the trial stays paused. Abort the session or withdraw "
+                             "the participant if it does not come back.";
+          say("resume refused: the device is still lost");
+        } else {
+          EngineCommand r;
+          r.kind = EngineCommand::Kind::resume;
+          (void)live_->send(r);
+          say("resumed");
+        }
       }
       pause_requested_ = resume_requested_ = false;
       if (withdraw_requested_ || abort_requested_) {
         const std::string reason = reason_[0] ? reason_ : (withdraw_requested_ ? "participant withdrew" : "aborted by the experimenter");
-        if (phase_ == Phase::trial) HERITAGE_TRY(stop_servo_world());
+        if (phase_ == Phase::trial) {
+          Status released = stop_servo_world();
+          // A stalled vendor scheduler never acknowledges: stop it, and the world is ours.
+          if (!released.ok() && device_stalled_ && openhaptics_) {
+            openhaptics_->stop();
+            servo_running_ = false;
+            released = {};
+          }
+          HERITAGE_TRY(released);
+        }
         if (withdraw_requested_) HERITAGE_TRY(session_->withdraw(reason, now()));
         else HERITAGE_TRY(session_->abort(reason, now()));
         say(std::string(withdraw_requested_ ? "withdrawn: " : "aborted: ") + reason);
@@ -955,6 +1029,11 @@ Result<SessionAppReport> SessionApp::run() {
         trial_.reset();
         phase_ = Phase::done;
         break;
+      }
+      if (phase_ == Phase::instructions && start_requested_ && device_lost_) {
+        start_requested_ = false;
+        console_message_ = "The haptic device is lost: no trial starts until it answers again.";
+        say("start refused: the device is lost");
       }
       if (phase_ == Phase::instructions && start_requested_) {
         start_requested_ = false;
