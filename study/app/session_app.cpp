@@ -35,6 +35,7 @@
 #include "study/app/live_engine.hpp"
 #include "study/app/mouse_control.hpp"
 #include "study/app/task_view.hpp"
+#include "study/app/xr_display.hpp"
 #include "study/app/ui/instructions_screen.hpp"
 #include "study/app/ui/realism_screen.hpp"
 #include "study/app/ui/tlx_screen.hpp"
@@ -240,6 +241,12 @@ class SessionApp {
   void frame_console_controls(const LiveStatus& status);
   void watch_device();  // device loss and recovery, every frame
   void draw_scene(TaskAssets& task, const engine::Snapshot& snapshot, int width_px, int height_px);
+  // The vr_stereo condition's display: an OpenXR headset session when a
+  // runtime is present, else (or once it ends) the side-by-side preview.
+  void open_headset();
+  void poll_headset();
+  bool headset_frame(TaskAssets* task, const render::OrbitCamera* cam, int width_px, int height_px);
+  void fall_back_to_preview(const std::string& reason);
   void draw_trial_overlay(TaskAssets& task, const LiveStatus& status);
   void log_app_event(engine::EventKind kind, std::int32_t index, double value = 0.0);
   std::string now() const { return common::system_utc_now(); }
@@ -280,6 +287,9 @@ class SessionApp {
   WindowPtr console_;
   WindowInput participant_input_, console_input_;
   std::unique_ptr<ImGuiLayer> participant_ui_, console_ui_;
+  std::unique_ptr<XrDisplay> xr_;  // the headset session (vr_stereo), destroyed before the context
+  bool headset_used_ = false, headset_fell_back_ = false, headset_submitted_ = false;
+  std::string display_line_ = "Display: stereo side-by-side preview (no OpenXR session; logged)";
 
   // Study state.
   Phase phase_ = Phase::instructions;
@@ -410,7 +420,79 @@ Status SessionApp::open_windows() {
     participant_->make_current();
   }
   say("participant window open (" + participant_->renderer() + ")");
+  if (stereo_) open_headset();
   return {};
+}
+
+void SessionApp::open_headset() {
+  participant_->make_current();
+  auto xr = XrDisplay::open(participant_->window(), XrDisplayOptions{}, log_);
+  if (!xr.ok()) {
+    say("display: stereo side-by-side preview, no OpenXR headset session (" + xr.error().reason + ")");
+    return;
+  }
+  xr_ = std::move(xr).value();
+  headset_used_ = true;
+  display_line_ = "Display: OpenXR headset session (" + xr_->system_name() + ")";
+  say("display: OpenXR headset session on " + xr_->runtime_name() + " (" + xr_->system_name() + ", " +
+      std::to_string(xr_->eye_size_px().x) + "x" + std::to_string(xr_->eye_size_px().y) + " per eye)");
+}
+
+void SessionApp::poll_headset() {
+  if (!xr_->poll_events().ok() || xr_->lost()) fall_back_to_preview(xr_->lost_reason());
+}
+
+void SessionApp::fall_back_to_preview(const std::string& reason) {
+  participant_->make_current();
+  xr_.reset();
+  headset_fell_back_ = true;
+  display_line_ = "Display: stereo side-by-side preview (the headset session ended; logged)";
+  say("display: the OpenXR headset session ended (" + reason + "); stereo side-by-side preview from now on");
+  if (phase_ == Phase::trial && trial_)
+    log_app_event(engine::EventKind::session_flag, static_cast<std::int32_t>(SessionFlag::stereo_preview));
+}
+
+// One headset frame per participant frame: the task's two eyes (mirrored
+// side by side into the window) during a trial, an empty frame otherwise.
+// True when the eyes were drawn into the window.
+bool SessionApp::headset_frame(TaskAssets* task, const render::OrbitCamera* cam, int width_px, int height_px) {
+  headset_submitted_ = true;
+  // The LOCAL space's origin (where the head starts) is the task camera's eye.
+  auto f = xr_->begin_frame(cam ? cam->view() : glm::mat4(1.0f), cam ? cam->near_m : 0.01f, cam ? cam->far_m : 10.0f);
+  if (!f.ok()) {
+    fall_back_to_preview(f.error().reason);
+    return false;
+  }
+  const bool draw = task && cam && f->began && f->should_render;
+  Status s;
+  if (draw) {
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    glViewport(0, 0, width_px, height_px);
+    glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    const int half = width_px / 2;
+    for (int k = 0; k < 2 && s.ok(); ++k) {
+      s = xr_->begin_eye(k);
+      if (!s.ok()) break;
+      const render::EyeView& e = f->eyes[static_cast<std::size_t>(k)];
+      render::DrawOptions o;
+      o.timed = false;
+      if (auto d = task->renderer->draw(render::CameraView{e.view, e.projection, e.position_m}, task->view.light, o);
+          !d.ok())
+        log_.warning(d.error().message());
+      s = xr_->end_eye(k, glm::ivec4(k * half, 0, half, height_px));
+    }
+    glViewport(0, 0, width_px, height_px);
+  }
+  if (f->began) {
+    const Status ended = xr_->end_frame();
+    if (s.ok()) s = ended;
+  }
+  if (!s.ok() || xr_->lost()) {
+    fall_back_to_preview(s.ok() ? xr_->lost_reason() : s.error().reason);
+    return false;
+  }
+  return draw;
 }
 
 Status SessionApp::start_threads() {
@@ -534,7 +616,9 @@ Status SessionApp::begin_trial() {
   start.world = world_.get();
   start.trial_id = trial_->trial_id;
   if (!live_->send(start)) return common::failure("", "", "the engine command queue is full");
-  if (stereo_) log_app_event(engine::EventKind::session_flag, static_cast<std::int32_t>(SessionFlag::stereo_preview));
+  if (stereo_ && !xr_)
+    log_app_event(engine::EventKind::session_flag, static_cast<std::int32_t>(SessionFlag::stereo_preview));
+  if (xr_) log_app_event(engine::EventKind::session_flag, static_cast<std::int32_t>(SessionFlag::openxr_session));
   if (simulated_device_)
     log_app_event(engine::EventKind::session_flag, static_cast<std::int32_t>(SessionFlag::simulated_device));
   if (trial_->practice) log_app_event(engine::EventKind::session_flag, static_cast<std::int32_t>(SessionFlag::practice));
@@ -616,6 +700,7 @@ void SessionApp::draw_scene(TaskAssets& task, const engine::Snapshot& snapshot, 
     if (auto s = task.renderer->draw(view, task.view.light, o); !s.ok()) log_.warning(s.error().message());
     return;
   }
+  if (xr_ && headset_frame(&task, &cam, width_px, height_px)) return;
   render::StereoRig rig;
   rig.convergence_distance_m = cam.distance_m;
   rig.vertical_fov_rad = cam.vertical_fov_rad;
@@ -669,7 +754,7 @@ void SessionApp::draw_trial_overlay(TaskAssets& task, const LiveStatus& status) 
     ImGui::TextUnformatted("Mouse: needle on the silk. Wheel / left-drag: depth. Right-drag: look around.");
   else
     ImGui::TextUnformatted("Mouse: brush on the vase. Wheel / left-drag: distance. Right-drag: look around. Enter: done.");
-  if (stereo_)
+  if (stereo_ && !xr_)
     ImGui::TextColored(ImVec4(1.0f, 0.8f, 0.3f, 1.0f),
                        "Stereo preview (side by side): no OpenXR headset session is used.");
   if (simulated_device_)
@@ -688,6 +773,8 @@ void SessionApp::draw_trial_overlay(TaskAssets& task, const LiveStatus& status) 
 
 void SessionApp::frame_participant() {
   participant_->make_current();
+  headset_submitted_ = false;
+  if (xr_) poll_headset();
   int width = 0, height = 0;
   glfwGetFramebufferSize(participant_->window(), &width, &height);
   participant_ui_->begin_frame();
@@ -731,6 +818,7 @@ void SessionApp::frame_participant() {
       ImGui::End();
     }
   }
+  if (xr_ && !headset_submitted_) (void)headset_frame(nullptr, nullptr, width, height);
   clear_frame_input(participant_input_);
   participant_ui_->end_frame();
 
@@ -829,7 +917,8 @@ void SessionApp::frame_console() {
   ImGui::Text("Now: %s %s%s", phase, now_doing.c_str(), trial_ && trial_->practice ? " (practice)" : "");
   ImGui::ProgressBar(trials_total_ ? static_cast<float>(trials_done_) / static_cast<float>(trials_total_) : 0.0f,
                      ImVec2(-1, 0), (std::to_string(trials_done_) + " / " + std::to_string(trials_total_) + " trials").c_str());
-  if (stereo_) ImGui::TextColored(ImVec4(1, 0.8f, 0.3f, 1), "Display: stereo side-by-side preview (no OpenXR session; logged)");
+  if (stereo_)
+    ImGui::TextColored(xr_ ? ImVec4(0.5f, 0.9f, 0.5f, 1) : ImVec4(1, 0.8f, 0.3f, 1), "%s", display_line_.c_str());
   if (simulated_device_) ImGui::TextColored(ImVec4(1, 0.8f, 0.3f, 1), "Device: simulated Touch (protocol allows it; logged)");
   if (device_lost_)
     ImGui::TextColored(ImVec4(1, 0.3f, 0.3f, 1), "DEVICE LOST (%s): force zeroed, trial paused. Resume when it is back, or abort / withdraw.",
@@ -924,7 +1013,8 @@ Status SessionApp::write_measurements() const {
   j["gl_renderer"] = participant_ ? participant_->renderer() : "";
   j["software_rasterizer"] = participant_ ? participant_->is_software() : false;
   j["render"] = options_.render;
-  j["stereo_preview"] = stereo_;
+  j["stereo_preview"] = stereo_ && (!headset_used_ || headset_fell_back_);
+  j["openxr_session"] = headset_used_;
   j["width_px"] = options_.width_px;
   j["height_px"] = options_.height_px;
   nlohmann::ordered_json tasks = nlohmann::ordered_json::object();
@@ -962,6 +1052,7 @@ Status SessionApp::shutdown() {
   Status logged;
   if (logger_) logged = logger_->stop();
   if (participant_) participant_->make_current();
+  xr_.reset();
   for (auto& t : tasks_) t.renderer.reset();
   console_ui_.reset();
   participant_ui_.reset();
@@ -1061,7 +1152,7 @@ Result<SessionAppReport> SessionApp::run() {
       ++frame_;
       next_frame_ns += kFrame_ns;
       const std::int64_t t = monotonic_ns();
-      if (next_frame_ns > t) std::this_thread::sleep_for(std::chrono::nanoseconds(next_frame_ns - t));
+      if (next_frame_ns > t && !(xr_ && xr_->running())) std::this_thread::sleep_for(std::chrono::nanoseconds(next_frame_ns - t));
       else next_frame_ns = t;
     }
     return {};

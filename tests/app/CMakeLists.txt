@@ -11,3 +11,25 @@ if(TARGET heritage_fake_hd)
   add_dependencies(heritage_app_tests heritage_fake_hd)
   target_compile_definitions(heritage_app_tests PRIVATE HERITAGE_FAKE_LIBHD="$<TARGET_FILE:heritage_fake_hd>")
 endif()
+
+# The fake OpenXR runtime (a shared library the real loader loads through the
+# manifest below, named by XR_RUNTIME_JSON) and the headset display's tests:
+# XrDisplay in this process and `heritage session run` in a private Xvfb.
+add_library(heritage_fake_openxr SHARED fake_openxr/fake_openxr.cpp)
+target_include_directories(heritage_fake_openxr PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(heritage_fake_openxr PRIVATE heritage_warnings PkgConfig::EPOXY nlohmann_json::nlohmann_json)
+set(HERITAGE_FAKE_OPENXR_JSON ${CMAKE_CURRENT_BINARY_DIR}/fake_openxr/heritage_fake_openxr.json)
+file(GENERATE OUTPUT ${HERITAGE_FAKE_OPENXR_JSON} CONTENT
+"{
+  \"file_format_version\": \"1.0.0\",
+  \"runtime\": {
+    \"name\": \"Heritage fake OpenXR runtime\",
+    \"library_path\": \"$<TARGET_FILE:heritage_fake_openxr>\"
+  }
+}
+")
+heritage_add_test_suite(heritage_app_xr_tests
+  SOURCES xr_display_test.cpp x_session_driver.cpp ../support/no_leak_check.cpp
+  LIBS heritage_app)
+add_dependencies(heritage_app_xr_tests heritage_fake_openxr)
+target_compile_definitions(heritage_app_xr_tests PRIVATE HERITAGE_FAKE_OPENXR_JSON="${HERITAGE_FAKE_OPENXR_JSON}")
