@@ -135,6 +135,13 @@ void LiveEngine::watch_device(const engine::DeviceSample& sample) noexcept {
                       0.0, static_cast<std::int32_t>(PauseReason::device_lost), !lost});
 }
 
+void LiveEngine::apply_pending_after_stop() noexcept {
+  const engine::DeviceSample sample = core_ ? core_->last().sample : engine::DeviceSample{};
+  EngineCommand c;
+  while (commands_.pop(c)) apply(c, sample);
+  status_.store(live_);
+}
+
 engine::ForceCommand LiveEngine::operator()(const engine::DeviceSample& sample, double dt_s) noexcept {
   time_tick();
   EngineCommand c;

@@ -120,6 +120,11 @@ class LiveEngine {
 
   LiveStatus status() const { return status_.load(); }
 
+  // Applies the commands still queued on the calling thread. Only once the
+  // servo thread has stopped for good (its scheduler stopped and joined): a
+  // stalled device's queued pause and stop are then logged and acknowledged.
+  void apply_pending_after_stop() noexcept;
+
  private:
   void apply(const EngineCommand& c, const engine::DeviceSample& sample) noexcept;
   void time_tick() noexcept;

@@ -1105,10 +1105,12 @@ Result<SessionAppReport> SessionApp::run() {
         const std::string reason = reason_[0] ? reason_ : (withdraw_requested_ ? "participant withdrew" : "aborted by the experimenter");
         if (phase_ == Phase::trial) {
           Status released = stop_servo_world();
-          // A stalled vendor scheduler never acknowledges: stop it, and the world is ours.
+          // A stalled vendor scheduler never acknowledges: stop it, then its
+          // queued pause (logged as device_lost) and stop run here, and the world is ours.
           if (!released.ok() && device_stalled_ && openhaptics_) {
             openhaptics_->stop();
             servo_running_ = false;
+            live_->apply_pending_after_stop();
             released = {};
           }
           HERITAGE_TRY(released);

@@ -13,6 +13,8 @@
 //     (its clock stops), the console and the progress lines say so, a resume
 //     is refused until the device answers again; then it is lost again and
 //     the participant is withdrawn.
+//   - The vendor scheduler stalls: the console notices, and the withdrawal
+//     completes without the servo thread.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -85,7 +87,7 @@ class SessionConsole : public HeritageTest {
     xdo_.emplace(x_->display());
   }
   void TearDown() override {
-    for (const char* v : {"FAKE_HD_FAULT_FILE", "FAKE_HD_HAND_MM", "FAKE_HD_REPORT"}) ::unsetenv(v);
+    for (const char* v : {"FAKE_HD_FAULT_FILE", "FAKE_HD_FAULT_MODE", "FAKE_HD_HAND_MM", "FAKE_HD_REPORT"}) ::unsetenv(v);
     HeritageTest::TearDown();
   }
 
@@ -332,6 +334,33 @@ TEST_F(SessionConsole, DeviceLostMidTrialZeroesTheForcePausesAndTellsTheExperime
     std::filesystem::copy_file(shots / "session-console-device-lost.png",
                                std::filesystem::path(keep) / "session-console-device-lost.png",
                                std::filesystem::copy_options::overwrite_existing);
+}
+
+TEST_F(SessionConsole, DeviceStalledMidTrialIsNoticedAndTheWithdrawalStillCompletes) {
+  // The vendor scheduler stops calling back (FAKE_HD_FAULT_MODE=stall): only
+  // the render thread can see it; the withdrawal must not hang on it.
+  const std::string code = codes_.at("multimodal");
+  const auto fault = scratch() / "unplugged";
+  ::setenv("FAKE_HD_FAULT_FILE", fault.c_str(), 1);
+  ::setenv("FAKE_HD_FAULT_MODE", "stall", 1);
+  auto app = start_app(code, {"--libhd", HERITAGE_FAKE_LIBHD});
+  click(cl::start);
+  ASSERT_TRUE(app->wait_line("trial glazing 0 started", 30)) << app->output();
+  sleep_s(1.0);
+  std::ofstream(fault) << "unplugged\n";
+  ASSERT_TRUE(app->wait_line("device lost (no servo callbacks for 0.5 s): force zeroed, trial paused", 10))
+      << app->output();
+  click(cl::start);
+  EXPECT_FALSE(app->wait_line("trial glazing 0 started", 1.0, 1)) << "no second start";
+  type_reason("device stalled");
+  click(cl::withdraw);
+  ASSERT_TRUE(app->wait_line("withdrawn: device stalled", 30)) << app->output();
+  EXPECT_EQ(app->wait_exit(30), 0) << app->output();
+  EXPECT_EQ(count("SELECT COUNT(*) FROM trial WHERE status = 'aborted'"), 1);
+  EXPECT_EQ(count("SELECT COUNT(*) FROM session WHERE state = 'withdrawn'"), 1);
+  EXPECT_EQ(count("SELECT COUNT(*) FROM event WHERE kind = 'device_lost'"), 1)
+      << "the pause queued for the stalled servo thread is logged once it is stopped";
+  expect_verified_and_not_run_again(code, "withdrawn");
 }
 #endif
 
