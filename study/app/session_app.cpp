@@ -246,7 +246,7 @@ class SessionApp {
   void open_headset();
   void poll_headset();
   bool headset_frame(TaskAssets* task, const render::OrbitCamera* cam, int width_px, int height_px);
-  void fall_back_to_preview(const std::string& reason);
+  void fall_back_to_preview(std::string reason);  // by value: it may be the display's own text
   void draw_trial_overlay(TaskAssets& task, const LiveStatus& status);
   void log_app_event(engine::EventKind kind, std::int32_t index, double value = 0.0);
   std::string now() const { return common::system_utc_now(); }
@@ -442,7 +442,7 @@ void SessionApp::poll_headset() {
   if (!xr_->poll_events().ok() || xr_->lost()) fall_back_to_preview(xr_->lost_reason());
 }
 
-void SessionApp::fall_back_to_preview(const std::string& reason) {
+void SessionApp::fall_back_to_preview(std::string reason) {
   participant_->make_current();
   xr_.reset();
   headset_fell_back_ = true;
