@@ -29,3 +29,13 @@ CREATE TABLE tlx_presentation (
   PRIMARY KEY (session_id, task, position),
   UNIQUE (session_id, task, pair_index)
 ) WITHOUT ROWID;
+
+-- Both are facts of the run, like the audit log: never changed, never removed.
+CREATE TRIGGER practice_skip_no_update BEFORE UPDATE ON practice_skip
+BEGIN SELECT RAISE(ABORT, 'practice_skip is append-only'); END;
+CREATE TRIGGER practice_skip_no_delete BEFORE DELETE ON practice_skip
+BEGIN SELECT RAISE(ABORT, 'practice_skip is append-only'); END;
+CREATE TRIGGER tlx_presentation_no_update BEFORE UPDATE ON tlx_presentation
+BEGIN SELECT RAISE(ABORT, 'tlx_presentation is append-only'); END;
+CREATE TRIGGER tlx_presentation_no_delete BEFORE DELETE ON tlx_presentation
+BEGIN SELECT RAISE(ABORT, 'tlx_presentation is append-only'); END;

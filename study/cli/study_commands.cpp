@@ -16,6 +16,7 @@
 #include "study/export/export.hpp"
 #include "study/protocol/loader.hpp"
 #include "study/session/correction.hpp"
+#include "study/session/record_check.hpp"
 #include "study/session/session.hpp"
 #include "study/store/audit.hpp"
 #include "study/store/migrations.hpp"
@@ -279,6 +280,15 @@ int run_verify(const DbArgs& args, Context& ctx) {
     ok = false;
     ctx.out << "corrections: BROKEN at correction " << *corrections->first_bad_id << ": " << corrections->problem << "\n";
   }
+  auto records = study::verify_session_records(*db);
+  if (!records.ok()) return ctx.fail(records.error());
+  if (records->ok()) {
+    ctx.out << "session records: ok (" << records->tlx_presentations << " NASA-TLX presentations, "
+            << records->practice_skips << " declined practice trials, each matching its audit row)\n";
+  } else {
+    ok = false;
+    ctx.out << "session records: BROKEN: " << *records->problem << "\n";
+  }
   if (!ok) {
     ctx.exit_code = 1;
     return 1;
@@ -367,7 +377,7 @@ void add_study_commands(CLI::App& app, Context& ctx) {
   correct->callback([correct_args, &ctx] { run_correct(*correct_args, ctx); });
 
   auto verify_args = std::make_shared<DbArgs>();
-  auto* verify = study->add_subcommand("verify", "Check the database's integrity, its audit hash chain and its corrections");
+  auto* verify = study->add_subcommand("verify", "Check the database's integrity, its audit hash chain, its corrections and the audited session records");
   verify->add_option("--db", verify_args->db, "Study database")->required();
   verify->callback([verify_args, &ctx] { run_verify(*verify_args, ctx); });
 

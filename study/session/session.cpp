@@ -119,7 +119,7 @@ Status store_tlx_presentation(Database& db, std::int64_t session_id, const std::
         .bind(7, name(p.chosen[k]))
         .bind(8, seed);
     HERITAGE_TRY(ins->get().run());
-    pairs.push_back({name(pair.left), name(pair.right), name(p.chosen[k])});
+    pairs.push_back({pair.pair_index, name(pair.left), name(pair.right), name(p.chosen[k])});
   }
   Json details = {{"task", task_id}, {"order_seed", seed}, {"pairs", pairs}};
   auto audit = store::append_audit(db, {at_utc, actor, "tlx_presentation", code, details.dump()});

@@ -7,6 +7,7 @@
 // v1 -> v2 migration of an existing study.
 #include "study/export/export.hpp"
 #include "study/session/correction.hpp"
+#include "study/session/record_check.hpp"
 #include "study/session/session.hpp"
 #include "study/store/audit.hpp"
 #include "study/store/migrations.hpp"
@@ -252,7 +253,8 @@ TEST_F(PracticeTest, TlxPresentationIsStoredAndAuditedWithTheResponse) {
   const auto details = nlohmann::json::parse(q->column_text(0));
   EXPECT_EQ(details["task"], a);
   ASSERT_EQ(details["pairs"].size(), 15u);
-  EXPECT_EQ(details["pairs"][1][0], kTlxNames[static_cast<std::size_t>(p.pairs[1].left)]);
+  EXPECT_EQ(details["pairs"][1][0], p.pairs[1].pair_index);
+  EXPECT_EQ(details["pairs"][1][1], kTlxNames[static_cast<std::size_t>(p.pairs[1].left)]);
   expect_audit_ok();
 }
 
@@ -311,6 +313,45 @@ TEST_F(PracticeTest, BadTlxPresentationIsRefusedAndNothingIsStored) {
   ASSERT_TRUE(s.record_tlx(task, response, common::virtual_utc(12), good).ok());
   EXPECT_EQ(count("SELECT count(*) FROM tlx_presentation"), 15);
   expect_audit_ok();
+}
+
+TEST_F(PracticeTest, VerifyChecksThePresentationsAndDeclinedPracticesAgainstTheirAuditRows) {
+  make();
+  Session s = enroll_one();
+  take_then_decline(s);
+  const std::string a = s.condition().tasks[0].task_id, b = s.condition().tasks[1].task_id;
+  auto v = verify_session_records(*db_);
+  ASSERT_TRUE(v.ok()) << v.error().message();
+  EXPECT_TRUE(v->ok()) << *v->problem;
+  EXPECT_EQ(v->tlx_presentations, 2);
+  EXPECT_EQ(v->practice_skips, 1);
+  const std::string verify = testing::heritage_bin().string() + " study verify --db " + db_path_.string() + " 2>&1";
+  auto cli = testing::run_command(verify);
+  EXPECT_EQ(cli.exit_code, 0) << cli.output;
+  EXPECT_NE(cli.output.find("session records: ok (2 NASA-TLX presentations, 1 declined practice trials"), std::string::npos) << cli.output;
+
+  // The rows are append-only; with the guard removed, an edited choice or a removed skip is found.
+  EXPECT_FALSE(db_->exec("UPDATE tlx_presentation SET chosen = left_item WHERE position = 1").ok());
+  EXPECT_FALSE(db_->exec("DELETE FROM practice_skip").ok());
+  auto problem = [&] {
+    auto r = verify_session_records(*db_);
+    EXPECT_TRUE(r.ok());
+    return r.ok() && r->problem ? *r->problem : std::string();
+  };
+  ASSERT_TRUE(db_->exec("DROP TRIGGER tlx_presentation_no_update; DROP TRIGGER practice_skip_no_delete").ok());
+  ASSERT_TRUE(db_->exec("UPDATE tlx_presentation SET chosen = CASE WHEN chosen = left_item THEN right_item ELSE left_item END "
+                        "WHERE position = 4 AND task = '" + b + "'").ok());
+  EXPECT_NE(problem().find("presentation of " + s.code() + "/" + b + " differs from its audit row"), std::string::npos) << problem();
+  cli = testing::run_command(verify);
+  EXPECT_EQ(cli.exit_code, 1) << cli.output;
+  EXPECT_NE(cli.output.find("session records: BROKEN"), std::string::npos) << cli.output;
+  ASSERT_TRUE(db_->exec("UPDATE tlx_presentation SET chosen = CASE WHEN chosen = left_item THEN right_item ELSE left_item END "
+                        "WHERE position = 4 AND task = '" + b + "'").ok());
+  EXPECT_EQ(problem(), "");
+  ASSERT_TRUE(db_->exec("DELETE FROM practice_skip").ok());
+  EXPECT_NE(problem().find("declined practice of " + s.code() + "/" + b + " is audited"), std::string::npos) << problem();
+  ASSERT_TRUE(db_->exec("INSERT INTO practice_skip (session_id, task, at_utc) SELECT id, '" + a + "', '2026-01-01T00:00:00Z' FROM session").ok());
+  EXPECT_NE(problem().find("declined practice of " + s.code() + "/" + a + " has no audit row"), std::string::npos) << problem();
 }
 
 TEST_F(PracticeTest, AVersion1StudyIsMigratedOnOpenAndKeepsItsData) {
