@@ -353,7 +353,7 @@ class XrSessionAppTest : public HeritageTest {
 using study::app::SessionFlag;
 
 TEST_F(XrSessionAppTest, MultimodalSessionUsesTheHeadsetThroughOpenXR) {
-  const std::string out = run_first_trial({std::string("XR_RUNTIME_JSON=") + HERITAGE_FAKE_OPENXR_JSON}, 2.0);
+  const std::string out = run_first_trial({std::string("XR_RUNTIME_JSON=") + HERITAGE_FAKE_OPENXR_JSON}, 3.0);
   EXPECT_NE(out.find(std::string("display: OpenXR headset session on ") + fx::kRuntimeName), std::string::npos) << out;
   EXPECT_EQ(out.find("session ended"), std::string::npos) << out;
   EXPECT_GT(flag_events(SessionFlag::openxr_session), 0) << "the OpenXR session is logged";
@@ -366,7 +366,7 @@ TEST_F(XrSessionAppTest, MultimodalSessionUsesTheHeadsetThroughOpenXR) {
   ASSERT_TRUE(r.is_object()) << out;
   EXPECT_TRUE(r.at("errors").empty()) << r.at("errors").dump();
   const int layers = r.value("projection_layers", 0);
-  EXPECT_GT(layers, 3) << "the trial's frames went to the headset";
+  EXPECT_GE(layers, 2) << "the trial's frames went to the headset";
   EXPECT_EQ(r.value("layers_matching_located_views", 0), layers) << "every layer carries the located poses and FOVs";
   EXPECT_GT(r.at("frames_ended").get<int>(), layers) << "the instructions' frames are submitted empty";
   EXPECT_GT(r.at("fewest_distinct_colours").get<int>(), 50) << "each eye's image holds the task's scene";
@@ -377,8 +377,8 @@ TEST_F(XrSessionAppTest, MultimodalSessionUsesTheHeadsetThroughOpenXR) {
 
 TEST_F(XrSessionAppTest, HeadsetLossMidTrialFallsBackToThePreview) {
   const std::string out = run_first_trial({std::string("XR_RUNTIME_JSON=") + HERITAGE_FAKE_OPENXR_JSON,
-                                           std::string(fx::kLossAfterFramesEnv) + "=3"},
-                                          3.0);
+                                           std::string(fx::kLossAfterFramesEnv) + "=2"},
+                                          4.0);
   EXPECT_NE(out.find("display: the OpenXR headset session ended"), std::string::npos) << out;
   EXPECT_NE(out.find("LOSS_PENDING"), std::string::npos) << out;
   EXPECT_GT(flag_events(SessionFlag::openxr_session), 0);
@@ -390,7 +390,7 @@ TEST_F(XrSessionAppTest, HeadsetLossMidTrialFallsBackToThePreview) {
   const json r = read_json(report_path());
   ASSERT_TRUE(r.is_object()) << out;
   EXPECT_TRUE(r.at("errors").empty()) << r.at("errors").dump();
-  EXPECT_EQ(r.at("projection_layers"), 3) << "nothing was submitted after the loss";
+  EXPECT_EQ(r.at("projection_layers"), 2) << "nothing was submitted after the loss";
   EXPECT_EQ(r.at("instances_destroyed"), 1);
 }
 

@@ -564,6 +564,7 @@ XRAPI_ATTR XrResult XRAPI_CALL WaitFrame(XrSession h, const XrFrameWaitInfo* inf
   if (s->slot_ns > now) {
     const timespec until{static_cast<time_t>(s->slot_ns / 1000000000LL), static_cast<long>(s->slot_ns % 1000000000LL)};
     clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &until, nullptr);
+    s->instance->count("wait_frame_slept_us", (s->slot_ns - now) / 1000);
   }
   s->frame_waited = true;
   state->predictedDisplayTime = s->slot_ns + period_ns;
@@ -650,6 +651,7 @@ XRAPI_ATTR XrResult XRAPI_CALL EndFrame(XrSession h, const XrFrameEndInfo* info)
   if (info->layerCount > 0 && !info->layers) return XR_ERROR_VALIDATION_FAILURE;
   s->frame_begun = false;
   inst->count("frames_ended");
+  const std::int64_t end_frame_start_ns = now_ns();
   for (std::uint32_t i = 0; i < info->layerCount; ++i) {
     const XrCompositionLayerBaseHeader* base = info->layers[i];
     if (!base || base->type != XR_TYPE_COMPOSITION_LAYER_PROJECTION) return XR_ERROR_LAYER_INVALID;
@@ -691,6 +693,7 @@ XRAPI_ATTR XrResult XRAPI_CALL EndFrame(XrSession h, const XrFrameEndInfo* info)
                                   {"pixels_differing_between_eyes", differ},
                                   {"display_time_ns", info->displayTime}};
   }
+  inst->count("end_frame_us", (now_ns() - end_frame_start_ns) / 1000);
   if (inst->loss_after_frames >= 0 && !s->loss_pending &&
       inst->report.value("projection_layers", 0L) >= inst->loss_after_frames) {
     s->loss_pending = true;
