@@ -35,6 +35,7 @@ add_library(heritage_render STATIC
   render_scene.cpp
   orbit_camera.cpp
   stereo.cpp
+  eye_draw.cpp
   renderer.cpp
   offscreen_render.cpp
 )

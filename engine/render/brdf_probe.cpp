@@ -35,7 +35,7 @@ common::Result<std::vector<glm::vec3>> run_probe(ShaderCache& cache, const Mater
     p.set(names[k], k);
     textures.push_back(std::move(tex));
   }
-  set_material_uniforms(p, shading);
+  set_material_uniforms(p, shading, light);
   if (glaze) set_glaze_uniforms(p, *glaze);
   set_light_uniforms(p, light);
   OffscreenTarget target(width_px, height_px, linear_output ? ColorFormat::rgba32f : ColorFormat::rgba8);
@@ -82,7 +82,7 @@ glm::vec3 reference_probe(const MaterialShading& shading, const LightSetup& ligh
   }
   if (const auto* kk = std::get_if<brdf::KajiyaKay>(&shading)) {
     const glm::vec3 t = brdf::thread_tangent(in.n, in.tangent, brdf::decode_thread_tangent(in.code));
-    return brdf::shade_kajiya_kay(in.n, in.v, in.l, t, *kk, in.shade, light.color);
+    return brdf::shade_kajiya_kay(in.n, in.v, in.l, t, brdf::kajiya_kay_terms(*kk, light.color), in.shade);
   }
   const auto& bp = std::get<brdf::BlinnPhong>(shading);
   if (glaze)

@@ -17,6 +17,8 @@ inline constexpr float kMinPerceptualRoughness = 0.045f;  // lighting.glsl MIN_P
 inline constexpr float kMinNDotV = 1e-5f;                 // lighting.glsl MIN_N_DOT_V
 inline constexpr float kMinLengthSq = 1e-12f;             // lighting.glsl MIN_LENGTH_SQ
 inline constexpr float kTerminatorWidth = 0.1f;           // lighting.glsl TERMINATOR_WIDTH
+inline constexpr float kMinPowBase = 1e-30f;              // lighting.glsl MIN_POW_BASE
+inline constexpr float kThreadDirFallback = 1e-6f;        // lighting.glsl THREAD_DIR_FALLBACK
 
 struct CookTorrance {
   glm::vec3 albedo{0.8f};       // linear RGB body colour
@@ -82,12 +84,11 @@ inline float pow5(float x) {
 
 inline float terminator(float n_dot_l_raw) { return saturate(n_dot_l_raw / kTerminatorWidth); }
 
-// Not unit length (thread_tangent normalizes); see lighting.glsl.
+// Not unit length (shade_kajiya_kay divides by it); a cancelled code gives
+// about (kThreadDirFallback, 0), the frame's tangent. See lighting.glsl.
 inline glm::vec2 decode_thread_tangent(const glm::vec2& code) {
-  const float len_sq = glm::dot(code, code);
-  if (len_sq < kMinLengthSq) return glm::vec2(0.0f);
-  const float len = std::sqrt(len_sq);
-  return code.x >= 0.0f ? glm::vec2(len + code.x, code.y) : glm::vec2(code.y, len - code.x);
+  const float len = std::sqrt(glm::dot(code, code));
+  return code.x >= 0.0f ? glm::vec2(len + code.x + kThreadDirFallback, code.y) : glm::vec2(code.y, len - code.x);
 }
 
 // The inverse of decode_thread_tangent for a thread at angle theta [rad] in uv.
@@ -95,28 +96,20 @@ inline glm::vec2 encode_thread_tangent(float theta_rad) {
   return {std::cos(2.0f * theta_rad), std::sin(2.0f * theta_rad)};
 }
 
-struct ThreadFrame {
-  glm::vec3 tangent;    // not normalized
-  glm::vec3 bitangent;  // n x tangent, the same length
-};
-
-inline ThreadFrame thread_frame(const glm::vec3& n, const glm::vec3& geometric_tangent) {
-  glm::vec3 tg = geometric_tangent - n * glm::dot(n, geometric_tangent);
-  if (glm::dot(tg, tg) <= kMinLengthSq) tg = any_orthogonal(n);
-  return {tg, glm::cross(n, tg)};
+// The thread frame's tangent (its bitangent is n x it); not normalized.
+inline glm::vec3 thread_frame_tangent(const glm::vec3& n, const glm::vec3& geometric_tangent) {
+  const glm::vec3 tg = geometric_tangent - n * glm::dot(n, geometric_tangent);
+  return glm::dot(tg, tg) <= kMinLengthSq ? any_orthogonal(n) : tg;
 }
 
-inline glm::vec3 thread_tangent_in_frame(const glm::vec3& tg, const glm::vec3& bt, const glm::vec2& tangent_space_dir) {
-  const glm::vec3 t = tangent_space_dir.x * tg + tangent_space_dir.y * bt;
-  const float t_len_sq = glm::dot(t, t);
-  const float tg_len_sq = glm::dot(tg, tg);
-  return t_len_sq > kMinLengthSq * tg_len_sq ? t * (1.0f / std::sqrt(t_len_sq)) : tg * (1.0f / std::sqrt(tg_len_sq));
+// Not unit length (shade_kajiya_kay divides by |t|^2); see lighting.glsl.
+inline glm::vec3 thread_tangent_in_frame(const glm::vec3& n, const glm::vec3& tg, const glm::vec2& tangent_space_dir) {
+  return tangent_space_dir.x * tg + tangent_space_dir.y * glm::cross(n, tg);
 }
 
 inline glm::vec3 thread_tangent(const glm::vec3& n, const glm::vec3& geometric_tangent,
                                 const glm::vec2& tangent_space_dir) {
-  const ThreadFrame f = thread_frame(n, geometric_tangent);
-  return thread_tangent_in_frame(f.tangent, f.bitangent, tangent_space_dir);
+  return thread_tangent_in_frame(n, thread_frame_tangent(n, geometric_tangent), tangent_space_dir);
 }
 
 inline float srgb_encode_channel(float c) {
@@ -232,21 +225,43 @@ inline float cook_torrance_bound(const CookTorrance& m, float albedo_max, float 
 
 // --- Kajiya-Kay, Eq. (2) ----------------------------------------------------
 
-// The sqrt-free specular exponent p/2 (p floored at 1), computed once per
-// material on the CPU (the shader's u_kk_half_p).
-inline float kajiya_kay_half_exponent(const KajiyaKay& m) { return 0.5f * std::max(m.p, 1.0f); }
+// Eq. (2)'s constants for one material under one light, folded once on the
+// CPU (the shader's u_kk_* uniforms): the light colour times the thread
+// colour times k_a and k_d, times the highlight tint times k_s, and the
+// sqrt-free specular exponent p/2 (p floored at 1).
+struct KajiyaKayTerms {
+  glm::vec3 ambient;
+  glm::vec3 diffuse;
+  glm::vec3 specular;
+  float half_p;
+};
+
+inline KajiyaKayTerms kajiya_kay_terms(const KajiyaKay& m, const glm::vec3& light_color) {
+  return {light_color * m.color * m.k_a, light_color * m.color * m.k_d, light_color * m.specular_color * m.k_s,
+          0.5f * std::max(m.p, 1.0f)};
+}
+
+// t: the thread tangent at any length (unit, or as thread_tangent gives it);
+// (T.L)^2 and (T.H)^2 are taken sqrt-free, x^(p/2) as exp2 (see the GLSL).
+inline glm::vec3 shade_kajiya_kay(const glm::vec3& n, const glm::vec3& v, const glm::vec3& l, const glm::vec3& t,
+                                  const KajiyaKayTerms& k, float thread_shade) {
+  const float n_dot_l = glm::dot(n, l);
+  const glm::vec3 h = l + v;
+  const float h_len_sq = std::max(glm::dot(h, h), kMinLengthSq);
+  const float inv_t_h_len_sq = 1.0f / (std::max(glm::dot(t, t), kMinLengthSq) * h_len_sq);
+  const float t_dot_l = glm::dot(t, l);
+  const float t_dot_h = glm::dot(t, h);
+  const float sin2_t_l = std::max(0.0f, 1.0f - t_dot_l * t_dot_l * (h_len_sq * inv_t_h_len_sq));
+  const float sin2_t_h = std::max(kMinPowBase, 1.0f - t_dot_h * t_dot_h * inv_t_h_len_sq);
+  const float diffuse = std::sqrt(sin2_t_l);
+  const float specular = std::exp2(k.half_p * std::log2(sin2_t_h));
+  const float facing = terminator(n_dot_l);
+  return thread_shade * (k.ambient + facing * (k.diffuse * diffuse + k.specular * specular));
+}
 
 inline glm::vec3 shade_kajiya_kay(const glm::vec3& n, const glm::vec3& v, const glm::vec3& l, const glm::vec3& t,
                                   const KajiyaKay& m, float thread_shade, const glm::vec3& light_color) {
-  const float n_dot_l = glm::dot(n, l);
-  const glm::vec3 h = safe_normalize(l + v, n);
-  const float t_dot_l = std::clamp(glm::dot(t, l), -1.0f, 1.0f);
-  const float t_dot_h = std::clamp(glm::dot(t, h), -1.0f, 1.0f);
-  const float diffuse = sin_from_cos(t_dot_l);
-  const float specular = std::pow(std::max(0.0f, 1.0f - t_dot_h * t_dot_h), kajiya_kay_half_exponent(m));
-  const float facing = terminator(n_dot_l);
-  return thread_shade * light_color *
-         (m.color * (m.k_a + facing * m.k_d * diffuse) + m.specular_color * (facing * m.k_s * specular));
+  return shade_kajiya_kay(n, v, l, t, kajiya_kay_terms(m, light_color), thread_shade);
 }
 
 // The intensity of Eq. (2) alone, for unit T, L, H: no guards beyond the sqrt.

@@ -80,19 +80,18 @@ MaterialShading convert_shading(const MaterialShading& shading, ShadingModel tar
   return bp;
 }
 
-void set_material_uniforms(const ShaderProgram& program, const MaterialShading& shading) {
+void set_material_uniforms(const ShaderProgram& program, const MaterialShading& shading, const LightSetup& light) {
   CHECK(model_of(program.variant()) == model_of(shading));
   if (const auto* ct = std::get_if<brdf::CookTorrance>(&shading)) {
     program.set("u_ct_albedo", ct->albedo);
     program.set("u_ct_f0", ct->f0);
     program.set("u_ct_roughness", ct->perceptual_roughness);
   } else if (const auto* kk = std::get_if<brdf::KajiyaKay>(&shading)) {
-    program.set("u_kk_color", kk->color);
-    program.set("u_kk_specular_color", kk->specular_color);
-    program.set("u_kk_ka", kk->k_a);
-    program.set("u_kk_kd", kk->k_d);
-    program.set("u_kk_ks", kk->k_s);
-    program.set("u_kk_half_p", brdf::kajiya_kay_half_exponent(*kk));
+    const brdf::KajiyaKayTerms terms = brdf::kajiya_kay_terms(*kk, light.color);
+    program.set("u_kk_ambient", terms.ambient);
+    program.set("u_kk_diffuse", terms.diffuse);
+    program.set("u_kk_specular", terms.specular);
+    program.set("u_kk_half_p", terms.half_p);
   } else {
     const auto& bp = std::get<brdf::BlinnPhong>(shading);
     program.set("u_bp_color", bp.color);

@@ -39,8 +39,10 @@ brdf::GlazeLayer glaze_layer_from(const brdf::CookTorrance& glaze_material, floa
 // Sets the u_glaze_* uniforms of a GLAZE_MAP program (Cook-Torrance or Blinn-Phong).
 void set_glaze_uniforms(const ShaderProgram& program, const brdf::GlazeLayer& glaze);
 
-// Sets the u_ct_*/u_kk_*/u_bp_* uniforms; CHECKs that the program's model matches.
-void set_material_uniforms(const ShaderProgram& program, const MaterialShading& shading);
+// Sets the u_ct_*/u_kk_*/u_bp_* uniforms; CHECKs that the program's model
+// matches. Kajiya-Kay's uniforms fold in the light's colour (brdf::kajiya_kay_terms),
+// so they must be set again when the light changes.
+void set_material_uniforms(const ShaderProgram& program, const MaterialShading& shading, const LightSetup& light);
 void set_light_uniforms(const ShaderProgram& program, const LightSetup& light);
 
 }  // namespace heritage::render

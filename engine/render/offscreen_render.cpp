@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "engine/render/eye_draw.hpp"
 #include "engine/render/offscreen_target.hpp"
 #include "engine/render/renderer.hpp"
 
@@ -67,28 +68,10 @@ common::Result<RenderedImage> render_image(const GlContext& context, const engin
                    view.camera.eye_position_m()};
     HERITAGE_TRY((*renderer)->draw(cam, view.light));
   } else {
-    StereoRig rig;
-    rig.ipd_m = request.ipd_m;
-    rig.convergence_distance_m = view.camera.distance_m;
-    rig.vertical_fov_rad = view.camera.vertical_fov_rad;
-    rig.aspect = static_cast<float>(request.width_px / 2) / static_cast<float>(request.height_px);
-    rig.near_m = view.camera.near_m;
-    rig.far_m = view.camera.far_m;
-    const auto eyes = stereo_eye_views(view.camera.view(), rig);
+    const Viewport whole{0, 0, request.width_px, request.height_px};
     target.bind();
-    glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    for (int k = 0; k < 2; ++k) {
-      const EyeView& e = eyes[static_cast<std::size_t>(k)];
-      const int half = request.width_px / 2;
-      target.bind_viewport(k * half, 0, half, request.height_px);
-      glEnable(GL_SCISSOR_TEST);
-      glScissor(k * half, 0, half, request.height_px);
-      DrawOptions o;
-      auto status = (*renderer)->draw(CameraView{e.view, e.projection, e.position_m}, view.light, o);
-      glDisable(GL_SCISSOR_TEST);
-      HERITAGE_TRY(status);
-    }
+    HERITAGE_TRY(draw_stereo_side_by_side(**renderer, side_by_side_eye_views(view.camera, whole, request.ipd_m),
+                                          view.light, whole));
   }
   RenderedImage out;
   out.width_px = request.width_px;

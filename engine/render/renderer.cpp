@@ -81,7 +81,7 @@ common::Status Renderer::draw(const CameraView& camera, const LightSetup& light,
     p.set("u_view_projection", view_projection);
     p.set("u_camera_position_world", camera.eye_position_m);
     set_light_uniforms(p, light);
-    set_material_uniforms(p, m.shading);
+    set_material_uniforms(p, m.shading, light);
     if (m.features.albedo_map) {
       glBindTextureUnit(0, m.albedo.get());
       p.set("u_albedo_map", 0);

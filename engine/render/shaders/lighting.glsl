@@ -14,6 +14,12 @@ const float MIN_LENGTH_SQ = 1e-12;
 // the front of the fabric from behind, and a hard n.l > 0 cut-off would be a
 // discontinuity at the horizon.
 const float TERMINATOR_WIDTH = 0.1;
+// Floor on the base of exp2(p log2(x)): log2(0) is -inf (undefined in GLSL),
+// and x^p of the floor is 0 in fp32 for any p >= 0.5 (1e-30^0.5 = 1e-15).
+const float MIN_POW_BASE = 1e-30;
+// Added to the decoded thread direction: where the filtered code cancels
+// (crossing threads) the direction becomes the frame's tangent, not zero.
+const float THREAD_DIR_FALLBACK = 1e-6;
 
 #ifdef GLAZE_MAP
 // The glaze layer shared by both models that take it (brdf::GlazeLayer).
@@ -26,10 +32,6 @@ float saturate(float x) { return clamp(x, 0.0, 1.0); }
 
 // 0 below the horizon, 1 from n.l = TERMINATOR_WIDTH up, linear between.
 float terminator(float n_dot_l_raw) { return saturate(n_dot_l_raw / TERMINATOR_WIDTH); }
-
-// sin from cos. Rounding can leave |c| slightly above 1, and sqrt of the then
-// negative 1 - c^2 is NaN; a max() after the sqrt would not stop that.
-float sin_from_cos(float c) { return sqrt(max(0.0, 1.0 - c * c)); }
 
 // normalize() of a zero vector is NaN: fall back to a known direction.
 vec3 safe_normalize(vec3 v, vec3 fallback) {
@@ -62,44 +64,39 @@ float pow5(float x) {
 // (times any length the filtering left): a thread is a line, not an arrow,
 // so t and -t must filter to the same value. The half angle without
 // atan/cos/sin and without normalizing: (|c| + c.x, c.y) = 2|c| cos t (cos t,
-// sin t) and (c.y, |c| - c.x) = 2|c| sin t (cos t, sin t); the branch takes
+// sin t) and (c.y, |c| - c.x) = 2|c| sin t (cos t, sin t); the select takes
 // the one away from zero (|result| >= sqrt(2)|c|), and the sign does not
-// matter for a line. The result is NOT unit length: thread_tangent()
-// normalizes once at the end. Returns (0, 0) where the filtered code cancels
-// (crossing threads).
+// matter for a line. The result is NOT unit length, nor is the tangent
+// thread_tangent() makes of it: shade_kajiya_kay divides by its length.
+// Branch-free: where the filtered code cancels (crossing threads, |c| below
+// ~1e-6) the THREAD_DIR_FALLBACK offset leaves the frame's tangent, (1, 0);
+// elsewhere it moves the direction by under 1e-6 rad.
 vec2 decode_thread_tangent(vec2 code) {
-  float len_sq = dot(code, code);
-  if (len_sq < MIN_LENGTH_SQ) return vec2(0.0);
-  float len = sqrt(len_sq);
-  return code.x >= 0.0 ? vec2(len + code.x, code.y) : vec2(code.y, len - code.x);
+  float len = sqrt(dot(code, code));
+  return code.x >= 0.0 ? vec2(len + code.x + THREAD_DIR_FALLBACK, code.y) : vec2(code.y, len - code.x);
 }
 
-// The (tangent, bitangent) frame the thread map's directions live in: the
-// mesh tangent made orthogonal to n, else any vector orthogonal to n (a
+// The tangent of the frame the thread map's directions live in: the mesh
+// tangent made orthogonal to n, else any vector orthogonal to n (a
 // zero-length tangent would make every T.x term 0 and the fibre invisible).
-// Not normalized: tg is orthogonal to unit n, so bt = n x tg has tg's length
-// and thread_tangent_in_frame's one normalize serves both. The surface pass
-// evaluates it per vertex (the frame is interpolated), the probe per pixel.
-void thread_frame(vec3 n, vec3 geometric_tangent, out vec3 tg, out vec3 bt) {
-  tg = geometric_tangent - n * dot(n, geometric_tangent);
-  if (dot(tg, tg) <= MIN_LENGTH_SQ) tg = any_orthogonal(n);
-  bt = cross(n, tg);
+// Not normalized. The surface pass evaluates it per vertex (the fragment
+// interpolates it), the probe per pixel.
+vec3 thread_frame_tangent(vec3 n, vec3 geometric_tangent) {
+  vec3 tg = geometric_tangent - n * dot(n, geometric_tangent);
+  return dot(tg, tg) <= MIN_LENGTH_SQ ? any_orthogonal(n) : tg;
 }
 
-// The thread tangent in world space: the map's direction in the frame, else
-// (a zero direction: crossing threads) the frame's tangent.
-vec3 thread_tangent_in_frame(vec3 tg, vec3 bt, vec2 tangent_space_dir) {
-  vec3 t = tangent_space_dir.x * tg + tangent_space_dir.y * bt;
-  float t_len_sq = dot(t, t);
-  float tg_len_sq = dot(tg, tg);
-  // |t|^2 = |dir|^2 |tg|^2 for an orthogonal frame.
-  return t_len_sq > MIN_LENGTH_SQ * tg_len_sq ? t * inversesqrt(t_len_sq) : tg * inversesqrt(tg_len_sq);
+// The thread tangent in world space from the frame (tg, n x tg) and the map's
+// direction, NOT unit length: shade_kajiya_kay divides by |t|^2 once. n x tg
+// has tg's length for unit n (tg is orthogonal to n), so the direction's
+// angle is kept. Taken with the shaded (possibly back-face flipped) n, the
+// frame flips with it.
+vec3 thread_tangent_in_frame(vec3 n, vec3 tg, vec2 tangent_space_dir) {
+  return tangent_space_dir.x * tg + tangent_space_dir.y * cross(n, tg);
 }
 
 vec3 thread_tangent(vec3 n, vec3 geometric_tangent, vec2 tangent_space_dir) {
-  vec3 tg, bt;
-  thread_frame(n, geometric_tangent, tg, bt);
-  return thread_tangent_in_frame(tg, bt, tangent_space_dir);
+  return thread_tangent_in_frame(n, thread_frame_tangent(n, geometric_tangent), tangent_space_dir);
 }
 
 float srgb_encode_channel(float c) {

@@ -30,7 +30,7 @@ void main() {
                                                u_env_ground);
 #elif defined(KAJIYA_KAY)
   vec3 t = thread_tangent(n, tg, decode_thread_tangent(code.xy));
-  vec3 radiance = shade_kajiya_kay(n, v, l, t, code.z, u_light_color);
+  vec3 radiance = shade_kajiya_kay(n, v, l, t, code.z);
 #else
   vec3 radiance = shade_blinn_phong_material(n, v, l, vec3(code.z), glaze, u_light_color);
 #endif

@@ -7,7 +7,6 @@ in vec3 v_tangent_world;
 in vec2 v_uv;
 #if defined(KAJIYA_KAY)
 in vec3 v_thread_tangent_world;
-in vec3 v_thread_bitangent_world;
 #endif
 
 uniform vec3 u_camera_position_world;  // [m]
@@ -56,11 +55,8 @@ void main() {
   vec3 radiance = shade_cook_torrance_material(n, v, l, albedo * thread_shade, glaze, u_light_color, u_ambient_color,
                                                u_env_sky, u_env_ground);
 #elif defined(KAJIYA_KAY)
-  // The frame was built with the front-face normal: seen from behind, n and
-  // with it n x tg flip.
-  vec3 t = thread_tangent_in_frame(v_thread_tangent_world,
-                                   gl_FrontFacing ? v_thread_bitangent_world : -v_thread_bitangent_world, thread_dir);
-  vec3 radiance = shade_kajiya_kay(n, v, l, t, thread_shade, u_light_color);
+  vec3 t = thread_tangent_in_frame(n, v_thread_tangent_world, thread_dir);
+  vec3 radiance = shade_kajiya_kay(n, v, l, t, thread_shade);
 #else
   vec3 radiance = shade_blinn_phong_material(n, v, l, albedo * thread_shade, glaze, u_light_color);
 #endif

@@ -14,8 +14,7 @@ out vec3 v_normal_world;
 out vec3 v_tangent_world;
 out vec2 v_uv;
 #if defined(KAJIYA_KAY)
-out vec3 v_thread_tangent_world;    // thread_frame() per vertex: the fragment stage
-out vec3 v_thread_bitangent_world;  // only combines it with the map's direction
+out vec3 v_thread_tangent_world;  // thread_frame_tangent() per vertex
 #endif
 
 void main() {
@@ -25,8 +24,7 @@ void main() {
   v_tangent_world = mat3(u_model) * a_tangent;
   v_uv = a_uv;
 #if defined(KAJIYA_KAY)
-  thread_frame(safe_normalize(v_normal_world, vec3(0.0, 0.0, 1.0)), v_tangent_world, v_thread_tangent_world,
-               v_thread_bitangent_world);
+  v_thread_tangent_world = thread_frame_tangent(safe_normalize(v_normal_world, vec3(0.0, 0.0, 1.0)), v_tangent_world);
 #endif
   gl_Position = u_view_projection * world;
 }

@@ -28,10 +28,19 @@ TEST_F(BrdfReferenceTest, SinFromCosIsZeroNotNanJustOutsideUnitRange) {
 
 TEST_F(BrdfReferenceTest, ZeroLengthTangentFallsBackToAnOrthogonalUnitVector) {
   const glm::vec3 n = glm::normalize(glm::vec3(0.3f, -0.4f, 0.8f));
-  // Map code cancelled to zero, and a geometric tangent parallel to n.
+  // Map code cancelled to zero, and a geometric tangent parallel to n: the
+  // frame's fallback tangent, at some length (the shading divides by it).
   const glm::vec3 t = brdf::thread_tangent(n, n, brdf::decode_thread_tangent(glm::vec2(0.0f)));
-  EXPECT_NEAR(glm::length(t), 1.0f, 1e-6f);
-  EXPECT_NEAR(glm::dot(t, n), 0.0f, 1e-6f);
+  ASSERT_GT(glm::dot(t, t), 0.0f);
+  EXPECT_NEAR(glm::length(glm::normalize(t) - brdf::any_orthogonal(n)), 0.0f, 1e-6f);
+  EXPECT_NEAR(glm::dot(glm::normalize(t), n), 0.0f, 1e-6f);
+  EXPECT_NEAR(glm::length(brdf::any_orthogonal(n)), 1.0f, 1e-6f);
+  // Shading with it equals shading with the unit fallback tangent.
+  const glm::vec3 l = glm::normalize(glm::vec3(0.2f, 0.5f, 0.8f)), v = glm::normalize(glm::vec3(-0.3f, 0.1f, 0.9f));
+  const brdf::KajiyaKay kk;
+  const glm::vec3 shaded = brdf::shade_kajiya_kay(n, v, l, t, kk, 1.0f, glm::vec3(1.0f));
+  const glm::vec3 unit = brdf::shade_kajiya_kay(n, v, l, brdf::any_orthogonal(n), kk, 1.0f, glm::vec3(1.0f));
+  EXPECT_NEAR(glm::length(shaded - unit), 0.0f, 1e-5f);
   // Crossing threads (t and t + 90 deg) filter to a zero code.
   const glm::vec2 crossed = 0.5f * (brdf::encode_thread_tangent(0.0f) + brdf::encode_thread_tangent(1.5707963f));
   EXPECT_LT(glm::length(crossed), 1e-6f);
