@@ -21,11 +21,7 @@
 
 #include "engine/haptics/openhaptics_device.hpp"
 #include "engine/haptics/servo_loop.hpp"
-#include "engine/model.hpp"
-#include "study/app/live_engine.hpp"
-#include "study/protocol/loader.hpp"
-#include "study/protocol/scene_overrides.hpp"
-#include "tests/support/fixture.hpp"
+#include "tests/app/live_engine_fixture.hpp"
 
 namespace heritage::testing {
 namespace {
@@ -39,44 +35,13 @@ struct LossFlag {
   bool lost() const noexcept { return flag.load(); }
 };
 
-class DeviceLossTest : public HeritageTest {
+class DeviceLossTest : public LiveEngineFixture {
  protected:
-  void SetUp() override {
-    HeritageTest::SetUp();
-    auto protocol = study::load_protocol(source_dir() / "protocols/session-test.json");
-    ASSERT_TRUE(protocol.ok());
-    auto scene = study::scene_for_task(*protocol, *protocol->find_task("embroidery"), std::nullopt);
-    ASSERT_TRUE(scene.ok());
-    auto model = engine::Model::build(*scene);
-    ASSERT_TRUE(model.ok());
-    model_ = std::make_unique<engine::Model>(std::move(model).value());
-  }
-
-  engine::DeviceSample at(const glm::dvec3& p) {
-    engine::DeviceSample s;
-    s.velocity_m_per_s = (p - last_) / 1e-3;
-    s.position_m = p;
-    s.tick = tick_++;
-    s.time_s = static_cast<double>(s.tick) * 1e-3;
-    last_ = p;
-    return s;
-  }
-  // Moves the needle linearly from a to b at 10 mm/s; returns the last force.
-  glm::dvec3 move(LiveEngine& e, const glm::dvec3& a, const glm::dvec3& b) {
-    const int n = std::max(1, static_cast<int>(glm::length(b - a) / 1e-5));
-    glm::dvec3 f{0.0};
-    for (int k = 1; k <= n; ++k) f = e(at(a + (b - a) * (double(k) / n)), 1e-3).force_N;
-    return f;
-  }
   static void send(LiveEngine& e, EngineCommand::Kind kind) {
     EngineCommand c;
     c.kind = kind;
     ASSERT_TRUE(e.send(c));
   }
-
-  std::unique_ptr<engine::Model> model_;
-  glm::dvec3 last_{0.0};
-  std::uint64_t tick_ = 0;
 };
 
 TEST_F(DeviceLossTest, LiveEngineZeroesTheForceAndPausesInTheTickTheDeviceIsLost) {
@@ -94,8 +59,7 @@ TEST_F(DeviceLossTest, LiveEngineZeroesTheForceAndPausesInTheTickTheDeviceIsLost
   const glm::dvec3 up(0.0, 3e-3, 0.0), shallow(0.0, -0.5e-3, 0.0);
   move(engine, c + up, c + up);
   // Pressed into the silk (not through): the fabric pushes back.
-  const glm::dvec3 pressed = move(engine, c + up, c + shallow);
-  ASSERT_GT(glm::length(pressed), 0.05);
+  ASSERT_GT(move(engine, c + up, c + shallow), 0.05);
   const double t_before = engine.status().trial_time_s;
 
   device.flag = true;

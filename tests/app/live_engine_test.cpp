@@ -4,13 +4,7 @@
 // through, and publishes snapshots the reader sees.
 #include <gtest/gtest.h>
 
-#include <glm/geometric.hpp>
-
-#include "engine/model.hpp"
-#include "study/app/live_engine.hpp"
-#include "study/protocol/loader.hpp"
-#include "study/protocol/scene_overrides.hpp"
-#include "tests/support/fixture.hpp"
+#include "tests/app/live_engine_fixture.hpp"
 
 namespace heritage::testing {
 namespace {
@@ -19,40 +13,7 @@ using study::app::EngineCommand;
 using study::app::LiveEngine;
 using study::app::TrialWorld;
 
-class LiveEngineTest : public HeritageTest {
- protected:
-  void SetUp() override {
-    HeritageTest::SetUp();
-    auto protocol = study::load_protocol(source_dir() / "protocols/session-test.json");
-    ASSERT_TRUE(protocol.ok());
-    auto scene = study::scene_for_task(*protocol, *protocol->find_task("embroidery"), std::nullopt);
-    ASSERT_TRUE(scene.ok());
-    auto model = engine::Model::build(*scene);
-    ASSERT_TRUE(model.ok());
-    model_ = std::make_unique<engine::Model>(std::move(model).value());
-  }
-
-  engine::DeviceSample at(const glm::dvec3& p) {
-    engine::DeviceSample s;
-    s.velocity_m_per_s = (p - last_) / 1e-3;
-    s.position_m = p;
-    s.tick = tick_++;
-    s.time_s = static_cast<double>(s.tick) * 1e-3;
-    last_ = p;
-    return s;
-  }
-  // Moves the needle linearly from a to b at 10 mm/s; returns the largest |force|.
-  double move(LiveEngine& e, const glm::dvec3& a, const glm::dvec3& b) {
-    const int n = std::max(1, static_cast<int>(glm::length(b - a) / 1e-5));
-    double peak = 0;
-    for (int k = 1; k <= n; ++k) peak = std::max(peak, glm::length(e(at(a + (b - a) * (double(k) / n)), 1e-3).force_N));
-    return peak;
-  }
-
-  std::unique_ptr<engine::Model> model_;
-  glm::dvec3 last_{0.0};
-  std::uint64_t tick_ = 0;
-};
+using LiveEngineTest = LiveEngineFixture;
 
 TEST_F(LiveEngineTest, RunsATrialFromStartToTaskDone) {
   study::LoggerChannels channels(1024, 8192);

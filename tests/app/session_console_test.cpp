@@ -24,6 +24,7 @@
 #include <map>
 #include <sstream>
 #include <thread>
+#include <type_traits>
 
 #include <nlohmann/json.hpp>
 
@@ -118,35 +119,25 @@ class SessionConsole : public HeritageTest {
     sleep_s(0.3);
   }
 
-  std::int64_t count(const std::string& sql) {
+  // The first column of the first row of a query on the study database.
+  template <typename T>
+  T query(const std::string& sql) {
     auto db = study::store::open_study(db_, true);
     EXPECT_TRUE(db.ok());
-    if (!db.ok()) return -1;
+    if (!db.ok()) return T{};
     auto q = db->prepare(sql);
     EXPECT_TRUE(q.ok()) << sql;
-    if (!q.ok()) return -1;
+    if (!q.ok()) return T{};
     auto row = q->step();
     EXPECT_TRUE(row.ok() && *row) << sql;
-    return q->column_int(0);
+    if (!row.ok() || !*row) return T{};
+    if constexpr (std::is_same_v<T, std::string>) return q->column_text(0);
+    else if constexpr (std::is_same_v<T, double>) return q->column_double(0);
+    else return q->column_int(0);
   }
-  double real(const std::string& sql) {
-    auto db = study::store::open_study(db_, true);
-    EXPECT_TRUE(db.ok());
-    auto q = db->prepare(sql);
-    EXPECT_TRUE(q.ok()) << sql;
-    auto row = q->step();
-    EXPECT_TRUE(row.ok() && *row) << sql;
-    return q->column_double(0);
-  }
-  std::string text(const std::string& sql) {
-    auto db = study::store::open_study(db_, true);
-    EXPECT_TRUE(db.ok());
-    auto q = db->prepare(sql);
-    EXPECT_TRUE(q.ok()) << sql;
-    auto row = q->step();
-    EXPECT_TRUE(row.ok() && *row) << sql;
-    return q->column_text(0);
-  }
+  std::int64_t count(const std::string& sql) { return query<std::int64_t>(sql); }
+  double real(const std::string& sql) { return query<double>(sql); }
+  std::string text(const std::string& sql) { return query<std::string>(sql); }
 
   void expect_verified_and_not_run_again(const std::string& code, const std::string& state) {
     const auto verify = run_command(heritage_bin().string() + " study verify --db " + db_.string() + " 2>&1");
