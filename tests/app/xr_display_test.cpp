@@ -290,10 +290,14 @@ class XrSessionAppTest : public HeritageTest {
     const auto init = run_command(bin + " study init --protocol " + (source_dir() / "protocols/session-test.json").string() +
                                   " --db " + db_.string() + " 2>&1");
     ASSERT_EQ(init.exit_code, 0) << init.output;
-    for (int i = 0; i < 2 && code_.empty(); ++i) {  // one block of two: one of each arm
+    // The first multimodal participant whose first task is the glazing (the
+    // cheaper scene on llvmpipe); two blocks of two hold one.
+    for (int i = 0; i < 4 && code_.empty(); ++i) {
       const auto e = run_command(bin + " study enroll --gender F --db " + db_.string() + " 2>&1");
       ASSERT_EQ(e.exit_code, 0) << e.output;
-      if (e.output.find("arm: mode=multimodal") == std::string::npos) continue;
+      if (e.output.find("arm: mode=multimodal") == std::string::npos ||
+          e.output.find("order: ceramic") == std::string::npos)
+        continue;
       const auto at = e.output.find("participant ") + std::string("participant ").size();
       code_ = e.output.substr(at, e.output.find_first_of(" \t\n", at) - at);
     }
