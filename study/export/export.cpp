@@ -156,6 +156,21 @@ Result<ExportData> load_export_data(Database& db) {
   HERITAGE_TRY(mq);
   auto qq = db.prepare("SELECT instrument, task, item, value FROM questionnaire_response WHERE session_id = ?1 ORDER BY id");
   HERITAGE_TRY(qq);
+  // The NASA-TLX comparisons as shown (schema v2; a v1 study opened read-only has none).
+  std::optional<store::Statement> xq;
+  {
+    auto has = db.prepare("SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = 'tlx_presentation'");
+    HERITAGE_TRY(has);
+    auto r = has->step();
+    HERITAGE_TRY(r);
+    if (has->column_int(0) > 0) {
+      auto x = db.prepare(
+          "SELECT task, position, pair_index, left_item, right_item, chosen, order_seed FROM tlx_presentation "
+          "WHERE session_id = ?1 ORDER BY task, position");
+      HERITAGE_TRY(x);
+      xq.emplace(std::move(x).value());
+    }
+  }
   for (;;) {
     auto row = pq->step();
     HERITAGE_TRY(row);
@@ -268,6 +283,20 @@ Result<ExportData> load_export_data(Database& db) {
       else if (instrument == "realism_likert7") t->realism = value;
     }
     qq->reset();
+    if (xq) {
+      xq->bind(1, sid);
+      for (;;) {
+        auto r = xq->step();
+        HERITAGE_TRY(r);
+        if (!*r) break;
+        ExportTask* t = task_of(xq->column_text(0));
+        if (!t) continue;
+        t->tlx_order_seed = xq->column_text(6);
+        t->tlx_presentation.push_back({static_cast<int>(xq->column_int(1)), static_cast<int>(xq->column_int(2)),
+                                       xq->column_text(3), xq->column_text(4), xq->column_text(5)});
+      }
+      xq->reset();
+    }
     d.participants.push_back(std::move(p));
   }
   return d;
@@ -513,12 +542,20 @@ std::string to_json(const ExportData& d) {
       }
       Json tlx = Json::object();
       for (const auto& [k, v] : t.nasa_tlx) tlx[k] = v;
+      Json presentation = nullptr;
+      if (!t.tlx_presentation.empty()) {
+        Json shown = Json::array();
+        for (const auto& c : t.tlx_presentation)
+          shown.push_back({{"position", c.position}, {"pair", c.pair_index}, {"left", c.left}, {"right", c.right}, {"chosen", c.chosen}});
+        presentation = {{"order_seed", t.tlx_order_seed}, {"comparisons", shown}};
+      }
       tasks.push_back({{"task", t.task_id},
                        {"within_level", t.within_level},
                        {"position", t.position + 1},
                        {"shader_override", opt_json(t.shader_override)},
                        {"trials", trials},
                        {"nasa_tlx", tlx},
+                       {"nasa_tlx_presentation", presentation},
                        {"realism_likert7", t.realism ? Json(*t.realism) : Json(nullptr)},
                        {"corrected", t.corrected}});
     }

@@ -42,6 +42,13 @@ struct ExportTrial {
   std::set<std::string> corrected;                                // metric names whose value is a correction
 };
 
+// One of the 15 NASA-TLX comparisons as shown (table tlx_presentation).
+struct ExportTlxComparison {
+  int position = 0;  // 1..15, the order shown
+  int pair_index = 0;
+  std::string left, right, chosen;
+};
+
 struct ExportTask {
   std::string task_id, within_level;
   int position = 0;
@@ -50,6 +57,8 @@ struct ExportTask {
   std::map<std::string, double> nasa_tlx; // item -> value, as stored
   std::optional<double> realism;
   std::set<std::string> corrected;        // questionnaire items whose value is a correction
+  std::string tlx_order_seed;             // with tlx_presentation (JSON export only)
+  std::vector<ExportTlxComparison> tlx_presentation;  // empty when none was stored
 };
 
 struct ExportParticipant {

@@ -255,6 +255,23 @@ TEST_F(PracticeTest, TlxPresentationIsStoredAndAuditedWithTheResponse) {
   ASSERT_EQ(details["pairs"].size(), 15u);
   EXPECT_EQ(details["pairs"][1][0], p.pairs[1].pair_index);
   EXPECT_EQ(details["pairs"][1][1], kTlxNames[static_cast<std::size_t>(p.pairs[1].left)]);
+  // The JSON export carries the comparisons as shown; a protocol's order is what an analysis of side bias needs.
+  auto data = load_export_data(*db_);
+  ASSERT_TRUE(data.ok()) << data.error().message();
+  const auto j = nlohmann::json::parse(to_json(*data));
+  for (const auto& task : j["participants"][0]["tasks"]) {
+    const auto& shown = task["nasa_tlx_presentation"];
+    ASSERT_TRUE(shown.is_object()) << task.dump();
+    EXPECT_EQ(shown["order_seed"], "18364758544493064720");
+    ASSERT_EQ(shown["comparisons"].size(), 15u);
+    for (int k = 0; k < kTlxPairs; ++k) {
+      const auto& c = shown["comparisons"][static_cast<std::size_t>(k)];
+      EXPECT_EQ(c["position"], k + 1);
+      EXPECT_EQ(c["pair"], p.pairs[static_cast<std::size_t>(k)].pair_index);
+      EXPECT_EQ(c["left"], kTlxNames[static_cast<std::size_t>(p.pairs[static_cast<std::size_t>(k)].left)]);
+      EXPECT_EQ(c["chosen"], kTlxNames[static_cast<std::size_t>(p.chosen[static_cast<std::size_t>(k)])]);
+    }
+  }
   expect_audit_ok();
 }
 
