@@ -231,6 +231,7 @@ class SessionApp {
   Status open_windows();
   Status start_threads();
   Status advance();  // from the session's next step to a phase
+  Status start_from_instructions();  // the participant's (or the console's) start: practice, or decline it and start
   Status prepare_task_gpu(TaskAssets& task);
   Status begin_trial();
   Status finish_trial(bool ended_by_experimenter);
@@ -549,15 +550,17 @@ Status SessionApp::advance() {
     task_position_ = next_.task_position;
     TaskAssets& task = tasks_.at(static_cast<std::size_t>(task_position_));
     HERITAGE_TRY(prepare_task_gpu(task));
-    const bool practice = task.condition.is_practice(next_.trial_index);
+    // Before a task's first trial, a protocol's practice trial is offered
+    // (the participant runs it or declines it); after it, the instructions
+    // come again for the first counted trial.
     std::string label = task_label(task.condition.task_id);
-    if (practice) label += " - practice trial";
-    else if (task.condition.trials > 1)
+    if (!next_.practice && task.condition.trials > 1)
       label += " - trial " + std::to_string(next_.trial_index + 1 - (task.condition.practice_trial ? 1 : 0)) + " of " +
                std::to_string(task.condition.trials);
-    instructions_ = std::make_unique<ui::InstructionsScreen>(label, task.spec->instructions, false);
+    instructions_ = std::make_unique<ui::InstructionsScreen>(label, task.spec->instructions, next_.practice);
     phase_ = Phase::instructions;
-    say("instructions " + task.condition.task_id + " " + std::to_string(next_.trial_index));
+    say("instructions " + task.condition.task_id + " " + std::to_string(next_.trial_index) +
+        (next_.practice ? " (practice offered)" : ""));
     return {};
   }
   if (next_.kind == NextStep::Kind::questionnaires && !next_.pending.empty()) {
@@ -672,9 +675,26 @@ Status SessionApp::finish_trial(bool ended_by_experimenter) {
   return advance();
 }
 
+Status SessionApp::start_from_instructions() {
+  // Declining the practice is recorded (Session::skip_practice) and starts
+  // the first counted trial at once. Without a choice (the console's Start)
+  // the session's next trial runs: the practice, when one is offered.
+  if (next_.kind == NextStep::Kind::trial && next_.practice && instructions_ &&
+      instructions_->choice() == ui::InstructionsChoice::start_task) {
+    const std::string task_id = tasks_.at(static_cast<std::size_t>(next_.task_position)).condition.task_id;
+    HERITAGE_TRY(session_->skip_practice(task_id, now()));
+    say("practice declined " + task_id);
+    --trials_total_;  // the progress bar's total counted the practice
+    HERITAGE_TRY(advance());
+    if (phase_ != Phase::instructions) return {};
+  }
+  return begin_trial();
+}
+
 Status SessionApp::answer_questionnaire() {
   if (tlx_ && tlx_->done()) {
-    HERITAGE_TRY(session_->record_tlx(questionnaire_task_, tlx_->response(), now()));
+    // The pairs' order and sides go with the response, in its transaction.
+    HERITAGE_TRY(session_->record_tlx(questionnaire_task_, tlx_->response(), now(), tlx_->presentation_record()));
     say("recorded nasa_tlx " + questionnaire_task_);
     tlx_.reset();
     return advance();
@@ -1130,7 +1150,7 @@ Result<SessionAppReport> SessionApp::run() {
       }
       if (phase_ == Phase::instructions && start_requested_) {
         start_requested_ = false;
-        HERITAGE_TRY(begin_trial());
+        HERITAGE_TRY(start_from_instructions());
       }
       start_requested_ = false;
       if (phase_ == Phase::trial) {

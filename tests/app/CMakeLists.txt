@@ -33,3 +33,9 @@ heritage_add_test_suite(heritage_app_xr_tests
   LIBS heritage_app)
 add_dependencies(heritage_app_xr_tests heritage_fake_openxr)
 target_compile_definitions(heritage_app_xr_tests PRIVATE HERITAGE_FAKE_OPENXR_JSON="${HERITAGE_FAKE_OPENXR_JSON}")
+
+# The practice trial and the stored NASA-TLX presentation in `heritage session
+# run` (protocols/session-test-practice.json), driven by xdotool in a private Xvfb.
+heritage_add_test_suite(heritage_app_practice_tests
+  SOURCES session_practice_test.cpp x_session_driver.cpp ../support/no_leak_check.cpp
+  LIBS heritage_app)
