@@ -322,6 +322,8 @@ class SessionApp {
   std::uint64_t frame_ = 0;
   std::map<std::string, int> screenshots_taken_;
   bool console_screenshot_due_ = false;
+  bool device_lost_screenshot_taken_ = false;
+  std::uint64_t device_lost_frame_ = 0;  // frame_ when the device was last lost
   std::string console_screenshot_name_ = "session-console.png";
 };
 
@@ -785,8 +787,10 @@ void SessionApp::draw_trial_overlay(TaskAssets& task, const LiveStatus& status) 
     ImGui::SetNextWindowPos(ImVec2(size.x * 0.5f, size.y * 0.5f), 0, ImVec2(0.5f, 0.5f));
     ImGui::Begin("##paused", nullptr,
                  ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoInputs);
-    ImGui::TextUnformatted(device_lost_ ? "Paused: the haptic device stopped answering. Please wait."
-                                        : "Paused. Please wait for the experimenter.");
+    if (device_lost_)
+      ImGui::TextColored(ImVec4(1.0f, 0.35f, 0.35f, 1.0f), "Paused: the haptic device stopped answering. Please wait.");
+    else
+      ImGui::TextUnformatted("Paused. Please wait for the experimenter.");
     ImGui::End();
   }
 }
@@ -851,6 +855,13 @@ void SessionApp::frame_participant() {
       if (auto s = write_screenshot(path, width, height); !s.ok()) log_.warning(s.error().message());
       taken = 1;
       console_screenshot_due_ = true;
+    }
+    // The participant's view at the first device loss, with its notice (an
+    // auto-sized ImGui window shows from its second frame).
+    if (device_lost_ && !device_lost_screenshot_taken_ && frame_ >= device_lost_frame_ + 3) {
+      const auto path = *options_.screenshot_dir / "session-device-lost.png";
+      if (auto s = write_screenshot(path, width, height); !s.ok()) log_.warning(s.error().message());
+      device_lost_screenshot_taken_ = true;
     }
   }
   participant_->swap_buffers();
@@ -1012,6 +1023,7 @@ void SessionApp::watch_device() {
   if (lost == device_lost_) return;
   device_lost_ = lost;
   if (lost) {
+    device_lost_frame_ = frame_;
     device_loss_detail_ = stalled ? "no servo callbacks for 0.5 s" : std::string(hx::hd::error_name(openhaptics_->loss_error()));
     console_message_ = "The haptic device stopped answering (" + device_loss_detail_ +
                        "): force zeroed and the trial paused. When it answers again, Resume; otherwise abort the "

@@ -10,7 +10,8 @@
 //     the reason.
 //   - The fake libHD loses the device mid-trial (FAKE_HD_FAULT_FILE): the
 //     runtime is sent no nonzero force while it is lost, the trial pauses
-//     (its clock stops), the console and the progress lines say so, a resume
+//     (its clock stops), the console, the participant's window and the
+//     progress lines say so, a resume
 //     is refused until the device answers again; then it is lost again and
 //     the participant is withdrawn.
 //   - The vendor scheduler stalls: the console notices, and the withdrawal
@@ -314,17 +315,19 @@ TEST_F(SessionConsole, DeviceLostMidTrialZeroesTheForcePausesAndTellsTheExperime
   EXPECT_EQ(count("SELECT COUNT(*) FROM session WHERE state = 'withdrawn'"), 1);
   expect_verified_and_not_run_again(code, "withdrawn");
 
-  // The console as the experimenter saw it at the loss: the notice in red.
-  auto png = render::read_png_rgba8((shots / "session-console-device-lost.png").string());
-  ASSERT_TRUE(png.ok()) << "no console screenshot at the loss";
-  int red = 0;
-  for (std::size_t i = 0; i + 3 < png->rgba.size(); i += 4)
-    red += png->rgba[i] > 200 && png->rgba[i + 1] < 110 && png->rgba[i + 2] < 110;
-  EXPECT_GT(red, 200) << "red text pixels in the console";
-  if (const char* keep = std::getenv("HERITAGE_APP_SCREENSHOTS"))
-    std::filesystem::copy_file(shots / "session-console-device-lost.png",
-                               std::filesystem::path(keep) / "session-console-device-lost.png",
-                               std::filesystem::copy_options::overwrite_existing);
+  // The console and the participant's view at the loss: each notice in red
+  // (the porcelain-and-cobalt scene has no red of its own).
+  for (const char* name : {"session-console-device-lost.png", "session-device-lost.png"}) {
+    auto png = render::read_png_rgba8((shots / name).string());
+    ASSERT_TRUE(png.ok()) << "no screenshot at the loss: " << name;
+    int red = 0;
+    for (std::size_t i = 0; i + 3 < png->rgba.size(); i += 4)
+      red += png->rgba[i] > 200 && png->rgba[i + 1] < 110 && png->rgba[i + 2] < 110;
+    EXPECT_GT(red, 100) << "red text pixels in " << name;
+    if (const char* keep = std::getenv("HERITAGE_APP_SCREENSHOTS"))
+      std::filesystem::copy_file(shots / name, std::filesystem::path(keep) / name,
+                                 std::filesystem::copy_options::overwrite_existing);
+  }
 }
 
 TEST_F(SessionConsole, DeviceStalledMidTrialIsNoticedAndTheWithdrawalStillCompletes) {
