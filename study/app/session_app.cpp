@@ -751,7 +751,8 @@ void SessionApp::draw_scene(TaskAssets& task, const engine::Snapshot& snapshot, 
 void SessionApp::draw_trial_overlay(TaskAssets& task, const LiveStatus& status) {
   ImDrawList* dl = ImGui::GetBackgroundDrawList();
   // The stencil's target points, the next one highlighted (the marks on the silk).
-  if (control_ && task.model->stencil()) {
+  // (Not over the headset's mirror: its eyes are the runtime's, not the preview's.)
+  if (control_ && task.model->stencil() && !xr_) {
     const auto& stencil = *task.model->stencil();
     const glm::dvec3 c = task.scene.hoop->center_m;
     const int eyes = stereo_ ? 2 : 1;
@@ -779,6 +780,7 @@ void SessionApp::draw_trial_overlay(TaskAssets& task, const LiveStatus& status) 
   if (stereo_ && !xr_)
     ImGui::TextColored(ImVec4(1.0f, 0.8f, 0.3f, 1.0f),
                        "Stereo preview (side by side): no OpenXR headset session is used.");
+  if (xr_) ImGui::TextUnformatted("Headset (OpenXR): this window mirrors the two eyes.");
   if (simulated_device_)
     ImGui::TextColored(ImVec4(1.0f, 0.8f, 0.3f, 1.0f), "Simulated Touch driven by the mouse (pilot/test protocol).");
   ImGui::End();
