@@ -375,6 +375,8 @@ TEST_F(XrSessionAppTest, MultimodalSessionUsesTheHeadsetThroughOpenXR) {
   EXPECT_GT(r.at("frames_ended").get<int>(), layers) << "the instructions' frames are submitted empty";
   EXPECT_GT(r.at("fewest_distinct_colours").get<int>(), 50) << "each eye's image holds the task's scene";
   EXPECT_EQ(r.at("last_layer").at("view_count"), 2);
+  EXPECT_GT(r.at("last_layer").at("pixels_differing_between_eyes").get<int>(), fx::kEyeWidth_px * fx::kEyeHeight_px / 50)
+      << "two eyes, not one picture twice";
   EXPECT_EQ(r.at("sessions_ended"), 1) << "the app ended the session when its window closed";
   EXPECT_EQ(r.at("instances_destroyed"), 1);
 }
