@@ -22,6 +22,7 @@
 #include "engine/haptics/openhaptics_device.hpp"
 #include "engine/haptics/servo_loop.hpp"
 #include "engine/model.hpp"
+#include "engine/render/eye_draw.hpp"
 #include "engine/render/gl_context.hpp"
 #include "engine/render/offscreen_render.hpp"
 #include "engine/render/png_writer.hpp"
@@ -477,10 +478,11 @@ bool SessionApp::headset_frame(TaskAssets* task, const render::OrbitCamera* cam,
     for (int k = 0; k < 2 && s.ok(); ++k) {
       s = xr_->begin_eye(k);
       if (!s.ok()) break;
-      const render::EyeView& e = f->eyes[static_cast<std::size_t>(k)];
+      const glm::ivec2 size = f->size_px[static_cast<std::size_t>(k)];
       render::DrawOptions o;
       o.timed = false;
-      if (auto d = task->renderer->draw(render::CameraView{e.view, e.projection, e.position_m}, task->view.light, o);
+      if (auto d = render::draw_eye(*task->renderer, f->eyes[static_cast<std::size_t>(k)], task->view.light,
+                                    render::Viewport{0, 0, size.x, size.y}, o);
           !d.ok())
         log_.warning(d.error().message());
       s = xr_->end_eye(k, glm::ivec4(k * half, 0, half, height_px));
