@@ -114,10 +114,14 @@ class SessionConsole : public HeritageTest {
     xdo_->run("mouseup 1");
     sleep_s(0.2);
   }
+  // The console draws every third frame of the app's loop, which under load
+  // (llvmpipe, sanitizers, parallel tests) can be a second apart: keystrokes
+  // that land in the frame of the next click would be lost, so wait.
   void type_reason(const std::string& text) {
     click(cl::reason);
-    xdo_->run("type --delay 40 '" + text + "'");
-    sleep_s(0.3);
+    sleep_s(1.0);
+    xdo_->run("type --delay 80 '" + text + "'");
+    sleep_s(2.5);
   }
 
   // The first column of the first row of a query on the study database.
