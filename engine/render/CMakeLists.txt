@@ -4,16 +4,10 @@
 #
 # The shaders in shaders/*.glsl are embedded into the library at build time as
 # raw string literals, so `heritage render` needs no source tree.
-file(GLOB heritage_render_shaders CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/shaders/*.glsl)
-list(SORT heritage_render_shaders)
-set(heritage_shader_entries "")
-foreach(f ${heritage_render_shaders})
-  get_filename_component(fname ${f} NAME)
-  file(READ ${f} glsl)
-  string(APPEND heritage_shader_entries "  {\"${fname}\", R\"heritage_glsl(${glsl})heritage_glsl\"},\n")
-endforeach()
-configure_file(shader_sources_embedded.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/shader_sources_embedded.cpp @ONLY)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${heritage_render_shaders})
+include(${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake)
+heritage_embed_text(GLOB ${CMAKE_CURRENT_SOURCE_DIR}/shaders/*.glsl DELIMITER heritage_glsl
+                    TEMPLATE shader_sources_embedded.cpp.in OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/shader_sources_embedded.cpp
+                    VARIABLE heritage_shader_entries)
 
 add_library(heritage_render STATIC
   gl_context.cpp

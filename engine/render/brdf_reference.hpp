@@ -45,15 +45,18 @@ struct BlinnPhong {
 };
 
 // The wet glaze layer over a body, blended in by its coverage g in [0, 1]
-// (thickness over the full layer's thickness, saturated): a full layer hides
-// `opacity` of the body colour under its own colour and brings its own
+// (thickness over the full layer's thickness, saturated). The colour follows
+// Beer-Lambert: a layer g full layers thick lets (1 - opacity)^g of the body
+// colour through and shows its own colour in the rest, so a pigmented glaze
+// reads clearly well before the target thickness (half a layer of opacity
+// 0.9 already hides 68 % of the body), while thin strokes still let the
+// blue-and-white pattern show through. Its top surface brings its own
 // Fresnel f0 and roughness (Cook-Torrance) or highlight (the Blinn-Phong
-// twin), so thickness changes the look gradually and thin strokes let the
-// blue-and-white pattern show through. Mirrored in the shaders' GLAZE_MAP
-// blocks.
+// twin), blended by g (the share of the texel the film covers). Mirrored in
+// the shaders' GLAZE_MAP blocks.
 struct GlazeLayer {
   glm::vec3 color{0.05f, 0.09f, 0.45f};  // linear RGB of a full layer
-  float opacity = 0.7f;                  // fraction of the body colour a full layer hides
+  float opacity = 0.9f;                  // fraction of the body colour a full layer hides (in [0, 1])
   glm::vec3 f0{0.05f};                   // Cook-Torrance: a full layer's normal-incidence reflectance
   float perceptual_roughness = 0.08f;    // Cook-Torrance: a full layer's roughness
   float k_s = 0.2f;                      // Blinn-Phong twin: a full layer's highlight strength
@@ -135,9 +138,21 @@ inline float glaze_coverage(float thickness_m, float inv_full_thickness_per_m) {
 
 inline float inv_full_thickness_per_m(const GlazeLayer& g) { return 1.0f / std::max(g.full_thickness_m, 1e-12f); }
 
+// log2 of the fraction of the body colour a full layer lets through,
+// computed once on the CPU (the shaders' u_glaze_log2_transmittance); the
+// floor keeps an opacity of 1 finite.
+inline float glaze_log2_transmittance(const GlazeLayer& g) {
+  return std::log2(std::max(1.0f - g.opacity, 1e-6f));
+}
+
+// The fraction of the body colour coverage g hides: 1 - (1 - opacity)^g.
+inline float glaze_hiding(float coverage, float log2_transmittance) {
+  return 1.0f - std::exp2(coverage * log2_transmittance);
+}
+
 // The body colour seen through coverage g of the layer.
 inline glm::vec3 glazed_albedo(const glm::vec3& albedo, const GlazeLayer& glaze, float coverage) {
-  return glm::mix(albedo, glaze.color, glaze.opacity * coverage);
+  return glm::mix(albedo, glaze.color, glaze_hiding(coverage, glaze_log2_transmittance(glaze)));
 }
 
 // --- Cook-Torrance, Eq. (1) -------------------------------------------------

@@ -126,7 +126,7 @@ brdf::GlazeLayer glaze_layer_from(const brdf::CookTorrance& glaze_material, floa
 void set_glaze_uniforms(const ShaderProgram& program, const brdf::GlazeLayer& glaze) {
   CHECK(program.variant().has(ShaderVariant::kGlazeMap));
   program.set("u_glaze_color", glaze.color);
-  program.set("u_glaze_opacity", glaze.opacity);
+  program.set("u_glaze_log2_transmittance", brdf::glaze_log2_transmittance(glaze));
   program.set("u_glaze_inv_full_thickness_per_m", brdf::inv_full_thickness_per_m(glaze));
   if (model_of(program.variant()) == ShadingModel::cook_torrance) {
     program.set("u_glaze_f0", glaze.f0);

@@ -14,7 +14,7 @@ uniform float u_glaze_shininess;  // a full glaze layer's exponent
 
 // The body under coverage g of the glaze (brdf::glazed for Blinn-Phong).
 void glaze_blinn_phong(float coverage, inout vec3 diffuse_color, inout float ks, inout float shininess) {
-  diffuse_color = mix(diffuse_color, u_glaze_color, u_glaze_opacity * coverage);
+  diffuse_color = mix(diffuse_color, u_glaze_color, glaze_hiding(coverage));
   ks = mix(ks, u_glaze_ks, coverage);
   shininess = mix(shininess, u_glaze_shininess, coverage);
 }

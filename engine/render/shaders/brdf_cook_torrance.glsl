@@ -11,7 +11,7 @@ uniform float u_glaze_roughness;  // a full glaze layer's perceptual roughness
 
 // The body under coverage g of the glaze (brdf::glazed, brdf::glazed_albedo).
 void glaze_cook_torrance(float coverage, inout vec3 albedo, inout vec3 f0, inout float roughness) {
-  albedo = mix(albedo, u_glaze_color, u_glaze_opacity * coverage);
+  albedo = mix(albedo, u_glaze_color, glaze_hiding(coverage));
   f0 = mix(f0, u_glaze_f0, coverage);
   roughness = mix(roughness, u_glaze_roughness, coverage);
 }

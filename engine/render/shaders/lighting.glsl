@@ -24,7 +24,7 @@ const float THREAD_DIR_FALLBACK = 1e-6;
 #ifdef GLAZE_MAP
 // The glaze layer shared by both models that take it (brdf::GlazeLayer).
 uniform vec3 u_glaze_color;                    // linear RGB of a full layer
-uniform float u_glaze_opacity;                 // fraction of the body colour a full layer hides
+uniform float u_glaze_log2_transmittance;       // log2 of the body colour's share a full layer lets through
 uniform float u_glaze_inv_full_thickness_per_m;  // 1 / thickness of a full layer [1/m]
 #endif
 
@@ -52,6 +52,10 @@ vec3 any_orthogonal(vec3 n) {
 // Coverage in [0, 1] from a thickness [m]: saturate also keeps a negative or
 // overshooting texel (filtering, a mid-write snapshot) from extrapolating.
 float glaze_coverage(float thickness_m) { return saturate(thickness_m * u_glaze_inv_full_thickness_per_m); }
+
+// The share of the body colour coverage g hides, Beer-Lambert: a layer g
+// full layers thick lets (1 - opacity)^g through (brdf::glaze_hiding).
+float glaze_hiding(float coverage) { return 1.0 - exp2(coverage * u_glaze_log2_transmittance); }
 #endif
 
 // x^5 by multiplication: pow(0, 5) is undefined in GLSL.

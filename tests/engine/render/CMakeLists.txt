@@ -5,6 +5,7 @@ heritage_add_test_suite(heritage_render_tests
     shader_variant_test.cpp
     gpu_vs_cpu_test.cpp
     stereo_test.cpp
+    eye_draw_test.cpp
     render_scene_test.cpp
     anisotropy_test.cpp
     cli_render_test.cpp
