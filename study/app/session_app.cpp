@@ -725,29 +725,13 @@ void SessionApp::draw_scene(TaskAssets& task, const engine::Snapshot& snapshot, 
     return;
   }
   if (xr_ && headset_frame(&task, &cam, width_px, height_px)) return;
-  render::StereoRig rig;
-  rig.convergence_distance_m = cam.distance_m;
-  rig.vertical_fov_rad = cam.vertical_fov_rad;
-  rig.aspect = static_cast<float>(width_px / 2) / static_cast<float>(height_px);
-  rig.near_m = cam.near_m;
-  rig.far_m = cam.far_m;
-  const auto eyes = render::stereo_eye_views(cam.view(), rig);
-  glViewport(0, 0, width_px, height_px);
-  glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  for (int k = 0; k < 2; ++k) {
-    const render::EyeView& e = eyes[static_cast<std::size_t>(k)];
-    const int half = width_px / 2;
-    glViewport(k * half, 0, half, height_px);
-    glEnable(GL_SCISSOR_TEST);
-    glScissor(k * half, 0, half, height_px);
-    render::DrawOptions o;
-    o.timed = false;
-    const auto s = task.renderer->draw(render::CameraView{e.view, e.projection, e.position_m}, task.view.light, o);
-    glDisable(GL_SCISSOR_TEST);
-    if (!s.ok()) log_.warning(s.error().message());
-  }
-  glViewport(0, 0, width_px, height_px);
+  const render::Viewport window{0, 0, width_px, height_px};
+  render::DrawOptions o;
+  o.timed = false;
+  if (auto s = render::draw_stereo_side_by_side(*task.renderer, render::side_by_side_eye_views(cam, window),
+                                                task.view.light, window, o);
+      !s.ok())
+    log_.warning(s.error().message());
 }
 
 void SessionApp::draw_trial_overlay(TaskAssets& task, const LiveStatus& status) {
