@@ -1013,10 +1013,13 @@ void SessionApp::watch_device() {
   if (lost) {
     device_lost_frame_ = frame_;
     device_loss_detail_ = stalled ? "no servo callbacks for 0.5 s" : std::string(hx::hd::error_name(openhaptics_->loss_error()));
-    console_message_ = "The haptic device stopped answering (" + device_loss_detail_ +
-                       "): force zeroed and the trial paused. When it answers again, Resume; otherwise abort the "
-                       "session or withdraw the participant.";
-    say("device lost (" + device_loss_detail_ + "): force zeroed" + (phase_ == Phase::trial ? ", trial paused" : ""));
+    console_message_ = "The haptic device stopped answering (" + device_loss_detail_ + "): " +
+                       (stalled ? "no force is sent" : "force zeroed") +
+                       " and the trial paused. When it answers again, Resume; otherwise abort the session or "
+                       "withdraw the participant.";
+    // A stalled scheduler cannot be sent a zero: the runtime holds no force without its callbacks.
+    say("device lost (" + device_loss_detail_ + "): " + (stalled ? "no force is sent" : "force zeroed") +
+        (phase_ == Phase::trial ? ", trial paused" : ""));
     if (options_.screenshot_dir && !console_screenshot_due_) {
       console_screenshot_name_ = "session-console-device-lost.png";
       console_screenshot_due_ = true;

@@ -346,7 +346,7 @@ TEST_F(SessionConsole, DeviceStalledMidTrialIsNoticedAndTheWithdrawalStillComple
   ASSERT_TRUE(app->wait_line("trial glazing 0 started", 30)) << app->output();
   sleep_s(1.0);
   std::ofstream(fault) << "unplugged\n";
-  ASSERT_TRUE(app->wait_line("device lost (no servo callbacks for 0.5 s): force zeroed, trial paused", 10))
+  ASSERT_TRUE(app->wait_line("device lost (no servo callbacks for 0.5 s): no force is sent, trial paused", 10))
       << app->output();
   click(cl::start);
   EXPECT_FALSE(app->wait_line("trial glazing 0 started", 1.0, 1)) << "no second start";
