@@ -45,10 +45,13 @@ inline constexpr double kTouchBuzzStiffness_N_per_m = 500.0;
 // made the plant buzz at 175 N/m. Whoever assumes a delay must use the b
 // calibrated for it; SimulatedTouchParams::with_transport_delay() does.
 //
-// The default T_d is 0. FACTS.md gives no figure for the Touch's USB /
-// OpenHaptics latency, and the HD servo frame reads the newest position
-// (hdBeginFrame) and sends the force computed from it (hdEndFrame) within the
-// same 1 ms tick, which is Colgate's sample-compute-hold model.
+// T_d defaults to 0 here, for the real device's check: FACTS.md gives no
+// figure for the Touch's USB / OpenHaptics latency, and the HD servo frame
+// reads the newest position (hdBeginFrame) and sends the force computed from
+// it (hdEndFrame) within the same 1 ms tick, which is Colgate's
+// sample-compute-hold model. The simulated Touch assumes one sample of delay
+// (kSimulatedTouchLimits); either way the stock 400 N/m passes and 800 N/m
+// does not, because b is calibrated for the delay assumed.
 inline constexpr DeviceLimits touch_limits(double transport_delay_s = 0.0) {
   constexpr double T = 1e-3;
   return DeviceLimits{"3D Systems Touch", 3.3,   0.88, 400.0, 4.0, 0.075, 1.0,

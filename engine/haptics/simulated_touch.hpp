@@ -28,19 +28,25 @@ struct HandParams {
   bool gripping = true;              // false: the participant let go (no hand force)
 };
 
+// The Touch's one sample of transport delay (the plant): what the
+// servo step sees is one servo period old.
+inline constexpr int kTouchTransportDelayTicks = 1;
+inline constexpr DeviceLimits kSimulatedTouchLimits = touch_limits(kTouchTransportDelayTicks * touch_limits().servo_period_s);
+
 struct SimulatedTouchParams {
-  DeviceLimits limits = touch_limits();
+  DeviceLimits limits = kSimulatedTouchLimits;
   // The Touch's apparent tip mass is not published; 45 g is typical of the
   // Phantom Omni class (assumption, used only to make the plant realistic).
   double mass_kg = 0.045;
   // [N*s/m] the mechanism's viscous damping b; defaults to the value in limits
-  // (calibrated from the vendor's buzz stiffness, see touch_limits()).
-  double damping_Ns_per_m = touch_limits().device_damping_Ns_per_m;
+  // (calibrated from the vendor's buzz stiffness for the assumed delay, see
+  // touch_limits()).
+  double damping_Ns_per_m = kSimulatedTouchLimits.device_damping_Ns_per_m;
   double coulomb_friction_N = 0.02;          // [N] dry friction at the tip
   double encoder_resolution_m = 0.055e-3;    // [m] 3D Systems quotes > 450 dpi (~0.055 mm)
-  // Samples arrive this many ticks late (0..kMaxDelay). 0 by default: see
-  // touch_limits() for why, and use with_transport_delay() to change it.
-  int transport_delay_ticks = 0;
+  // Samples arrive this many ticks late (0..kMaxDelay): one by default. Use
+  // with_transport_delay() to change it, so limits and damping follow.
+  int transport_delay_ticks = kTouchTransportDelayTicks;
   int substeps = 8;                          // integration steps per servo period: the accuracy knob
   double thermal_time_constant_s = 20.0;     // [s] first-order motor heating of F^2
   glm::dvec3 home_position_m{0.0};           // [m] where the tip starts

@@ -63,13 +63,13 @@ struct WallOptions {
   double seconds = std::nan("");
   double tremor_rms_mm = 0.1;
   double tremor_Hz = 9.5;
-  int transport_delay_ticks = 0;
+  int transport_delay_ticks = hx::kTouchTransportDelayTicks;
   bool json = false;
 };
 
 // What `heritage devices` found, gathered once and printed as text or JSON.
 struct DeviceSurvey {
-  hx::DeviceLimits simulated = hx::touch_limits();
+  hx::DeviceLimits simulated = hx::kSimulatedTouchLimits;
   double simulated_max_passive_N_per_m = 0.0;
   common::Result<hx::UsbProbeReport> usb = common::failure("", "", "not probed");
   std::string libhd;
@@ -378,7 +378,7 @@ void add_haptics_commands(CLI::App& app, Context& ctx) {
                    "The hand's physiological tremor along the wall normal, RMS [mm] (default 0.1; 0: none)");
   wall->add_option("--tremor-Hz", wall_opt->tremor_Hz, "Tremor frequency [Hz] (default 9.5; physiological 8-12)");
   wall->add_option("--transport-delay-ticks", wall_opt->transport_delay_ticks,
-                   "Servo periods of transport delay in the simulated Touch (default 0; its damping is recalibrated for it)");
+                   "Servo periods of transport delay in the simulated Touch (default 1; its damping is recalibrated for it)");
   wall->add_flag("--json", wall_opt->json, "Print the result as JSON");
   wall->callback([&ctx, wall_opt] { run_wall(ctx, *wall_opt); });
 }

@@ -150,11 +150,16 @@ TEST_F(SimulatedTouchTest, TransportDelayComesWithTheDampingCalibratedForIt) {
   const SimulatedTouchParams d0 = SimulatedTouchParams::with_transport_delay(0);
   const SimulatedTouchParams d1 = SimulatedTouchParams::with_transport_delay(1);
   EXPECT_EQ(d0.transport_delay_ticks, 0);
-  EXPECT_NEAR(d0.damping_Ns_per_m, SimulatedTouchParams{}.damping_Ns_per_m, 1e-15);
+  EXPECT_NEAR(d0.damping_Ns_per_m, 500.0 * 0.5e-3, 1e-12);
   EXPECT_EQ(d1.transport_delay_ticks, 1);
   EXPECT_NEAR(d1.limits.transport_delay_s, 1e-3, 1e-15);
   EXPECT_NEAR(d1.damping_Ns_per_m, d1.limits.device_damping_Ns_per_m, 1e-15);
   EXPECT_NEAR(d1.damping_Ns_per_m, 500.0 * 1.5e-3, 1e-12);
+  // The default plant is the one-tick one (the Touch's one sample of transport delay).
+  const SimulatedTouchParams standard;
+  EXPECT_EQ(standard.transport_delay_ticks, 1);
+  EXPECT_NEAR(standard.damping_Ns_per_m, d1.damping_Ns_per_m, 1e-15);
+  EXPECT_NEAR(standard.limits.transport_delay_s, d1.limits.transport_delay_s, 1e-15);
 }
 
 }  // namespace

@@ -27,6 +27,7 @@ constexpr double kT = 1e-3;
 // boundary, as Abbott & Okamura 2005 show; that is tested separately.)
 WallExperimentParams ideal(double K, double B) {
   WallExperimentParams p;
+  p.touch = SimulatedTouchParams::with_transport_delay(0);
   p.stiffness_N_per_m = K;
   p.damping_Ns_per_m = B;
   p.passivity = false;
@@ -34,7 +35,6 @@ WallExperimentParams ideal(double K, double B) {
   p.startup_ramp = false;
   p.touch.coulomb_friction_N = 0.0;
   p.touch.encoder_resolution_m = 0.0;
-  p.touch.transport_delay_ticks = 0;
   p.tremor.rms_m = 0.0;  // Colgate's analysis: the press is the only input
   return p;
 }
@@ -192,23 +192,61 @@ TEST_F(ZWidthTest, WithoutPassivityControlAStiffWallGeneratesEnergyAndBuzzes) {
 }
 
 TEST_F(ZWidthTest, PassivityControlKeepsEnergyBoundedUpTo5000NPerM) {
-  for (const bool ideal_plant : {true, false}) {
-    for (double K : {100.0, 400.0, 800.0, 1600.0, 3200.0, 5000.0}) {
-      for (double B : {0.0, 0.05}) {
-        WallExperimentParams p = ideal(K, B);
-        if (!ideal_plant) {  // friction, quantization, a trembling hand: the default plant and hand
-          p.touch = SimulatedTouchParams{};
-          p.tremor = HandTremor{};
-        }
-        p.passivity = true;
-        const WallExperimentResult r = run_wall_experiment(p);
-        SCOPED_TRACE(::testing::Message() << "K = " << K << ", B = " << B << ", ideal plant " << ideal_plant);
-        EXPECT_FALSE(r.sustained_oscillation) << "RMS " << r.oscillation_rms_m << " m, growth " << r.oscillation_growth_per_s;
-        // Net energy over press and release: dissipated, never generated
-        // beyond 0.1 mJ (measured <= 0 everywhere); without control K = 5000
-        // generates ~0.25 J.
-        EXPECT_LT(r.net_energy_generated_J, 1e-4);
-        EXPECT_GT(r.passivity.min_energy_J, -0.05);
+  // The ideal plant without delay (Colgate's): no energy generated at all.
+  for (double K : {100.0, 400.0, 800.0, 1600.0, 3200.0, 5000.0}) {
+    for (double B : {0.0, 0.05}) {
+      WallExperimentParams p = ideal(K, B);
+      p.passivity = true;
+      const WallExperimentResult r = run_wall_experiment(p);
+      SCOPED_TRACE(::testing::Message() << "ideal plant, K = " << K << ", B = " << B);
+      EXPECT_FALSE(r.sustained_oscillation) << "RMS " << r.oscillation_rms_m << " m, growth " << r.oscillation_growth_per_s;
+      // Net energy over press and release: dissipated, never generated
+      // beyond 0.1 mJ (measured <= 0 everywhere); without control K = 5000
+      // generates ~0.25 J.
+      EXPECT_LT(r.net_energy_generated_J, 1e-4);
+      EXPECT_GT(r.passivity.min_energy_J, -0.05);
+    }
+  }
+}
+
+TEST_F(ZWidthTest, PassivityControlKeepsEnergyBoundedUpTo5000NPerMWithTheDefaultDelayedPlant) {
+  // The default plant and hand: one tick of transport delay, friction,
+  // quantization, tremor. The controller's damping is bounded by the Touch's
+  // nominal 4 N s/m, which makes a delayed wall passive only up to
+  // K = 4 / (T/2 + T_d) = 2667 N/m; above it the contact transient
+  // generates a bounded amount of energy (measured 18-56 mJ at 3200-5000 N/m,
+  // the same or less after a 9 s press than after a 3 s one) and the ringing
+  // dies out. Without control the same wall generates seven times as much.
+  const double T = touch_limits().servo_period_s;
+  const double passive_limit = touch_limits().nominal_max_damping_Ns_per_m / (1.5 * T);
+  for (double K : {100.0, 800.0, 2400.0, 3200.0, 5000.0}) {
+    for (double B : {0.0, 0.05}) {
+      WallExperimentParams p;
+      p.stiffness_N_per_m = K;
+      p.damping_Ns_per_m = B;
+      p.passivity = true;
+      ASSERT_EQ(p.touch.transport_delay_ticks, 1);
+      p.press_seconds = 3.0;
+      const WallExperimentResult short_press = run_wall_experiment(p);
+      p.press_seconds = 9.0;
+      const WallExperimentResult long_press = run_wall_experiment(p);
+      SCOPED_TRACE(::testing::Message() << "delayed plant, K = " << K << ", B = " << B);
+      EXPECT_FALSE(short_press.sustained_oscillation) << "RMS " << short_press.oscillation_rms_m;
+      EXPECT_FALSE(long_press.sustained_oscillation) << "RMS " << long_press.oscillation_rms_m;
+      EXPECT_LT(long_press.oscillation_rms_m, 1e-4);
+      // Bounded: six more seconds of pressing add no more than 1 mJ.
+      EXPECT_LT(long_press.net_energy_generated_J, short_press.net_energy_generated_J + 1e-3);
+      if (K < passive_limit) {
+        EXPECT_LT(short_press.net_energy_generated_J, 1e-4);
+        EXPECT_LT(long_press.net_energy_generated_J, 1e-4);
+      } else {
+        EXPECT_LT(long_press.net_energy_generated_J, 0.1);
+      }
+      if (K == 5000.0 && B == 0.0) {
+        p.passivity = false;
+        const WallExperimentResult off = run_wall_experiment(p);
+        // Measured 0.38 J against 0.053 J with control (the motor saturates, so the buzz is a limit cycle).
+        EXPECT_GT(off.net_energy_generated_J, 5 * long_press.net_energy_generated_J);
       }
     }
   }
