@@ -3,8 +3,8 @@
 // - XrDisplay in this process, on a real GLFW window in a private Xvfb: the
 //   eye views it hands out come from the runtime's poses and FOVs, the
 //   frames it submits carry two views equal to what the runtime located and
-//   images with a rendered scene; LOSS_PENDING makes it lost; no runtime is
-//   a one-line error.
+//   images with a rendered scene; LOSS_PENDING makes it lost; no runtime,
+//   or a runtime without a headset, is a one-line error.
 // - `heritage session run` for a multimodal participant: with the runtime
 //   the events say an OpenXR session was used (no stereo-preview flag);
 //   with LOSS_PENDING mid-trial it falls back to the preview and logs the
@@ -265,6 +265,22 @@ TEST_F(XrDisplayTest, LossPendingMakesTheDisplayLost) {
   EXPECT_EQ(r.at("projection_layers"), 4);
   EXPECT_EQ(r.at("instances_destroyed"), 1);
   EXPECT_EQ(r.at("swapchains_destroyed"), 2);
+}
+
+TEST_F(XrDisplayTest, RuntimeWithoutAHeadsetIsAOneLineError) {
+  ::setenv(fx::kNoHeadsetEnv, "1", 1);
+  auto xr = study::app::XrDisplay::open(ctx_->window(), {}, log());
+  ::unsetenv(fx::kNoHeadsetEnv);
+  ASSERT_FALSE(xr.ok());
+  const std::string m = xr.error().message();
+  EXPECT_NE(m.find("no head-mounted display (xrGetSystem: XR_ERROR_FORM_FACTOR_UNAVAILABLE) on "), std::string::npos)
+      << m;
+  EXPECT_NE(m.find(fx::kRuntimeName), std::string::npos) << m;
+  EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+  const json r = read_json(report_path());
+  ASSERT_TRUE(r.is_object());
+  EXPECT_EQ(r.value("sessions_created", 0), 0);
+  EXPECT_EQ(r.at("instances_destroyed"), 1) << "the instance is not left behind";
 }
 
 TEST_F(XrDisplayTest, NoRuntimeIsAOneLineError) {

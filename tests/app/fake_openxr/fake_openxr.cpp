@@ -252,6 +252,7 @@ XRAPI_ATTR XrResult XRAPI_CALL GetSystem(XrInstance h, const XrSystemGetInfo* in
   if (!instance_of(h)) return XR_ERROR_HANDLE_INVALID;
   if (!info || !out || info->type != XR_TYPE_SYSTEM_GET_INFO) return XR_ERROR_VALIDATION_FAILURE;
   if (info->formFactor != XR_FORM_FACTOR_HEAD_MOUNTED_DISPLAY) return XR_ERROR_FORM_FACTOR_UNSUPPORTED;
+  if (std::getenv(fx::kNoHeadsetEnv)) return XR_ERROR_FORM_FACTOR_UNAVAILABLE;
   *out = kSystemId;
   return XR_SUCCESS;
 }

@@ -17,6 +17,9 @@ namespace heritage::testing::fake_xr {
 // it sends XR_SESSION_STATE_LOSS_PENDING (unset: never).
 inline constexpr const char* kReportEnv = "HERITAGE_FAKE_XR_REPORT";
 inline constexpr const char* kLossAfterFramesEnv = "HERITAGE_FAKE_XR_LOSS_AFTER_FRAMES";
+// Set (to anything): the runtime runs but no headset is connected (xrGetSystem
+// answers XR_ERROR_FORM_FACTOR_UNAVAILABLE).
+inline constexpr const char* kNoHeadsetEnv = "HERITAGE_FAKE_XR_NO_HEADSET";
 
 inline constexpr const char* kRuntimeName = "Heritage fake OpenXR runtime";
 inline constexpr const char* kSystemName = "Heritage fake HMD";
