@@ -203,7 +203,7 @@ void print_devices(std::ostream& out, const DeviceSurvey& s) {
   out << "Simulated Touch: present (always available; used by simulated participants and `heritage haptics wall`)\n";
   print_limits(out, s.simulated);
   out << "    largest passive wall stiffness with no virtual damping: " << s.simulated_max_passive_N_per_m << " N/m at T = "
-      << s.simulated.servo_period_s * 1e3 << " ms\n";
+      << s.simulated.servo_period_s * 1e3 << " ms and " << s.simulated.transport_delay_s * 1e3 << " ms transport delay\n";
   if (!s.usb.ok()) {
     out << "USB Touch: not checked: " << s.usb.error().reason << "\n    next step: " << kUsbUnavailableNextStep << "\n";
   } else if (s.usb->touches.empty()) {
