@@ -210,7 +210,7 @@ TEST_F(XrDisplayTest, SubmitsBothEyesWithTheRuntimesPosesAndFovs) {
   EXPECT_EQ(r.at("swapchains_destroyed"), 2);
   EXPECT_EQ(r.at("frames_ended"), kFrames);
   EXPECT_EQ(r.at("projection_layers"), kFrames);
-  EXPECT_EQ(r.at("layers_matching_located_views"), kFrames) << "submitted poses/FOVs are the located ones";
+  EXPECT_EQ(r.value("layers_matching_located_views", 0), kFrames) << "submitted poses/FOVs are the located ones";
   EXPECT_EQ(r.at("sessions_begun"), 1);
   EXPECT_EQ(r.at("sessions_ended"), 1);
   EXPECT_EQ(r.at("instances_destroyed"), 1);
