@@ -66,6 +66,9 @@ struct GlazeLayer {
 
 inline float saturate(float x) { return std::clamp(x, 0.0f, 1.0f); }
 
+// sin from cos, guarded: rounding can leave |c| a hair above 1, where the
+// unguarded sqrt is NaN. (The shaders take Eq. 2 sqrt-free instead; this
+// serves the textbook form kajiya_kay_intensity and the CPU-side makers.)
 inline float sin_from_cos(float c) { return std::sqrt(std::max(0.0f, 1.0f - c * c)); }
 
 inline glm::vec3 safe_normalize(const glm::vec3& v, const glm::vec3& fallback) {
