@@ -35,19 +35,6 @@ constexpr int kWidth = 640, kHeight = 400;
 
 void sleep_s(double s) { std::this_thread::sleep_for(std::chrono::duration<double>(s)); }
 
-// The whitespace-delimited word after the first `prefix` in `text` ("" when absent).
-std::string word_after(const std::string& text, const std::string& prefix) {
-  const auto at = text.find(prefix);
-  if (at == std::string::npos) return "";
-  const auto begin = at + prefix.size();
-  const auto end = text.find_first_of(" \t\n", begin);
-  return text.substr(begin, end == std::string::npos ? std::string::npos : end - begin);
-}
-
-struct Enrolled {
-  std::string code;
-  std::string arm;
-};
 
 class SessionAppE2E : public HeritageTest {
  protected:
@@ -66,18 +53,10 @@ class SessionAppE2E : public HeritageTest {
       std::ofstream(protocol_path_) << j.dump(2);
     }
     db_ = scratch() / "study.db";
-    const auto init = run_command(heritage_bin().string() + " study init --protocol " + protocol_path_.string() +
-                                  " --db " + db_.string() + " 2>&1");
-    ASSERT_EQ(init.exit_code, 0) << init.output;
     // Two women: one block of the gender stratum, so one of each arm.
-    for (int i = 0; i < 2; ++i) {
-      const auto e = run_command(heritage_bin().string() + " study enroll --gender F --db " + db_.string() + " 2>&1");
-      ASSERT_EQ(e.exit_code, 0) << e.output;
-      const auto code = word_after(e.output, "participant ");
-      const auto arm = word_after(e.output, "arm: mode=");
-      ASSERT_FALSE(code.empty() || arm.empty()) << e.output;
-      enrolled_.push_back({code, arm});
-    }
+    std::string failure;
+    enrolled_ = init_and_enroll(protocol_path_, db_, 2, failure);
+    ASSERT_TRUE(failure.empty()) << failure;
     auto x = Xvfb::start();
     ASSERT_TRUE(x.has_value()) << "could not start Xvfb";
     x_.emplace(std::move(*x));
@@ -227,7 +206,7 @@ class SessionAppE2E : public HeritageTest {
   }
 
   std::filesystem::path protocol_path_, db_;
-  std::vector<Enrolled> enrolled_;
+  std::vector<EnrolledParticipant> enrolled_;
   std::optional<Xvfb> x_;
   std::optional<Xdo> xdo_;
   std::optional<study::Protocol> protocol_;

@@ -28,13 +28,6 @@ namespace {
 
 void sleep_s(double s) { std::this_thread::sleep_for(std::chrono::duration<double>(s)); }
 
-std::string word_after(const std::string& text, const std::string& prefix) {
-  const auto at = text.find(prefix);
-  if (at == std::string::npos) return "";
-  const auto begin = at + prefix.size();
-  const auto end = text.find_first_of(" \t\n", begin);
-  return text.substr(begin, end == std::string::npos ? std::string::npos : end - begin);
-}
 
 class SessionPracticeE2E : public HeritageTest {
  protected:
@@ -42,15 +35,10 @@ class SessionPracticeE2E : public HeritageTest {
     HeritageTest::SetUp();
     if (!have_program("xdotool") || !have_program("Xvfb")) GTEST_SKIP() << "xdotool or Xvfb not installed";
     db_ = scratch() / "study.db";
-    const auto init = run_command(heritage_bin().string() + " study init --protocol " +
-                                  (source_dir() / "protocols/session-test-practice.json").string() + " --db " +
-                                  db_.string() + " 2>&1");
-    ASSERT_EQ(init.exit_code, 0) << init.output;
-    for (int i = 0; i < 2; ++i) {  // one block of the gender stratum: one of each arm
-      const auto e = run_command(heritage_bin().string() + " study enroll --gender F --db " + db_.string() + " 2>&1");
-      ASSERT_EQ(e.exit_code, 0) << e.output;
-      if (word_after(e.output, "arm: mode=") == "visual_only") code_ = word_after(e.output, "participant ");
-    }
+    std::string failure;  // one block of the gender stratum: one of each arm
+    for (const auto& e : init_and_enroll(source_dir() / "protocols/session-test-practice.json", db_, 2, failure))
+      if (e.arm == "visual_only") code_ = e.code;
+    ASSERT_TRUE(failure.empty()) << failure;
     ASSERT_FALSE(code_.empty());
     auto x = Xvfb::start();
     ASSERT_TRUE(x.has_value()) << "could not start Xvfb";

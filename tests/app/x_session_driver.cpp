@@ -23,6 +23,40 @@ double seconds_since(Clock::time_point t) { return std::chrono::duration<double>
 
 bool have_program(const std::string& name) { return run_command("command -v " + name + " >/dev/null 2>&1").exit_code == 0; }
 
+namespace {
+// The rest of the line after the first `prefix` in `text`, up to `stop` ("" when absent).
+std::string text_after(const std::string& text, const std::string& prefix, const char* stop = " \t\n") {
+  const auto at = text.find(prefix);
+  if (at == std::string::npos) return "";
+  const auto begin = at + prefix.size();
+  const auto end = text.find_first_of(stop, begin);
+  return text.substr(begin, end == std::string::npos ? std::string::npos : end - begin);
+}
+}  // namespace
+
+std::vector<EnrolledParticipant> init_and_enroll(const std::filesystem::path& protocol,
+                                                 const std::filesystem::path& db, int count, std::string& failure) {
+  failure.clear();
+  std::vector<EnrolledParticipant> out;
+  const std::string bin = heritage_bin().string();
+  const auto init = run_command(bin + " study init --protocol " + protocol.string() + " --db " + db.string() + " 2>&1");
+  if (init.exit_code != 0) {
+    failure = "study init: " + init.output;
+    return out;
+  }
+  for (int i = 0; i < count; ++i) {
+    const auto e = run_command(bin + " study enroll --gender F --db " + db.string() + " 2>&1");
+    EnrolledParticipant p{text_after(e.output, "participant "), text_after(e.output, "arm: mode="),
+                          text_after(e.output, "order: ", "\n")};
+    if (e.exit_code != 0 || p.code.empty() || p.arm.empty()) {
+      failure = "study enroll: " + e.output;
+      return out;
+    }
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
 std::optional<Xvfb> Xvfb::start(int width_px, int height_px) {
   int fds[2];
   if (::pipe(fds) != 0) return std::nullopt;

@@ -82,4 +82,18 @@ class Xdo {
 
 bool have_program(const std::string& name);
 
+// A participant as `heritage study enroll` printed them.
+struct EnrolledParticipant {
+  std::string code;   // P-XXXX-XXXX
+  std::string arm;    // the mode level, e.g. visual_only
+  std::string order;  // the within order as printed, e.g. "ceramic, embroidery"
+};
+
+// `heritage study init --protocol protocol --db db`, then `count`
+// enrollments with --gender F (one stratum's blocks, so both arms appear in
+// each block of two). On failure, `failure` holds the failing command's
+// output and the list is what was enrolled so far.
+std::vector<EnrolledParticipant> init_and_enroll(const std::filesystem::path& protocol,
+                                                 const std::filesystem::path& db, int count, std::string& failure);
+
 }  // namespace heritage::testing

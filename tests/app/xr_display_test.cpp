@@ -302,21 +302,12 @@ class XrSessionAppTest : public HeritageTest {
     HeritageTest::SetUp();
     if (!have_program("xdotool") || !have_program("Xvfb")) GTEST_SKIP() << "xdotool or Xvfb not installed";
     db_ = scratch() / "study.db";
-    const std::string bin = heritage_bin().string();
-    const auto init = run_command(bin + " study init --protocol " + (source_dir() / "protocols/session-test.json").string() +
-                                  " --db " + db_.string() + " 2>&1");
-    ASSERT_EQ(init.exit_code, 0) << init.output;
     // The first multimodal participant whose first task is the glazing (the
     // cheaper scene on llvmpipe); two blocks of two hold one.
-    for (int i = 0; i < 4 && code_.empty(); ++i) {
-      const auto e = run_command(bin + " study enroll --gender F --db " + db_.string() + " 2>&1");
-      ASSERT_EQ(e.exit_code, 0) << e.output;
-      if (e.output.find("arm: mode=multimodal") == std::string::npos ||
-          e.output.find("order: ceramic") == std::string::npos)
-        continue;
-      const auto at = e.output.find("participant ") + std::string("participant ").size();
-      code_ = e.output.substr(at, e.output.find_first_of(" \t\n", at) - at);
-    }
+    std::string failure;
+    for (const auto& e : init_and_enroll(source_dir() / "protocols/session-test.json", db_, 4, failure))
+      if (code_.empty() && e.arm == "multimodal" && e.order.rfind("ceramic", 0) == 0) code_ = e.code;
+    ASSERT_TRUE(failure.empty()) << failure;
     ASSERT_FALSE(code_.empty());
     auto x = Xvfb::start();
     ASSERT_TRUE(x.has_value()) << "could not start Xvfb";
