@@ -284,7 +284,8 @@ int run_verify(const DbArgs& args, Context& ctx) {
   if (!records.ok()) return ctx.fail(records.error());
   if (records->ok()) {
     ctx.out << "session records: ok (" << records->tlx_presentations << " NASA-TLX presentations, "
-            << records->practice_skips << " declined practice trials, each matching its audit row)\n";
+            << records->practice_skips << " declined practice trials, " << records->task_aborts
+            << " aborted tasks, each matching its audit row)\n";
   } else {
     ok = false;
     ctx.out << "session records: BROKEN: " << *records->problem << "\n";

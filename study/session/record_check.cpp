@@ -128,6 +128,55 @@ Result<SessionRecordVerification> verify_session_records(store::Database& db) {
     if (!skips.count(k))
       flag(k, "the declined practice of " + where(k) + " is audited (seq " + std::to_string(a.seq) + ") but its row is gone");
 
+  // Aborted tasks (schema v3; a v2 study opened read-only has no such table).
+  auto has_abort = db.prepare("SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = 'task_abort'");
+  HERITAGE_TRY(has_abort);
+  HERITAGE_TRY(has_abort->step());
+  if (has_abort->column_int(0) == 1) {
+    auto abort_audit = audited(db, "task_aborted");
+    HERITAGE_TRY(abort_audit);
+    struct AbortRow {
+      std::string reason, at_utc;
+      Json trial;  // the aborted trial's id, or null
+    };
+    std::map<Key, AbortRow> aborts;
+    auto a = db.prepare(
+        "SELECT p.code, k.task, k.reason, k.at_utc, k.aborted_trial_id FROM task_abort k JOIN session s ON s.id = k.session_id "
+        "JOIN participant p ON p.id = s.participant_id ORDER BY p.code, k.task");
+    HERITAGE_TRY(a);
+    for (;;) {
+      auto r = a->step();
+      HERITAGE_TRY(r);
+      if (!*r) break;
+      aborts[{a->column_text(0), a->column_text(1)}] = {a->column_text(2), a->column_text(3),
+                                                         a->is_null(4) ? Json(nullptr) : Json(a->column_int(4))};
+    }
+    for (const auto& [k, row] : aborts) {
+      ++v.task_aborts;
+      const auto au = abort_audit->find(k);
+      if (au == abort_audit->end()) {
+        flag(k, "the aborted task " + where(k) + " has no audit row");
+        continue;
+      }
+      at_of->bind(1, au->second.seq);
+      auto r = at_of->step();
+      HERITAGE_TRY(r);
+      const std::string audited_at = *r ? at_of->column_text(0) : "";
+      at_of->reset();
+      const Json& d = au->second.details;
+      const Json audited_trial =
+          d.contains("aborted_trial") && d["aborted_trial"].is_object() && d["aborted_trial"].contains("trial_id")
+              ? d["aborted_trial"]["trial_id"]
+              : Json(nullptr);
+      if (au->second.rows > 1) flag(k, "the aborted task " + where(k) + " is audited more than once");
+      else if (audited_at != row.at_utc || !d.contains("reason") || d["reason"] != row.reason || audited_trial != row.trial)
+        flag(k, "the aborted task " + where(k) + " differs from its audit row (seq " + std::to_string(au->second.seq) + ")");
+    }
+    for (const auto& [k, au] : *abort_audit)
+      if (!aborts.count(k))
+        flag(k, "the aborted task " + where(k) + " is audited (seq " + std::to_string(au.seq) + ") but its row is gone");
+  }
+
   if (first) v.problem = first->second;
   return v;
 }

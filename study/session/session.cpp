@@ -207,7 +207,10 @@ Result<NextStep> Session::compute_next() {
     next.kind = NextStep::Kind::questionnaires;
     auto q = db_->prepare("SELECT 1 FROM questionnaire_response WHERE session_id = ?1 AND instrument = ?2 AND task = ?3 LIMIT 1");
     HERITAGE_TRY(q);
-    for (const auto& t : condition_.tasks)
+    for (const auto& t : condition_.tasks) {
+      auto aborted = task_aborted(t.task_id);  // an aborted task's questionnaires are not asked
+      HERITAGE_TRY(aborted);
+      if (*aborted) continue;
       for (const auto instrument : protocol_->questionnaires) {
         q->bind(1, session_id_).bind(2, instrument_name(instrument)).bind(3, t.task_id);
         auto has = q->step();
@@ -215,6 +218,7 @@ Result<NextStep> Session::compute_next() {
         q->reset();
         if (!*has) next.pending.emplace_back(t.task_id, instrument);
       }
+    }
     return next;
   }
   auto index = next_trial_index();
@@ -231,6 +235,9 @@ Result<std::optional<int>> Session::next_trial_index() {
   CHECK(state_ == SessionState::task);
   CHECK_LT(step_index_, static_cast<int>(condition_.tasks.size()));
   const TaskCondition& t = condition_.tasks[static_cast<size_t>(step_index_)];
+  auto aborted = task_aborted(t.task_id);
+  HERITAGE_TRY(aborted);
+  if (*aborted) return std::optional<int>();
   const bool skip = protocol_->interrupted_trial_policy == InterruptedTrialPolicy::skip;
   auto q = db_->prepare_cached(
       "SELECT DISTINCT trial_index FROM trial WHERE session_id = ?1 AND task = ?2 AND "
@@ -256,6 +263,16 @@ Result<std::optional<int>> Session::next_trial_index() {
   for (int i = 0; i < t.total_trials(); ++i)
     if (!done.count(i)) return std::optional<int>(i);
   return std::optional<int>();
+}
+
+Result<bool> Session::task_aborted(const std::string& task_id) {
+  auto q = db_->prepare_cached("SELECT 1 FROM task_abort WHERE session_id = ?1 AND task = ?2");
+  HERITAGE_TRY(q);
+  q->get().bind(1, session_id_).bind(2, task_id);
+  auto row = q->get().step();
+  HERITAGE_TRY(row);
+  q->get().reset();
+  return *row;
 }
 
 Result<NextStep> Session::next() {
@@ -403,6 +420,70 @@ Status Session::skip_practice(const std::string& task_id, const std::string& at_
   return s;
 }
 
+Status Session::abort_task(const std::string& task_id, const std::string& reason, const std::string& at_utc) {
+  HERITAGE_TRY(check_reason(reason));
+  Status s = [&]() -> Status {
+    auto tx = store::Transaction::begin(*db_);
+    HERITAGE_TRY(tx);
+    HERITAGE_TRY(reload());
+    if (state_ != SessionState::created && state_ != SessionState::task)
+      return bad_input("--task", task_id, "participant '" + code() + "' has no task under way (state " +
+                                              std::string(to_string(state_)) + ")");
+    const int position = state_ == SessionState::created ? 0 : step_index_;
+    CHECK_LT(position, static_cast<int>(condition_.tasks.size()));
+    const TaskCondition& t = condition_.tasks[static_cast<size_t>(position)];
+    if (t.task_id != task_id)
+      return bad_input("--task", task_id, "the current task of '" + code() + "' is '" + t.task_id + "'");
+    auto q = db_->prepare("SELECT id, task, trial_index, attempt FROM trial WHERE session_id = ?1 AND status = 'running' ORDER BY id");
+    HERITAGE_TRY(q);
+    q->bind(1, session_id_);
+    Json aborted_trial = nullptr;
+    std::optional<std::int64_t> aborted_id;
+    for (;;) {
+      auto row = q->step();
+      HERITAGE_TRY(row);
+      if (!*row) break;
+      if (q->column_text(1) != task_id || aborted_id)
+        return failure(db_->path(), "trial", "trial " + std::to_string(q->column_int(0)) + " of '" + code() +
+                                                 "' is running but is not the current trial of '" + task_id + "'");
+      aborted_id = q->column_int(0);
+      aborted_trial = {{"trial_id", *aborted_id}, {"trial_index", q->column_int(2)}, {"attempt", q->column_int(3)}};
+    }
+    if (aborted_id) {
+      auto up = db_->prepare("UPDATE trial SET status = 'aborted', ended_utc = ?1 WHERE id = ?2 AND status = 'running'");
+      HERITAGE_TRY(up);
+      up->bind(1, at_utc).bind(2, *aborted_id);
+      HERITAGE_TRY(up->run());
+    }
+    auto done = db_->prepare("SELECT count(DISTINCT trial_index) FROM trial WHERE session_id = ?1 AND task = ?2 AND status = 'completed' AND practice = 0");
+    HERITAGE_TRY(done);
+    done->bind(1, session_id_).bind(2, task_id);
+    HERITAGE_TRY(done->step());
+    const std::int64_t completed = done->column_int(0);
+    if (state_ == SessionState::created) HERITAGE_TRY(transition(SessionState::task, 0, at_utc, "first task"));
+    auto ins = db_->prepare(
+        "INSERT INTO task_abort (session_id, task, reason, aborted_trial_id, at_utc) VALUES (?1, ?2, ?3, ?4, ?5)");
+    HERITAGE_TRY(ins);
+    ins->bind(1, session_id_).bind(2, task_id).bind(3, reason).bind(5, at_utc);
+    if (aborted_id) ins->bind(4, *aborted_id);
+    else ins->bind_null(4);
+    HERITAGE_TRY(ins->run());
+    Json details = {{"task", task_id},
+                    {"reason", reason},
+                    {"aborted_trial", aborted_trial},
+                    {"counted_trials_completed", completed},
+                    {"counted_trials_planned", t.trials}};
+    HERITAGE_TRY(store::append_audit(*db_, {at_utc, actor_, "task_aborted", code(), details.dump()}));
+    const int k = static_cast<int>(condition_.tasks.size());
+    const std::string note = "aborted " + task_id + ": " + reason;
+    if (step_index_ + 1 < k) HERITAGE_TRY(transition(SessionState::task, step_index_ + 1, at_utc, note));
+    else HERITAGE_TRY(transition(SessionState::questionnaires, k, at_utc, note));
+    return tx->commit();
+  }();
+  (void)reload();
+  return s;
+}
+
 Status Session::end_trial(const TrialRef& trial, const std::vector<Metric>& metrics, const std::string& at_utc,
                           const FlushFn& flush) {
   HERITAGE_TRY(validate_metrics(metrics));
@@ -470,6 +551,9 @@ Status Session::record_items(const std::string& instrument, const std::string& t
     if (state_ != SessionState::questionnaires)
       return bad_input(instrument, "", "questionnaires are answered after the tasks; the session is in state " +
                                            std::string(to_string(state_)));
+    auto aborted = task_aborted(task_id);
+    HERITAGE_TRY(aborted);
+    if (*aborted) return bad_input(instrument, task_id, "the task was aborted; its questionnaires are not asked");
     auto has = db_->prepare("SELECT 1 FROM questionnaire_response WHERE session_id = ?1 AND instrument = ?2 AND task = ?3 LIMIT 1");
     HERITAGE_TRY(has);
     has->bind(1, session_id_).bind(2, instrument).bind(3, task_id);

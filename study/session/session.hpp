@@ -15,7 +15,18 @@
 // participant either runs it (begin_trial) or declines it (skip_practice,
 // stored and audited, so it is not offered again after a resume). The
 // counted trials are trial_index 1.. either way; exports and the analysis
-// never count a practice trial. Each Session borrows a
+// never count a practice trial.
+//
+// Aborting a task (abort_task, the console's "Abort task"): the experimenter
+// gives up on the current task with a reason. Its running trial, if any,
+// becomes `aborted`; its remaining trials are never run (their cells stay
+// missing in exports and the analysis, never zero); the reason is stored
+// (table task_abort) and audited (task_aborted) in one transaction with the
+// session's move to the next task of the within order (or to the
+// questionnaires). The questionnaires of an aborted task are not asked:
+// next() never lists them and record_tlx / record_realism refuse them; the
+// task_abort row is the record of that choice. A resume never runs an
+// aborted task again. Each Session borrows a
 // Database it does not own; timestamps are passed in (system or virtual clock).
 #pragma once
 
@@ -112,6 +123,11 @@ class Session {
   // transaction; next() then offers the task's first counted trial.
   common::Status skip_practice(const std::string& task_id, const std::string& at_utc);
 
+  // Aborts the current task `task_id` (state created or task, the task at
+  // step_index; a trial of it may be running): see the header's paragraph.
+  // An empty reason is bad input; nothing is written on refusal.
+  common::Status abort_task(const std::string& task_id, const std::string& reason, const std::string& at_utc);
+
   // Questionnaires (state questionnaires), one per task and instrument; a
   // second answer to the same item is refused (corrections append instead).
   // `presentation`: the order, sides and choices of the 15 comparisons as
@@ -133,6 +149,7 @@ class Session {
   common::Status reload();
   common::Result<NextStep> compute_next();
   common::Result<std::optional<int>> next_trial_index();  // of the current task; empty when it is done
+  common::Result<bool> task_aborted(const std::string& task_id);
   common::Status transition(SessionState to, int step_index, const std::string& at_utc, const std::string& note);
   common::Status advance_if_task_done(const std::string& at_utc);
   // `also` runs inside the response's transaction, after its rows.

@@ -2,7 +2,6 @@
 // audited, append-only correction that the export then shows and flags and
 // `study verify` accepts; bad input exits 2 with one line naming the flag and
 // writes nothing (the full matrix of refusals is in correction_test.cpp); a correction row edited behind heritage's back fails verify.
-#include <sqlite3.h>
 
 #include <fstream>
 #include <sstream>
@@ -40,14 +39,7 @@ class CliCorrectTest : public testing::HeritageTest {
     EXPECT_TRUE(r.ok() && *r);
     return q->column_int(0);
   }
-  void raw_sql(const std::string& sql) {
-    sqlite3* db = nullptr;
-    ASSERT_EQ(sqlite3_open(db_.c_str(), &db), SQLITE_OK);
-    char* err = nullptr;
-    EXPECT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &err), SQLITE_OK) << (err ? err : "");
-    sqlite3_free(err);
-    sqlite3_close(db);
-  }
+  void raw_sql(const std::string& sql) { heritage::testing::raw_sql(db_, sql); }
   static std::string slurp(const std::filesystem::path& p) {
     std::ifstream in(p, std::ios::binary);
     std::stringstream ss;

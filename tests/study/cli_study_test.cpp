@@ -1,7 +1,6 @@
 // `heritage study enroll|status|withdraw|verify|export` end to end through the
 // real executable: output, exit codes, one-line errors, tamper detection and
 // the refusal of a database from a newer schema.
-#include <sqlite3.h>
 
 #include <fstream>
 #include <regex>
@@ -47,14 +46,7 @@ class CliStudyTest : public testing::HeritageTest {
     EXPECT_TRUE(q.ok() && *q->step());
     return q->column_int(0);
   }
-  void raw_sql(const std::string& sql) {
-    sqlite3* db = nullptr;
-    ASSERT_EQ(sqlite3_open(db_.c_str(), &db), SQLITE_OK);
-    char* err = nullptr;
-    EXPECT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &err), SQLITE_OK) << (err ? err : "");
-    sqlite3_free(err);
-    sqlite3_close(db);
-  }
+  void raw_sql(const std::string& sql) { heritage::testing::raw_sql(db_, sql); }
   std::filesystem::path protocol_path_;
   std::string db_;
 };

@@ -4,7 +4,6 @@
 // corrections (unknown table, row, column; values their scale refuses; no
 // reason) are refused naming the flag, with nothing written. verify finds an
 // edited or deleted correction and an overwritten original.
-#include <sqlite3.h>
 
 #include "study/export/export.hpp"
 #include "study/session/correction.hpp"
@@ -56,14 +55,7 @@ class CorrectionTest : public testing::HeritageTest {
     ASSERT_TRUE(c.ok()) << c.error().message();
     EXPECT_TRUE(c->ok()) << *c->first_bad_id << ": " << c->problem;
   }
-  void raw_sql(const std::string& sql) {
-    sqlite3* db = nullptr;
-    ASSERT_EQ(sqlite3_open(db_path_.c_str(), &db), SQLITE_OK);
-    char* err = nullptr;
-    EXPECT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &err), SQLITE_OK) << (err ? err : "");
-    sqlite3_free(err);
-    sqlite3_close(db);
-  }
+  void raw_sql(const std::string& sql) { heritage::testing::raw_sql(db_path_, sql); }
   std::string metric_sql(const std::string& column, const std::string& task, int index) {
     return "SELECT m." + column + " FROM trial_metric m JOIN trial t ON t.id = m.trial_id JOIN session s ON s.id = t.session_id "
            "JOIN participant p ON p.id = s.participant_id WHERE p.code = '" + code_ + "' AND t.task = '" + task +

@@ -381,7 +381,7 @@ TEST_F(PracticeTest, AVersion1StudyIsMigratedOnOpenAndKeepsItsData) {
     // Take the study back to schema v1 (as written by the previous release).
     auto raw = store::Database::open(db_path_, store::OpenOptions{});
     ASSERT_TRUE(raw.ok()) << raw.error().message();
-    ASSERT_TRUE(raw->exec("DROP TABLE practice_skip; DROP TABLE tlx_presentation; DELETE FROM schema_version WHERE version = 2").ok());
+    ASSERT_TRUE(raw->exec("DROP TABLE task_abort; DROP TABLE practice_skip; DROP TABLE tlx_presentation; DELETE FROM schema_version WHERE version >= 2").ok());
     EXPECT_EQ(*store::schema_version(*raw), 1);
   }
   auto db = store::open_study(db_path_);

@@ -4,7 +4,9 @@
 // it never reads one), and a study database created from it.
 #pragma once
 
+#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <sqlite3.h>
 
 #include <filesystem>
 #include <fstream>
@@ -17,6 +19,17 @@
 #include "tests/support/fixture.hpp"
 
 namespace heritage::testing {
+
+// Runs `sql` on the database file behind the store's back (to tamper with it,
+// or to inject what the API would refuse); a test failure if SQLite refuses.
+inline void raw_sql(const std::filesystem::path& db, const std::string& sql) {
+  sqlite3* handle = nullptr;
+  ASSERT_EQ(sqlite3_open(db.c_str(), &handle), SQLITE_OK);
+  char* err = nullptr;
+  EXPECT_EQ(sqlite3_exec(handle, sql.c_str(), nullptr, nullptr, &err), SQLITE_OK) << (err ? err : "");
+  sqlite3_free(err);
+  sqlite3_close(handle);
+}
 
 inline nlohmann::json replication_json() {
   std::ifstream in(source_dir() / "protocols/paper-replication.json");
