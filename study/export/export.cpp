@@ -506,7 +506,10 @@ ExportTable wide_table(const ExportData& d) {
 
 std::string to_csv(const ExportTable& t) {
   std::string out;
-  for (size_t i = 0; i < t.columns.size(); ++i) out += (i ? "," : "") + csv_field(t.columns[i].name);
+  for (size_t i = 0; i < t.columns.size(); ++i) {
+    if (i) out += ',';
+    out += csv_field(t.columns[i].name);
+  }
   out += "\n";
   for (const auto& row : t.rows) {
     for (size_t i = 0; i < row.size(); ++i) {
