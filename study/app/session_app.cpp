@@ -237,6 +237,8 @@ class SessionApp {
   Status begin_trial();
   Status finish_trial(bool ended_by_experimenter);
   Status stop_servo_world();
+  Status release_trial_world();  // stop_servo_world, also when a stalled vendor scheduler never acknowledges
+  Status abort_current_task(const std::string& reason);  // the console's Abort task
   Status answer_questionnaire();
   void frame_participant();
   void frame_console();
@@ -308,7 +310,7 @@ class SessionApp {
   std::int64_t done_until_ns_ = 0;  // the done button is held until then
   std::int64_t trial_started_ns_ = 0;
   bool start_requested_ = false, end_requested_ = false;
-  bool withdraw_requested_ = false, abort_requested_ = false;
+  bool withdraw_requested_ = false, abort_requested_ = false, abort_task_requested_ = false;
   bool pause_requested_ = false, resume_requested_ = false;
   char reason_[256] = "";
   std::string console_message_;
@@ -654,6 +656,39 @@ Status SessionApp::stop_servo_world() {
   return {};
 }
 
+Status SessionApp::release_trial_world() {
+  Status released = stop_servo_world();
+  // A stalled vendor scheduler never acknowledges: stop it, then its
+  // queued pause (logged as device_lost) and stop run here, and the world is ours.
+  if (!released.ok() && device_stalled_ && openhaptics_) {
+    openhaptics_->stop();
+    servo_running_ = false;
+    live_->apply_pending_after_stop();
+    released = {};
+  }
+  return released;
+}
+
+// The running trial (if any) ends `aborted`, the task's other trials and its
+// questionnaires are not run (Session::abort_task), and the session goes on
+// with the next task's instructions (or the questionnaires).
+Status SessionApp::abort_current_task(const std::string& reason) {
+  const TaskAssets& task = tasks_.at(static_cast<std::size_t>(task_position_));
+  const std::string task_id = task.condition.task_id;
+  const int index = phase_ == Phase::trial && trial_ ? trial_->trial_index : next_.trial_index;
+  if (phase_ == Phase::trial) HERITAGE_TRY(release_trial_world());
+  HERITAGE_TRY(session_->abort_task(task_id, reason, now()));
+  trials_total_ -= task.condition.total_trials() - index;  // the progress bar no longer counts the trials not run
+  say("task aborted " + task_id + ": " + reason);
+  console_message_ = "Task " + task_id + " aborted: " + reason;
+  reason_[0] = '\0';
+  trial_.reset();
+  world_.reset();
+  control_.reset();
+  participant_input_.route_to_imgui = true;
+  return advance();
+}
+
 Status SessionApp::finish_trial(bool ended_by_experimenter) {
   HERITAGE_TRY(stop_servo_world());
   const LiveStatus status = live_->status();
@@ -888,6 +923,7 @@ void SessionApp::frame_console_controls(const LiveStatus& status) {
   const bool open = phase_ != Phase::done;
   if (button("Abort session", cl::abort, open)) abort_requested_ = true;
   if (button("Withdraw participant", cl::withdraw, open)) withdraw_requested_ = true;
+  if (button("Abort task", cl::abort_task, phase_ == Phase::instructions || trial)) abort_task_requested_ = true;
   ImGui::SetCursorPos(ImVec2(8, cl::status_y_px));
   if (!console_message_.empty()) {
     const ImVec4 colour = device_lost_ ? ImVec4(1, 0.3f, 0.3f, 1) : ImVec4(0.9f, 0.9f, 0.9f, 1);
@@ -1126,18 +1162,7 @@ Result<SessionAppReport> SessionApp::run() {
       pause_requested_ = resume_requested_ = false;
       if (withdraw_requested_ || abort_requested_) {
         const std::string reason = reason_[0] ? reason_ : (withdraw_requested_ ? "participant withdrew" : "aborted by the experimenter");
-        if (phase_ == Phase::trial) {
-          Status released = stop_servo_world();
-          // A stalled vendor scheduler never acknowledges: stop it, then its
-          // queued pause (logged as device_lost) and stop run here, and the world is ours.
-          if (!released.ok() && device_stalled_ && openhaptics_) {
-            openhaptics_->stop();
-            servo_running_ = false;
-            live_->apply_pending_after_stop();
-            released = {};
-          }
-          HERITAGE_TRY(released);
-        }
+        if (phase_ == Phase::trial) HERITAGE_TRY(release_trial_world());
         if (withdraw_requested_) HERITAGE_TRY(session_->withdraw(reason, now()));
         else HERITAGE_TRY(session_->abort(reason, now()));
         say(std::string(withdraw_requested_ ? "withdrawn: " : "aborted: ") + reason);
@@ -1145,6 +1170,16 @@ Result<SessionAppReport> SessionApp::run() {
         trial_.reset();
         phase_ = Phase::done;
         break;
+      }
+      if (abort_task_requested_) {
+        abort_task_requested_ = false;
+        if (!reason_[0]) {
+          console_message_ = "Abort task needs a reason: type it in the Reason field, then press Abort task again.";
+          say("abort task refused: no reason");
+        } else if (phase_ == Phase::instructions || phase_ == Phase::trial) {
+          HERITAGE_TRY(abort_current_task(reason_));
+          if (phase_ == Phase::done) break;
+        }
       }
       if (phase_ == Phase::instructions && start_requested_ && device_lost_) {
         start_requested_ = false;

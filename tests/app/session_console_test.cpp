@@ -8,6 +8,11 @@
 //     refuses to run it again.
 //   - Abort mid-trial: the trial and the session end `aborted`, audited with
 //     the reason.
+//   - Abort task: refused without a reason (a visible message, nothing
+//     written); with one, mid-trial, the trial ends `aborted`, the reason is
+//     stored and audited and the session goes on with the next task's
+//     instructions; aborting that one there too skips both tasks'
+//     questionnaires and completes the session.
 //   - The fake libHD loses the device mid-trial (FAKE_HD_FAULT_FILE): the
 //     runtime is sent no nonzero force while it is lost, the trial pauses
 //     (its clock stops), the console, the participant's window and the
@@ -222,6 +227,44 @@ TEST_F(SessionConsole, AbortMidTrialEndsTheTrialAndTheSessionAborted) {
                   "json_extract(details_json, '$.aborted_trials') = 1"), 1);
   EXPECT_GT(count("SELECT COUNT(*) FROM telemetry_chunk"), 0) << "the aborted trial's data stay";
   expect_verified_and_not_run_again(code, "aborted");
+}
+
+TEST_F(SessionConsole, AbortTaskNeedsAReasonThenEndsTheTaskAndTheSessionGoesOn) {
+  const std::string code = codes_.at("visual_only");
+  auto app = start_app(code);
+  click(cl::start);
+  ASSERT_TRUE(app->wait_line("trial glazing 0 started", 30)) << app->output();
+  sleep_s(0.8);
+  click(cl::abort_task);
+  ASSERT_TRUE(app->wait_line("abort task refused: no reason", 10)) << app->output();
+  EXPECT_EQ(count("SELECT COUNT(*) FROM trial WHERE status = 'running'"), 1);
+  EXPECT_EQ(count("SELECT COUNT(*) FROM task_abort"), 0);
+  type_reason("scene froze");
+  click(cl::abort_task);
+  ASSERT_TRUE(app->wait_line("task aborted glazing: scene froze", 30)) << app->output();
+  ASSERT_TRUE(app->wait_line("instructions embroidery 0", 30)) << app->output();
+  EXPECT_EQ(count("SELECT COUNT(*) FROM trial WHERE task = 'glazing' AND status = 'aborted'"), 1);
+  EXPECT_EQ(count("SELECT COUNT(*) FROM trial WHERE status <> 'aborted'"), 0);
+  EXPECT_EQ(count("SELECT COUNT(*) FROM trial_metric"), 0) << "an aborted trial has no summary";
+  EXPECT_EQ(text("SELECT reason FROM task_abort WHERE task = 'glazing'"), "scene froze");
+  EXPECT_EQ(count("SELECT COUNT(*) FROM task_abort k JOIN trial t ON t.id = k.aborted_trial_id WHERE t.task = 'glazing'"), 1);
+  EXPECT_EQ(count("SELECT COUNT(*) FROM audit_log WHERE action = 'task_aborted' AND subject = '" + code +
+                  "' AND json_extract(details_json, '$.reason') = 'scene froze'"), 1);
+  EXPECT_EQ(count("SELECT COUNT(*) FROM session WHERE state = 'task' AND step_index = 1"), 1) << "on to the next task";
+
+  // At the next task's instructions (no trial running): the reason field was
+  // cleared, so a new reason is typed; both tasks aborted leave no
+  // questionnaire to ask, and the session completes.
+  type_reason("participant asked to stop");
+  click(cl::abort_task);
+  ASSERT_TRUE(app->wait_line("task aborted embroidery: participant asked to stop", 30)) << app->output();
+  ASSERT_TRUE(app->wait_line("heritage session: complete", 30)) << app->output();
+  EXPECT_EQ(app->wait_exit(30), 0) << app->output();
+  EXPECT_EQ(count("SELECT COUNT(*) FROM task_abort WHERE task = 'embroidery' AND aborted_trial_id IS NULL"), 1);
+  EXPECT_EQ(count("SELECT COUNT(*) FROM trial WHERE task = 'embroidery'"), 0);
+  EXPECT_EQ(count("SELECT COUNT(*) FROM questionnaire_response"), 0);
+  EXPECT_EQ(count("SELECT COUNT(*) FROM session WHERE state = 'complete'"), 1);
+  expect_verified_and_not_run_again(code, "complete");
 }
 
 #ifdef HERITAGE_FAKE_LIBHD
