@@ -17,11 +17,12 @@ struct Audited {
   std::int64_t seq = 0;
   int rows = 0;
   Json details;
+  std::string at_utc;
 };
 
 // The audit rows of one action, by (subject, details.task).
 Result<std::map<Key, Audited>> audited(store::Database& db, const char* action) {
-  auto q = db.prepare("SELECT seq, subject, details_json FROM audit_log WHERE action = ?1 ORDER BY seq");
+  auto q = db.prepare("SELECT seq, subject, details_json, at_utc FROM audit_log WHERE action = ?1 ORDER BY seq");
   HERITAGE_TRY(q);
   q->bind(1, action);
   std::map<Key, Audited> out;
@@ -37,6 +38,7 @@ Result<std::map<Key, Audited>> audited(store::Database& db, const char* action) 
     if (a.rows++ == 0) {
       a.seq = q->column_int(0);
       a.details = std::move(details);
+      a.at_utc = q->column_text(3);
     }
   }
   return out;
@@ -106,8 +108,6 @@ Result<SessionRecordVerification> verify_session_records(store::Database& db) {
     if (!*r) break;
     skips[{s->column_text(0), s->column_text(1)}] = s->column_text(2);
   }
-  auto at_of = db.prepare("SELECT at_utc FROM audit_log WHERE seq = ?1");
-  HERITAGE_TRY(at_of);
   for (const auto& [k, at_utc] : skips) {
     ++v.practice_skips;
     const auto a = skip_audit->find(k);
@@ -115,11 +115,7 @@ Result<SessionRecordVerification> verify_session_records(store::Database& db) {
       flag(k, "the declined practice of " + where(k) + " has no audit row");
       continue;
     }
-    at_of->bind(1, a->second.seq);
-    auto r = at_of->step();
-    HERITAGE_TRY(r);
-    const std::string audited_at = *r ? at_of->column_text(0) : "";
-    at_of->reset();
+    const std::string& audited_at = a->second.at_utc;
     if (a->second.rows > 1) flag(k, "the declined practice of " + where(k) + " is audited more than once");
     else if (audited_at != at_utc)
       flag(k, "the declined practice of " + where(k) + " differs from its audit row (seq " + std::to_string(a->second.seq) + ")");
@@ -158,11 +154,7 @@ Result<SessionRecordVerification> verify_session_records(store::Database& db) {
         flag(k, "the aborted task " + where(k) + " has no audit row");
         continue;
       }
-      at_of->bind(1, au->second.seq);
-      auto r = at_of->step();
-      HERITAGE_TRY(r);
-      const std::string audited_at = *r ? at_of->column_text(0) : "";
-      at_of->reset();
+      const std::string& audited_at = au->second.at_utc;
       const Json& d = au->second.details;
       const Json audited_trial =
           d.contains("aborted_trial") && d["aborted_trial"].is_object() && d["aborted_trial"].contains("trial_id")

@@ -39,7 +39,7 @@ TlxResponse response_for(const TlxPresentationRecord& r) {
   return t;
 }
 
-class PracticeTest : public testing::HeritageTest {
+class PracticeTest : public testing::StudyDbTest {
  protected:
   // Both tasks with a practice trial and one counted trial.
   void make(int trials = 1) {
@@ -48,26 +48,7 @@ class PracticeTest : public testing::HeritageTest {
       t["trials"] = trials;
       t["practice_trial"] = true;
     }
-    protocol_ = testing::load_or_die(testing::write_protocol(scratch() / "p", j));
-    db_path_ = scratch() / "s.db";
-    ASSERT_TRUE(testing::create_test_study(db_path_, protocol_).ok());
-    auto db = store::open_study(db_path_);
-    ASSERT_TRUE(db.ok()) << db.error().message();
-    db_.emplace(std::move(*db));
-  }
-  Session enroll_one(int seed = 5) {
-    EnrollRequest r;
-    r.gender = 'F';
-    r.age_years = 25;
-    auto s = Session::enroll(*db_, protocol_, r, {common::virtual_utc(1), "test", seeded_code_source(static_cast<std::uint64_t>(seed))});
-    EXPECT_TRUE(s.ok()) << s.error().message();
-    return std::move(s).value();
-  }
-  std::int64_t count(const std::string& sql) {
-    auto q = db_->prepare(sql);
-    EXPECT_TRUE(q.ok()) << sql;
-    EXPECT_TRUE(*q->step());
-    return q->column_int(0);
+    make_study(j);
   }
   void expect_audit_ok() {
     auto v = store::verify_audit(*db_);
@@ -97,9 +78,6 @@ class PracticeTest : public testing::HeritageTest {
     }
     ASSERT_TRUE(s.complete(common::virtual_utc(52)).ok());
   }
-  Protocol protocol_;
-  std::filesystem::path db_path_;
-  std::optional<store::Database> db_;
 };
 
 TEST_F(PracticeTest, PracticeIsOfferedFirstRunAsPracticeOrDeclinedOnce) {

@@ -15,6 +15,7 @@
 #include "common/clock.hpp"
 #include "study/enrollment/enrollment.hpp"
 #include "study/protocol/loader.hpp"
+#include "study/session/session.hpp"
 #include "study/store/study_store.hpp"
 #include "tests/support/fixture.hpp"
 
@@ -72,5 +73,37 @@ inline common::Status create_test_study(const std::filesystem::path& db, const s
   o.populate = study::populate_allocation;
   return study::store::create_study(db, p, o);
 }
+
+// A test with one study database made from a changed small protocol, and
+// the session-API helpers the study suites share.
+class StudyDbTest : public HeritageTest {
+ protected:
+  void make_study(const nlohmann::json& j) {
+    protocol_ = load_or_die(write_protocol(scratch() / "p", j));
+    db_path_ = scratch() / "s.db";
+    ASSERT_TRUE(create_test_study(db_path_, protocol_).ok());
+    auto db = study::store::open_study(db_path_);
+    ASSERT_TRUE(db.ok()) << db.error().message();
+    db_.emplace(std::move(*db));
+  }
+  study::Session enroll_one(int seed = 5, char gender = 'F', int age_years = 25) {
+    study::EnrollRequest r;
+    r.gender = gender;
+    r.age_years = age_years;
+    auto s = study::Session::enroll(*db_, protocol_, r,
+                                    {common::virtual_utc(1), "test", study::seeded_code_source(static_cast<std::uint64_t>(seed))});
+    EXPECT_TRUE(s.ok()) << s.error().message();
+    return std::move(s).value();
+  }
+  std::int64_t count(const std::string& sql) {
+    auto q = db_->prepare(sql);
+    EXPECT_TRUE(q.ok()) << sql;
+    EXPECT_TRUE(*q->step());
+    return q->column_int(0);
+  }
+  study::Protocol protocol_;
+  std::filesystem::path db_path_;
+  std::optional<study::store::Database> db_;
+};
 
 }  // namespace heritage::testing

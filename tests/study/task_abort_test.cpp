@@ -15,31 +15,12 @@
 namespace heritage::study {
 namespace {
 
-class TaskAbortTest : public testing::HeritageTest {
+class TaskAbortTest : public testing::StudyDbTest {
  protected:
   void make(int trials = 1) {
     auto j = testing::small_protocol_json();
     for (auto& t : j["tasks"]) t["trials"] = trials;
-    protocol_ = testing::load_or_die(testing::write_protocol(scratch() / "p", j));
-    db_path_ = scratch() / "s.db";
-    ASSERT_TRUE(testing::create_test_study(db_path_, protocol_).ok());
-    auto db = store::open_study(db_path_);
-    ASSERT_TRUE(db.ok()) << db.error().message();
-    db_.emplace(std::move(*db));
-  }
-  Session enroll_one(int seed = 5) {
-    EnrollRequest r;
-    r.gender = 'M';
-    r.age_years = 31;
-    auto s = Session::enroll(*db_, protocol_, r, {common::virtual_utc(1), "test", seeded_code_source(static_cast<std::uint64_t>(seed))});
-    EXPECT_TRUE(s.ok()) << s.error().message();
-    return std::move(s).value();
-  }
-  std::int64_t count(const std::string& sql) {
-    auto q = db_->prepare(sql);
-    EXPECT_TRUE(q.ok()) << sql;
-    EXPECT_TRUE(*q->step());
-    return q->column_int(0);
+    make_study(j);
   }
   std::string text(const std::string& sql) {
     auto q = db_->prepare(sql);
@@ -58,9 +39,6 @@ class TaskAbortTest : public testing::HeritageTest {
     r.weights = {{5, 4, 3, 2, 1, 0}};
     return r;
   }
-  Protocol protocol_;
-  std::filesystem::path db_path_;
-  std::optional<store::Database> db_;
 };
 
 TEST_F(TaskAbortTest, AbortMidTrialMarksItAbortedAndGoesOnWithTheNextTask) {
@@ -120,6 +98,23 @@ TEST_F(TaskAbortTest, AbortMidTrialMarksItAbortedAndGoesOnWithTheNextTask) {
   auto cli = testing::run_command(testing::heritage_bin().string() + " study verify --db " + db_path_.string() + " 2>&1");
   EXPECT_EQ(cli.exit_code, 0) << cli.output;
   EXPECT_NE(cli.output.find("1 aborted tasks, each matching its audit row"), std::string::npos) << cli.output;
+
+  // The row is append-only; with the guard removed, an edited reason and a removed row are found.
+  EXPECT_FALSE(db_->exec("UPDATE task_abort SET reason = 'other'").ok());
+  EXPECT_FALSE(db_->exec("DELETE FROM task_abort").ok());
+  ASSERT_TRUE(db_->exec("DROP TRIGGER task_abort_no_update; DROP TRIGGER task_abort_no_delete").ok());
+  ASSERT_TRUE(db_->exec("UPDATE task_abort SET reason = 'other'").ok());
+  v = verify_session_records(*db_);
+  ASSERT_TRUE(v.ok());
+  ASSERT_FALSE(v->ok());
+  EXPECT_NE(v->problem->find("the aborted task " + s.code() + "/" + a + " differs from its audit row"), std::string::npos) << *v->problem;
+  cli = testing::run_command(testing::heritage_bin().string() + " study verify --db " + db_path_.string() + " 2>&1");
+  EXPECT_EQ(cli.exit_code, 1) << cli.output;
+  ASSERT_TRUE(db_->exec("DELETE FROM task_abort").ok());
+  v = verify_session_records(*db_);
+  ASSERT_TRUE(v.ok());
+  ASSERT_FALSE(v->ok());
+  EXPECT_NE(v->problem->find("is audited (seq"), std::string::npos) << *v->problem;
 }
 
 TEST_F(TaskAbortTest, AbortAtTheInstructionsOfTheFirstTaskAndOfTheLastTask) {
