@@ -427,13 +427,13 @@ Status Session::abort_task(const std::string& task_id, const std::string& reason
     HERITAGE_TRY(tx);
     HERITAGE_TRY(reload());
     if (state_ != SessionState::created && state_ != SessionState::task)
-      return bad_input("--task", task_id, "participant '" + code() + "' has no task under way (state " +
+      return bad_input("task", task_id, "participant '" + code() + "' has no task under way (state " +
                                               std::string(to_string(state_)) + ")");
     const int position = state_ == SessionState::created ? 0 : step_index_;
     CHECK_LT(position, static_cast<int>(condition_.tasks.size()));
     const TaskCondition& t = condition_.tasks[static_cast<size_t>(position)];
     if (t.task_id != task_id)
-      return bad_input("--task", task_id, "the current task of '" + code() + "' is '" + t.task_id + "'");
+      return bad_input("task", task_id, "the current task of '" + code() + "' is '" + t.task_id + "'");
     auto q = db_->prepare("SELECT id, task, trial_index, attempt FROM trial WHERE session_id = ?1 AND status = 'running' ORDER BY id");
     HERITAGE_TRY(q);
     q->bind(1, session_id_);
