@@ -76,9 +76,11 @@ glm::vec3 reference_probe(const MaterialShading& shading, const LightSetup& ligh
     if (glaze)
       return brdf::shade_cook_torrance(in.n, in.v, in.l, brdf::glazed(*ct, *glaze, g),
                                        brdf::glazed_albedo(ct->albedo * in.shade, *glaze, g), light.color,
-                                       light.ambient, light.env_sky, light.env_ground);
-    return brdf::shade_cook_torrance(in.n, in.v, in.l, *ct, ct->albedo * in.shade, light.color, light.ambient,
-                                     light.env_sky, light.env_ground);
+                                       light.env_sky, light.env_ground);
+    // Folded once, as set_material_uniforms does for the plain variant.
+    return brdf::shade_cook_torrance(in.n, in.v, in.l,
+                                     brdf::cook_torrance_terms(*ct, light.color, light.env_sky, light.env_ground),
+                                     glm::vec3(in.shade));
   }
   if (const auto* kk = std::get_if<brdf::KajiyaKay>(&shading)) {
     const glm::vec3 t = brdf::thread_tangent(in.n, in.tangent, brdf::decode_thread_tangent(in.code));

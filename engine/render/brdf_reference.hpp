@@ -24,6 +24,10 @@ struct CookTorrance {
   glm::vec3 albedo{0.8f};       // linear RGB body colour
   glm::vec3 f0{0.04f};          // reflectance at normal incidence (glaze: 0.04)
   float perceptual_roughness = 0.2f;  // r; alpha = r^2
+  // Ambient fill as a share of the light colour, on the body colour: the
+  // rule Kajiya-Kay's and Blinn-Phong's k_a follow, so the ablation compares
+  // BRDFs under the same light and the same ambient.
+  float k_a = 0.09f;
 };
 
 struct KajiyaKay {
@@ -193,32 +197,63 @@ inline glm::vec3 schlick_fresnel(const glm::vec3& f0, float v_dot_h) {
   return f0 + (glm::vec3(1.0f) - f0) * pow5(1.0f - v_dot_h);
 }
 
-inline glm::vec3 environment(const glm::vec3& r, const glm::vec3& sky, const glm::vec3& ground) {
-  return glm::mix(ground, sky, saturate(0.5f + r.y));
+// Eq. (1)'s constants for one material under one light, folded once on the
+// CPU (the shader's u_ct_* uniforms; a GLAZE_MAP variant folds them per pixel
+// with the same function): what a pixel needs and no more. The environment's
+// two colours carry the mirror's weight 1 - min(r, 1), with which roughness
+// blurs the reflection away (see shade_cook_torrance).
+struct CookTorranceTerms {
+  glm::vec3 diffuse;     // light colour x albedo: the Lambertian lobe (times (1 - F) n.l) and ambient (times k_a)
+  float k_a;
+  glm::vec3 specular;    // light colour: the GGX lobe's scale (times pi D V F n.l)
+  glm::vec3 f0;
+  glm::vec3 env_ground;  // the environment below the horizon, times the mirror's weight
+  glm::vec3 env_slope;   // (sky - ground), times the same weight
+  float alpha;           // GGX alpha = r^2, r floored at kMinPerceptualRoughness
+};
+
+inline CookTorranceTerms cook_torrance_terms(const glm::vec3& albedo, const glm::vec3& f0, float perceptual_roughness,
+                                             float k_a, const glm::vec3& light_color, const glm::vec3& env_sky,
+                                             const glm::vec3& env_ground) {
+  const float r = std::max(perceptual_roughness, kMinPerceptualRoughness);
+  const float mirror = 1.0f - std::min(r, 1.0f);
+  return {light_color * albedo, k_a, light_color, f0, env_ground * mirror, (env_sky - env_ground) * mirror, r * r};
 }
 
-// light_color: the radiance a white Lambertian surface facing the light reflects.
+inline CookTorranceTerms cook_torrance_terms(const CookTorrance& m, const glm::vec3& light_color,
+                                             const glm::vec3& env_sky, const glm::vec3& env_ground) {
+  return cook_torrance_terms(m.albedo, m.f0, m.perceptual_roughness, m.k_a, light_color, env_sky, env_ground);
+}
+
+// albedo_scale multiplies the body colour folded into k (the albedo map);
+// n, v, l are unit vectors, l towards the light.
 inline glm::vec3 shade_cook_torrance(const glm::vec3& n, const glm::vec3& v, const glm::vec3& l,
-                                     const CookTorrance& m, const glm::vec3& albedo,
-                                     const glm::vec3& light_color, const glm::vec3& ambient,
-                                     const glm::vec3& env_sky = glm::vec3(0.0f),
-                                     const glm::vec3& env_ground = glm::vec3(0.0f)) {
-  const float r = std::max(m.perceptual_roughness, kMinPerceptualRoughness);
-  const glm::vec3 reflection = schlick_fresnel(m.f0, saturate(glm::dot(n, v))) *
-                               environment(glm::reflect(-v, n), env_sky, env_ground) * (1.0f - std::min(r, 1.0f));
+                                     const CookTorranceTerms& k, const glm::vec3& albedo_scale) {
   const float n_dot_l_raw = glm::dot(n, l);
   const glm::vec3 h = safe_normalize(l + v, n);
-  const float n_dot_v = std::abs(glm::dot(n, v)) + kMinNDotV;
+  const float n_dot_v_raw = glm::dot(n, v);
+  const float n_dot_v = std::abs(n_dot_v_raw) + kMinNDotV;
   const float n_dot_l = saturate(n_dot_l_raw);
   const float n_dot_h = saturate(glm::dot(n, h));
   const float v_dot_h = saturate(glm::dot(v, h));
-  const float alpha = r * r;
-  const float d = ggx_distribution(alpha, n_dot_h, n, h);
-  const float vis = smith_ggx_correlated_visibility(alpha, n_dot_v, n_dot_l);
-  const glm::vec3 f = schlick_fresnel(m.f0, v_dot_h);
-  const glm::vec3 specular = d * vis * f;
-  const glm::vec3 diffuse = (glm::vec3(1.0f) - f) * albedo * (1.0f / kPi);
-  return (diffuse + specular) * (kPi * light_color) * n_dot_l + ambient * albedo + reflection;
+  const float d = ggx_distribution(k.alpha, n_dot_h, n, h);
+  const float vis = smith_ggx_correlated_visibility(k.alpha, n_dot_v, n_dot_l);
+  const glm::vec3 f = schlick_fresnel(k.f0, v_dot_h);
+  const glm::vec3 reflection = schlick_fresnel(k.f0, saturate(n_dot_v_raw)) *
+                               (k.env_ground + k.env_slope * saturate(0.5f + glm::reflect(-v, n).y));
+  return k.diffuse * albedo_scale * ((glm::vec3(1.0f) - f) * n_dot_l + k.k_a) +
+         k.specular * (kPi * d * vis * n_dot_l) * f + reflection;
+}
+
+// light_color: the radiance a white Lambertian surface facing the light
+// reflects; albedo: the body colour (the material's times any map).
+inline glm::vec3 shade_cook_torrance(const glm::vec3& n, const glm::vec3& v, const glm::vec3& l,
+                                     const CookTorrance& m, const glm::vec3& albedo,
+                                     const glm::vec3& light_color, const glm::vec3& env_sky = glm::vec3(0.0f),
+                                     const glm::vec3& env_ground = glm::vec3(0.0f)) {
+  CookTorrance body = m;
+  body.albedo = albedo;
+  return shade_cook_torrance(n, v, l, cook_torrance_terms(body, light_color, env_sky, env_ground), glm::vec3(1.0f));
 }
 
 // The Cook-Torrance parameters under coverage g of the glaze (the albedo goes
@@ -231,14 +266,14 @@ inline CookTorrance glazed(const CookTorrance& body, const GlazeLayer& glaze, fl
 }
 
 // An upper bound on shade_cook_torrance over all unit n, v, l: D <= 1/(pi alpha^2),
-// V n.l <= 0.5/alpha (the sqrt is >= alpha), F <= 1, plus diffuse and ambient
-// (light_max is the light's radiance scale, see shade_cook_torrance).
-inline float cook_torrance_bound(const CookTorrance& m, float albedo_max, float light_max, float ambient_max,
+// V n.l <= 0.5/alpha (the sqrt is >= alpha), F <= 1, plus diffuse, ambient
+// and the environment's mirror image (light_max: the light's radiance scale).
+inline float cook_torrance_bound(const CookTorrance& m, float albedo_max, float light_max,
                                  float environment_max = 0.0f) {
   const float r = std::max(m.perceptual_roughness, kMinPerceptualRoughness);
   const float alpha = r * r;
   const float spec = (1.0f / (kPi * alpha * alpha)) * (0.5f / alpha);
-  return (albedo_max / kPi + spec) * kPi * light_max + ambient_max * albedo_max + environment_max;
+  return (albedo_max * (1.0f + m.k_a) + kPi * spec) * light_max + environment_max;
 }
 
 // --- Kajiya-Kay, Eq. (2) ----------------------------------------------------

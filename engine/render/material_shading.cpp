@@ -37,7 +37,7 @@ Common common_of(const MaterialShading& s) {
     // A glaze's highlight is white with strength near f0 at normal incidence,
     // scaled up because Blinn-Phong has no Fresnel rise.
     const float ks = std::clamp(4.0f * std::max({ct->f0.r, ct->f0.g, ct->f0.b}), 0.05f, 1.0f);
-    return {ct->albedo, glm::vec3(1.0f), 0.05f, 0.9f, ks, shininess_from_roughness(ct->perceptual_roughness)};
+    return {ct->albedo, glm::vec3(1.0f), ct->k_a, 0.9f, ks, shininess_from_roughness(ct->perceptual_roughness)};
   }
   if (const auto* kk = std::get_if<brdf::KajiyaKay>(&s))
     return {kk->color, kk->specular_color, kk->k_a, kk->k_d, kk->k_s, kk->p};
@@ -55,6 +55,7 @@ MaterialShading convert_shading(const MaterialShading& shading, ShadingModel tar
       brdf::CookTorrance ct;
       ct.albedo = c.color;
       ct.f0 = glm::vec3(0.04f);
+      ct.k_a = c.k_a;
       ct.perceptual_roughness = roughness_from_shininess(c.shininess);
       return ct;
     }
@@ -83,9 +84,20 @@ MaterialShading convert_shading(const MaterialShading& shading, ShadingModel tar
 void set_material_uniforms(const ShaderProgram& program, const MaterialShading& shading, const LightSetup& light) {
   CHECK(model_of(program.variant()) == model_of(shading));
   if (const auto* ct = std::get_if<brdf::CookTorrance>(&shading)) {
-    program.set("u_ct_albedo", ct->albedo);
     program.set("u_ct_f0", ct->f0);
-    program.set("u_ct_roughness", ct->perceptual_roughness);
+    program.set("u_ct_ka", ct->k_a);
+    if (program.variant().has(ShaderVariant::kGlazeMap)) {
+      // Folded per pixel, under the glaze's coverage.
+      program.set("u_ct_albedo", ct->albedo);
+      program.set("u_ct_roughness", ct->perceptual_roughness);
+    } else {
+      const brdf::CookTorranceTerms terms = brdf::cook_torrance_terms(*ct, light.color, light.env_sky, light.env_ground);
+      program.set("u_ct_diffuse", terms.diffuse);
+      program.set("u_ct_specular", terms.specular);
+      program.set("u_ct_env_ground", terms.env_ground);
+      program.set("u_ct_env_slope", terms.env_slope);
+      program.set("u_ct_alpha", terms.alpha);
+    }
   } else if (const auto* kk = std::get_if<brdf::KajiyaKay>(&shading)) {
     const brdf::KajiyaKayTerms terms = brdf::kajiya_kay_terms(*kk, light.color);
     program.set("u_kk_ambient", terms.ambient);
@@ -140,7 +152,6 @@ void set_glaze_uniforms(const ShaderProgram& program, const brdf::GlazeLayer& gl
 void set_light_uniforms(const ShaderProgram& program, const LightSetup& light) {
   program.set("u_light_direction_world", light.direction_world);
   program.set("u_light_color", light.color);
-  program.set("u_ambient_color", light.ambient);
   program.set("u_env_sky", light.env_sky);
   program.set("u_env_ground", light.env_ground);
 }

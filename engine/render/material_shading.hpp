@@ -22,11 +22,11 @@ ShadingModel model_of(const MaterialShading& shading);
 // already matches.
 MaterialShading convert_shading(const MaterialShading& shading, ShadingModel target);
 
-// One directional light and the ambient term.
+// One directional light and the environment the glazes mirror. Every model's
+// ambient is its material's k_a times this light's colour.
 struct LightSetup {
   glm::vec3 direction_world{0.0f, 0.0f, 1.0f};  // unit, towards the light
   glm::vec3 color{1.0f};                        // linear RGB radiance scale
-  glm::vec3 ambient{0.0f};                      // linear RGB (Cook-Torrance's ambient)
   glm::vec3 env_sky{0.0f};                      // linear RGB, reflected by glazes from above
   glm::vec3 env_ground{0.0f};                   // linear RGB, reflected from below
 };
@@ -40,8 +40,9 @@ brdf::GlazeLayer glaze_layer_from(const brdf::CookTorrance& glaze_material, floa
 void set_glaze_uniforms(const ShaderProgram& program, const brdf::GlazeLayer& glaze);
 
 // Sets the u_ct_*/u_kk_*/u_bp_* uniforms; CHECKs that the program's model
-// matches. Kajiya-Kay's uniforms fold in the light's colour (brdf::kajiya_kay_terms),
-// so they must be set again when the light changes.
+// matches. Kajiya-Kay's and (without a glaze map) Cook-Torrance's uniforms
+// fold in the light's colour and environment (brdf::kajiya_kay_terms,
+// brdf::cook_torrance_terms), so they must be set again when the light changes.
 void set_material_uniforms(const ShaderProgram& program, const MaterialShading& shading, const LightSetup& light);
 void set_light_uniforms(const ShaderProgram& program, const LightSetup& light);
 

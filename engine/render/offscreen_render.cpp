@@ -44,7 +44,6 @@ OrbitCameraAndLight resolve_view(const RenderScene& scene, const RenderRequest& 
   // Below 1 so white porcelain's diffuse stays under clipping and the glaze's
   // highlight still stands out from it.
   out.light.color = glm::vec3(0.80f, 0.78f, 0.74f);
-  out.light.ambient = glm::vec3(0.07f, 0.075f, 0.085f);
   // A bright studio ceiling and a dark floor for the glaze to mirror.
   out.light.env_sky = glm::vec3(1.6f, 1.65f, 1.75f);
   out.light.env_ground = glm::vec3(0.03f, 0.025f, 0.02f);

@@ -21,6 +21,12 @@ const float MIN_POW_BASE = 1e-30;
 // (crossing threads) the direction becomes the frame's tangent, not zero.
 const float THREAD_DIR_FALLBACK = 1e-6;
 
+// The scene's light colour and environment (set_light_uniforms); the
+// direction lives in each stage.
+uniform vec3 u_light_color;  // linear RGB radiance scale
+uniform vec3 u_env_sky;      // linear RGB, the environment above the horizon
+uniform vec3 u_env_ground;   // linear RGB, below it
+
 #ifdef GLAZE_MAP
 // The glaze layer shared by both models that take it (brdf::GlazeLayer).
 uniform vec3 u_glaze_color;                    // linear RGB of a full layer

@@ -7,10 +7,6 @@ uniform sampler2D u_probe_v;     // xyz: towards the viewer
 uniform sampler2D u_probe_l;     // xyz: towards the light
 uniform sampler2D u_probe_t;     // xyz: geometric tangent
 uniform sampler2D u_probe_code;  // xy: thread-map code (cos 2t, sin 2t); z: thread shade; w: glaze thickness [m]
-uniform vec3 u_light_color;
-uniform vec3 u_ambient_color;
-uniform vec3 u_env_sky;     // linear RGB, the environment above the horizon
-uniform vec3 u_env_ground;  // linear RGB, below it
 
 layout(location = 0) out vec4 o_color;
 
@@ -26,8 +22,7 @@ void main() {
   glaze = glaze_coverage(code.w);
 #endif
 #if defined(COOK_TORRANCE)
-  vec3 radiance = shade_cook_torrance_material(n, v, l, vec3(code.z), glaze, u_light_color, u_ambient_color, u_env_sky,
-                                               u_env_ground);
+  vec3 radiance = shade_cook_torrance_material(n, v, l, vec3(code.z), glaze);
 #elif defined(KAJIYA_KAY)
   vec3 t = thread_tangent(n, tg, decode_thread_tangent(code.xy));
   vec3 radiance = shade_kajiya_kay(n, v, l, t, code.z);

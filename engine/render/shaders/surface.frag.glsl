@@ -1,7 +1,7 @@
 // Surface fragment stage: one shading model per variant (COOK_TORRANCE,
 // KAJIYA_KAY or BLINN_PHONG), optional albedo and thread maps.
 
-in vec3 v_position_world;
+in vec3 v_to_camera_world;  // [m], see surface.vert.glsl
 in vec3 v_normal_world;
 in vec3 v_tangent_world;
 in vec2 v_uv;
@@ -9,12 +9,7 @@ in vec2 v_uv;
 in vec3 v_thread_tangent_world;
 #endif
 
-uniform vec3 u_camera_position_world;  // [m]
 uniform vec3 u_light_direction_world;  // unit, towards the light
-uniform vec3 u_light_color;            // linear RGB radiance scale
-uniform vec3 u_ambient_color;          // linear RGB, Cook-Torrance's ambient
-uniform vec3 u_env_sky;     // linear RGB, the environment above the horizon
-uniform vec3 u_env_ground;  // linear RGB, below it
 #ifdef ALBEDO_MAP
 uniform sampler2D u_albedo_map;        // sRGB texture, sampled linear
 #endif
@@ -31,7 +26,7 @@ layout(location = 0) out vec4 o_color;
 void main() {
   vec3 n = safe_normalize(v_normal_world, vec3(0.0, 0.0, 1.0));
   if (!gl_FrontFacing) n = -n;  // fabric and the vase's mouth are seen from both sides
-  vec3 v = safe_normalize(u_camera_position_world - v_position_world, n);
+  vec3 v = safe_normalize(v_to_camera_world, n);
   vec3 l = u_light_direction_world;
   vec3 albedo = vec3(1.0);
 #ifdef ALBEDO_MAP
@@ -52,8 +47,7 @@ void main() {
   glaze = glaze_coverage(texture(u_glaze_map, vec2(-v_uv.x, v_uv.y)).r);
 #endif
 #if defined(COOK_TORRANCE)
-  vec3 radiance = shade_cook_torrance_material(n, v, l, albedo * thread_shade, glaze, u_light_color, u_ambient_color,
-                                               u_env_sky, u_env_ground);
+  vec3 radiance = shade_cook_torrance_material(n, v, l, albedo * thread_shade, glaze);
 #elif defined(KAJIYA_KAY)
   vec3 t = thread_tangent_in_frame(n, v_thread_tangent_world, thread_dir);
   vec3 radiance = shade_kajiya_kay(n, v, l, t, thread_shade);

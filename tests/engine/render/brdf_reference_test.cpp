@@ -53,24 +53,24 @@ TEST_F(BrdfReferenceTest, CookTorranceFiniteAndBoundedEverywhere) {
   std::mt19937 rng(7);
   std::normal_distribution<float> g(0.0f, 1.0f);
   auto unit = [&] { return glm::normalize(glm::vec3(g(rng), g(rng), g(rng))); };
-  const glm::vec3 light(1.0f), ambient(0.03f);
+  const glm::vec3 light(1.0f), sky(1.6f, 1.65f, 1.75f), ground(0.03f);
   for (float r : {0.0f, 0.045f, 0.3f, 1.0f}) {
     brdf::CookTorrance m;
     m.perceptual_roughness = r;
     m.albedo = glm::vec3(0.9f);
-    const float bound = brdf::cook_torrance_bound(m, 0.9f, 1.0f, 0.03f);
+    const float bound = brdf::cook_torrance_bound(m, 0.9f, 1.0f, 1.75f);
     for (int i = 0; i < 20000; ++i) {
       const glm::vec3 n = unit(), v = unit(), l = unit();
-      const glm::vec3 c = brdf::shade_cook_torrance(n, v, l, m, m.albedo, light, ambient);
+      const glm::vec3 c = brdf::shade_cook_torrance(n, v, l, m, m.albedo, light, sky, ground);
       ASSERT_TRUE(finite(c)) << "r " << r;
       ASSERT_LE(std::max({c.r, c.g, c.b}), bound * (1.0f + 1e-5f)) << "r " << r;
       ASSERT_GE(std::min({c.r, c.g, c.b}), 0.0f);
     }
     // Degenerate: l = -v (no half vector), grazing view, exactly normal light.
     const glm::vec3 n(0.0f, 0.0f, 1.0f);
-    EXPECT_TRUE(finite(brdf::shade_cook_torrance(n, glm::vec3(1, 0, 0), glm::vec3(-1, 0, 0), m, m.albedo, light, ambient)));
-    EXPECT_TRUE(finite(brdf::shade_cook_torrance(n, glm::vec3(0, 1, 0), n, m, m.albedo, light, ambient)));
-    EXPECT_TRUE(finite(brdf::shade_cook_torrance(n, n, n, m, m.albedo, light, ambient)));
+    EXPECT_TRUE(finite(brdf::shade_cook_torrance(n, glm::vec3(1, 0, 0), glm::vec3(-1, 0, 0), m, m.albedo, light, sky, ground)));
+    EXPECT_TRUE(finite(brdf::shade_cook_torrance(n, glm::vec3(0, 1, 0), n, m, m.albedo, light, sky, ground)));
+    EXPECT_TRUE(finite(brdf::shade_cook_torrance(n, n, n, m, m.albedo, light, sky, ground)));
   }
 }
 

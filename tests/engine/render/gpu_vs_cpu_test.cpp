@@ -131,7 +131,6 @@ float bound_of(const MaterialShading& m, const LightSetup& light, const brdf::Gl
   const float lmax = std::max({light.color.r, light.color.g, light.color.b});
   if (const auto* ct = std::get_if<brdf::CookTorrance>(&m))
     return brdf::cook_torrance_bound(*ct, std::max({ct->albedo.r, ct->albedo.g, ct->albedo.b}), lmax,
-                                     std::max({light.ambient.r, light.ambient.g, light.ambient.b}),
                                      std::max({light.env_sky.r, light.env_sky.g, light.env_sky.b,
                                                light.env_ground.r, light.env_ground.g, light.env_ground.b}));
   if (const auto* kk = std::get_if<brdf::KajiyaKay>(&m)) {
@@ -184,7 +183,6 @@ std::vector<std::pair<std::string, MaterialShading>> glazed_and_bare(
 LightSetup test_light() {
   LightSetup light;
   light.color = glm::vec3(1.0f, 0.95f, 0.9f);
-  light.ambient = glm::vec3(0.03f);
   light.env_sky = glm::vec3(1.5f, 1.6f, 1.7f);
   light.env_ground = glm::vec3(0.05f);
   return light;
