@@ -324,14 +324,34 @@ inline float kajiya_kay_intensity(float k_a, float k_d, float k_s, float p, floa
 
 // --- Blinn-Phong (ablation baseline) ----------------------------------------
 
-inline glm::vec3 shade_blinn_phong(const glm::vec3& n, const glm::vec3& v, const glm::vec3& l, const BlinnPhong& m,
-                                   const glm::vec3& albedo, const glm::vec3& light_color) {
+// The constants folded once on the CPU (the shader's u_bp_* uniforms; a
+// GLAZE_MAP variant folds them per pixel with the same function).
+struct BlinnPhongTerms {
+  glm::vec3 diffuse;   // light colour x colour: ambient (times k_a) and diffuse (times k_d n.l)
+  float k_a;
+  float k_d;
+  glm::vec3 specular;  // light colour x highlight colour x k_s
+  float shininess;     // s floored at 1, so a zero base of pow() stays defined
+};
+
+inline BlinnPhongTerms blinn_phong_terms(const BlinnPhong& m, const glm::vec3& light_color) {
+  return {light_color * m.color, m.k_a, m.k_d, light_color * m.specular_color * m.k_s, std::max(m.shininess, 1.0f)};
+}
+
+// albedo_scale multiplies the colour folded into k (the albedo map).
+inline glm::vec3 shade_blinn_phong(const glm::vec3& n, const glm::vec3& v, const glm::vec3& l,
+                                   const BlinnPhongTerms& k, const glm::vec3& albedo_scale) {
   const float n_dot_l_raw = glm::dot(n, l);
   const glm::vec3 h = safe_normalize(l + v, n);
   const float n_dot_l = saturate(n_dot_l_raw);
   const float n_dot_h = saturate(glm::dot(n, h));
-  const float specular = std::pow(n_dot_h, std::max(m.shininess, 1.0f)) * terminator(n_dot_l_raw);
-  return light_color * (m.color * albedo * (m.k_a + m.k_d * n_dot_l) + m.specular_color * (m.k_s * specular));
+  const float specular = std::pow(n_dot_h, k.shininess) * terminator(n_dot_l_raw);
+  return k.diffuse * albedo_scale * (k.k_a + k.k_d * n_dot_l) + k.specular * specular;
+}
+
+inline glm::vec3 shade_blinn_phong(const glm::vec3& n, const glm::vec3& v, const glm::vec3& l, const BlinnPhong& m,
+                                   const glm::vec3& albedo, const glm::vec3& light_color) {
+  return shade_blinn_phong(n, v, l, blinn_phong_terms(m, light_color), albedo);
 }
 
 // The Blinn-Phong parameters under coverage g of the glaze for a texel of

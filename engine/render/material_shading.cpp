@@ -106,12 +106,20 @@ void set_material_uniforms(const ShaderProgram& program, const MaterialShading& 
     program.set("u_kk_half_p", terms.half_p);
   } else {
     const auto& bp = std::get<brdf::BlinnPhong>(shading);
-    program.set("u_bp_color", bp.color);
-    program.set("u_bp_specular_color", bp.specular_color);
     program.set("u_bp_ka", bp.k_a);
     program.set("u_bp_kd", bp.k_d);
-    program.set("u_bp_ks", bp.k_s);
-    program.set("u_bp_shininess", bp.shininess);
+    if (program.variant().has(ShaderVariant::kGlazeMap)) {
+      // Folded per pixel, under the glaze's coverage.
+      program.set("u_bp_color", bp.color);
+      program.set("u_bp_specular_color", bp.specular_color);
+      program.set("u_bp_ks", bp.k_s);
+      program.set("u_bp_shininess", bp.shininess);
+    } else {
+      const brdf::BlinnPhongTerms terms = brdf::blinn_phong_terms(bp, light.color);
+      program.set("u_bp_diffuse", terms.diffuse);
+      program.set("u_bp_specular", terms.specular);
+      program.set("u_bp_shininess", terms.shininess);
+    }
   }
 }
 

@@ -40,9 +40,10 @@ brdf::GlazeLayer glaze_layer_from(const brdf::CookTorrance& glaze_material, floa
 void set_glaze_uniforms(const ShaderProgram& program, const brdf::GlazeLayer& glaze);
 
 // Sets the u_ct_*/u_kk_*/u_bp_* uniforms; CHECKs that the program's model
-// matches. Kajiya-Kay's and (without a glaze map) Cook-Torrance's uniforms
-// fold in the light's colour and environment (brdf::kajiya_kay_terms,
-// brdf::cook_torrance_terms), so they must be set again when the light changes.
+// matches. Each model's uniforms fold in the light's colour (and
+// Cook-Torrance's the environment): brdf::kajiya_kay_terms, and without a
+// glaze map brdf::cook_torrance_terms and brdf::blinn_phong_terms. They must
+// be set again when the light changes.
 void set_material_uniforms(const ShaderProgram& program, const MaterialShading& shading, const LightSetup& light);
 void set_light_uniforms(const ShaderProgram& program, const LightSetup& light);
 

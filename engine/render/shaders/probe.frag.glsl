@@ -27,7 +27,7 @@ void main() {
   vec3 t = thread_tangent(n, tg, decode_thread_tangent(code.xy));
   vec3 radiance = shade_kajiya_kay(n, v, l, t, code.z);
 #else
-  vec3 radiance = shade_blinn_phong_material(n, v, l, vec3(code.z), glaze, u_light_color);
+  vec3 radiance = shade_blinn_phong_material(n, v, l, vec3(code.z), glaze);
 #endif
   o_color = encode_output(radiance);
 }

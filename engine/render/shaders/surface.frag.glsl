@@ -52,7 +52,7 @@ void main() {
   vec3 t = thread_tangent_in_frame(n, v_thread_tangent_world, thread_dir);
   vec3 radiance = shade_kajiya_kay(n, v, l, t, thread_shade);
 #else
-  vec3 radiance = shade_blinn_phong_material(n, v, l, albedo * thread_shade, glaze, u_light_color);
+  vec3 radiance = shade_blinn_phong_material(n, v, l, albedo * thread_shade, glaze);
 #endif
   o_color = encode_output(radiance);
 }
