@@ -113,6 +113,43 @@ void BM_ShaderFrameTime(benchmark::State& state) {
                  (bench::bench_context().is_software() ? " (llvmpipe: CPU)" : ""));
 }
 
+// The same comparison with the models alternating in blocks of 20 frames
+// instead of frame by frame: a check that the per-frame interleaving (a
+// program switch before every frame) does not bias the ratio.
+void BM_ShaderFrameTimeBlocks(benchmark::State& state) {
+  bench::bench_context().make_current();
+  const auto model = static_cast<ShadingModel>(state.range(0));
+  const int w = static_cast<int>(state.range(1)), h = w * 3 / 4;
+  Setup subject = make(model, w, h, ThreadMapFormat::rgba8);
+  Setup baseline = make(ShadingModel::blinn_phong, w, h, ThreadMapFormat::rgba8);
+  OffscreenTarget target(w, h, ColorFormat::rgba8);
+  for (int i = 0; i < 3; ++i) {
+    frame_cost(subject, target);
+    frame_cost(baseline, target);
+  }
+  constexpr int kBlockFrames = 20;
+  double subject_ms = 0, baseline_ms = 0;
+  for (auto _ : state) {
+    for (int i = 0; i < kBlockFrames; ++i) subject_ms += frame_cost(subject, target).wall_ms;
+    state.PauseTiming();
+    for (int i = 0; i < kBlockFrames; ++i) baseline_ms += frame_cost(baseline, target).wall_ms;
+    state.ResumeTiming();
+  }
+  const double frames = static_cast<double>(state.iterations()) * kBlockFrames;
+  state.counters["frame_ms"] = subject_ms / frames;
+  state.counters["blinn_phong_ms"] = baseline_ms / frames;
+  state.counters["ratio_vs_blinn_phong"] = subject_ms / baseline_ms;
+  state.SetLabel(std::string(to_string(model)) + " rgba8, blocks of 20" +
+                 (bench::bench_context().is_software() ? " (llvmpipe: CPU)" : ""));
+}
+
+BENCHMARK(BM_ShaderFrameTimeBlocks)
+    ->ArgsProduct({{static_cast<int>(ShadingModel::kajiya_kay), static_cast<int>(ShadingModel::cook_torrance),
+                    static_cast<int>(ShadingModel::blinn_phong)},
+                   {960}})
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(1.0);
+
 BENCHMARK(BM_ShaderFrameTime)
     ->ArgsProduct({{static_cast<int>(ShadingModel::kajiya_kay), static_cast<int>(ShadingModel::cook_torrance),
                     static_cast<int>(ShadingModel::blinn_phong)},
