@@ -18,17 +18,12 @@
 namespace heritage::study {
 namespace {
 
-class SessionTest : public testing::HeritageTest {
+class SessionTest : public testing::StudyDbTest {
  protected:
   void make(const std::function<void(nlohmann::json&)>& change = {}) {
     auto j = testing::small_protocol_json();
     if (change) change(j);
-    protocol_ = testing::load_or_die(testing::write_protocol(scratch() / "p", j));
-    db_path_ = scratch() / "s.db";
-    ASSERT_TRUE(testing::create_test_study(db_path_, protocol_).ok());
-    auto db = store::open_study(db_path_);
-    ASSERT_TRUE(db.ok()) << db.error().message();
-    db_.emplace(std::move(*db));
+    make_study(j);
   }
   store::Database& db() { return *db_; }
   Session enroll_one(char gender = 'F', std::optional<std::string> code = std::nullopt) {
@@ -36,15 +31,7 @@ class SessionTest : public testing::HeritageTest {
     r.gender = gender;
     r.age_years = 25;
     r.code = code;
-    auto s = Session::enroll(db(), protocol_, r, {common::virtual_utc(1), "test", seeded_code_source(5)});
-    EXPECT_TRUE(s.ok()) << s.error().message();
-    return std::move(s).value();
-  }
-  std::int64_t count(const std::string& sql) {
-    auto q = db().prepare(sql);
-    EXPECT_TRUE(q.ok()) << sql;
-    EXPECT_TRUE(*q->step());
-    return q->column_int(0);
+    return enroll_request(r);
   }
   std::string text(const std::string& sql) {
     auto q = db().prepare(sql);
@@ -57,9 +44,6 @@ class SessionTest : public testing::HeritageTest {
     ASSERT_TRUE(v.ok());
     EXPECT_TRUE(v->ok()) << v->problem;
   }
-  Protocol protocol_;
-  std::filesystem::path db_path_;
-  std::optional<store::Database> db_;
 };
 
 TEST_F(SessionTest, FullFlowCommitsTrialsEventsTelemetryAndQuestionnaires) {

@@ -90,6 +90,10 @@ class StudyDbTest : public HeritageTest {
     study::EnrollRequest r;
     r.gender = gender;
     r.age_years = age_years;
+    return enroll_request(r, seed);
+  }
+  // Enrolls r (a code of its own, say) with codes drawn from `seed`.
+  study::Session enroll_request(const study::EnrollRequest& r, int seed = 5) {
     auto s = study::Session::enroll(*db_, protocol_, r,
                                     {common::virtual_utc(1), "test", study::seeded_code_source(static_cast<std::uint64_t>(seed))});
     EXPECT_TRUE(s.ok()) << s.error().message();
