@@ -15,8 +15,10 @@ uniform float u_glaze_roughness;  // a full glaze layer's perceptual roughness
 #else
 // Everything that depends only on the material, the light and the
 // environment is folded on the CPU (brdf::cook_torrance_terms), so a pixel
-// reads only what it needs: on llvmpipe every uniform component a fragment
-// reads costs it a bounds-checked gather (bench/render/shader_cost_bench).
+// reads only what it needs and computes nothing twice. (llvmpipe, the CI's
+// rasterizer, fetches each uniform component a fragment reads with a
+// bounds-checked gather, 8 scalar loads per 8 pixels: on the silk patch each
+// component cost about 1 % of the frame.)
 uniform vec3 u_ct_diffuse;     // light colour x albedo
 uniform float u_ct_ka;         // ambient share of the light colour
 uniform vec3 u_ct_specular;    // light colour
