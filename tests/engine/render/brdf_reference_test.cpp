@@ -74,6 +74,56 @@ TEST_F(BrdfReferenceTest, CookTorranceFiniteAndBoundedEverywhere) {
   }
 }
 
+// Eq. (1) in textbook form, in double precision and independent of the
+// folded terms: the light times (Lambertian body through 1 - F, plus the
+// specular D F G / (4 n.l n.v) times pi, both times n.l, plus k_a on the
+// body), plus the environment's Fresnel-weighted mirror image blurred by
+// 1 - min(r, 1). GGX D, height-correlated Smith G, Schlick F.
+glm::dvec3 cook_torrance_textbook(const glm::dvec3& n, const glm::dvec3& v, const glm::dvec3& l,
+                                  const brdf::CookTorrance& m, const glm::dvec3& light, const glm::dvec3& sky,
+                                  const glm::dvec3& ground) {
+  const double pi = 3.14159265358979323846;
+  const double r = std::max(static_cast<double>(m.perceptual_roughness), 0.045), a = r * r, a2 = a * a;
+  const glm::dvec3 h = glm::normalize(l + v);
+  const double nl = glm::dot(n, l), nv = glm::dot(n, v), nh = glm::dot(n, h), vh = glm::dot(v, h);
+  const double d = a2 / (pi * std::pow(nh * nh * (a2 - 1.0) + 1.0, 2.0));
+  const double g = 2.0 * nl * nv / (nv * std::sqrt(a2 + (1.0 - a2) * nl * nl) + nl * std::sqrt(a2 + (1.0 - a2) * nv * nv));
+  const glm::dvec3 f0(m.f0), albedo(m.albedo);
+  const glm::dvec3 f = f0 + (1.0 - f0) * std::pow(1.0 - vh, 5.0);
+  const glm::dvec3 f_env = f0 + (1.0 - f0) * std::pow(1.0 - nv, 5.0);
+  const glm::dvec3 reflected = glm::reflect(-v, n);
+  const glm::dvec3 env = glm::mix(ground, sky, std::clamp(0.5 + reflected.y, 0.0, 1.0)) * (1.0 - std::min(r, 1.0));
+  const glm::dvec3 specular = d * f * g / (4.0 * nl * nv);
+  return light * ((albedo * (1.0 - f) + pi * specular) * nl + static_cast<double>(m.k_a) * albedo) + f_env * env;
+}
+
+TEST_F(BrdfReferenceTest, CookTorranceMatchesEquation1InTextbookForm) {
+  // Away from grazing (where the reference's n.v offset and the fp32 |n x h|
+  // form are meant to differ) the folded reference is Eq. (1) to fp32.
+  std::mt19937 rng(11);
+  std::normal_distribution<float> g(0.0f, 1.0f);
+  const glm::vec3 light(0.8f, 0.78f, 0.74f), sky(1.6f, 1.65f, 1.75f), ground(0.03f, 0.025f, 0.02f);
+  int checked = 0;
+  for (float r : {0.1f, 0.3f, 0.7f, 1.0f}) {
+    brdf::CookTorrance m;
+    m.perceptual_roughness = r;
+    m.albedo = glm::vec3(0.86f, 0.5f, 0.2f);
+    m.f0 = glm::vec3(0.04f, 0.05f, 0.5f);  // coloured, as a metal's would be: each channel on its own
+    m.k_a = 0.09f;
+    for (int i = 0; i < 5000; ++i) {
+      const glm::vec3 n = glm::normalize(glm::vec3(g(rng), g(rng), g(rng)));
+      const glm::vec3 v = glm::normalize(glm::vec3(g(rng), g(rng), g(rng)));
+      const glm::vec3 l = glm::normalize(glm::vec3(g(rng), g(rng), g(rng)));
+      if (glm::dot(n, v) < 0.2f || glm::dot(n, l) < 0.2f) continue;
+      const glm::vec3 got = brdf::shade_cook_torrance(n, v, l, m, m.albedo, light, sky, ground);
+      const glm::dvec3 want = cook_torrance_textbook(n, v, l, m, light, sky, ground);
+      for (int c = 0; c < 3; ++c) ASSERT_NEAR(got[c], want[c], 2e-4 * want[c] + 1e-6) << "r " << r << " channel " << c;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 1000);
+}
+
 TEST_F(BrdfReferenceTest, KajiyaKayMatchesEquation2AndItsBound) {
   // With the light above the terminator the shaded value is Eq. (2) exactly.
   brdf::KajiyaKay m;
