@@ -53,45 +53,25 @@ constexpr int kWidth = 480, kHeight = 320;
 
 void sleep_s(double s) { std::this_thread::sleep_for(std::chrono::duration<double>(s)); }
 
-std::string word_after(const std::string& text, const std::string& prefix) {
-  const auto at = text.find(prefix);
-  if (at == std::string::npos) return "";
-  const auto begin = at + prefix.size();
-  const auto end = text.find_first_of(" \t\n", begin);
-  return text.substr(begin, end == std::string::npos ? std::string::npos : end - begin);
-}
 
-class SessionConsole : public HeritageTest {
+class SessionConsole : public XSessionTest {
  protected:
   void SetUp() override {
-    HeritageTest::SetUp();
-    if (!have_program("xdotool") || !have_program("Xvfb")) GTEST_SKIP() << "xdotool or Xvfb not installed";
+    XSessionTest::SetUp();
+    if (set_up_failed()) return;
     // session-test with glazing always first; the device-loss test also
     // refuses the simulated device (the multimodal arm must use libHD).
     const bool device_test =
         std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()).find("Device") != std::string::npos;
-    std::ifstream in(source_dir() / "protocols/session-test.json");
-    auto j = nlohmann::ordered_json::parse(in);
-    j["id"] = "session-test-console";
-    j["design"]["within"][0]["order"] = "fixed";
-    if (device_test) j["haptics"]["allow_simulated_device"] = false;
-    for (auto& t : j["tasks"]) t["scene"] = (source_dir() / "protocols" / t["scene"].get<std::string>()).string();
-    protocol_path_ = scratch() / "session-test-console.json";
-    std::ofstream(protocol_path_) << j.dump(2);
-    db_ = scratch() / "study.db";
-    const auto init = run_command(heritage_bin().string() + " study init --protocol " + protocol_path_.string() +
-                                  " --db " + db_.string() + " 2>&1");
-    ASSERT_EQ(init.exit_code, 0) << init.output;
-    for (int i = 0; i < 2; ++i) {  // one block of the gender stratum: one of each arm
-      const auto e = run_command(heritage_bin().string() + " study enroll --gender F --db " + db_.string() + " 2>&1");
-      ASSERT_EQ(e.exit_code, 0) << e.output;
-      codes_[word_after(e.output, "arm: mode=")] = word_after(e.output, "participant ");
-    }
+    protocol_path_ = write_protocol_variant(source_dir() / "protocols/session-test.json", "session-test-console",
+                                            scratch() / "session-test-console.json", [&](auto& j) {
+                                              j["design"]["within"][0]["order"] = "fixed";
+                                              if (device_test) j["haptics"]["allow_simulated_device"] = false;
+                                            });
+    std::string failure;  // one block of the gender stratum: one of each arm
+    for (const auto& e : init_and_enroll(protocol_path_, db_, 2, failure)) codes_[e.arm] = e.code;
+    ASSERT_TRUE(failure.empty()) << failure;
     ASSERT_EQ(codes_.size(), 2u);
-    auto x = Xvfb::start();
-    ASSERT_TRUE(x.has_value()) << "could not start Xvfb";
-    x_.emplace(std::move(*x));
-    xdo_.emplace(x_->display());
   }
   void TearDown() override {
     for (const char* v : {"FAKE_HD_FAULT_FILE", "FAKE_HD_FAULT_MODE", "FAKE_HD_HAND_MM", "FAKE_HD_REPORT"}) ::unsetenv(v);
@@ -129,23 +109,6 @@ class SessionConsole : public HeritageTest {
     sleep_s(2.5);
   }
 
-  // The first column of the first row of a query on the study database.
-  template <typename T>
-  T query(const std::string& sql) {
-    auto db = study::store::open_study(db_, true);
-    EXPECT_TRUE(db.ok());
-    if (!db.ok()) return T{};
-    auto q = db->prepare(sql);
-    EXPECT_TRUE(q.ok()) << sql;
-    if (!q.ok()) return T{};
-    auto row = q->step();
-    EXPECT_TRUE(row.ok() && *row) << sql;
-    if (!row.ok() || !*row) return T{};
-    if constexpr (std::is_same_v<T, std::string>) return q->column_text(0);
-    else if constexpr (std::is_same_v<T, double>) return q->column_double(0);
-    else return q->column_int(0);
-  }
-  std::int64_t count(const std::string& sql) { return query<std::int64_t>(sql); }
   double real(const std::string& sql) { return query<double>(sql); }
   std::string text(const std::string& sql) { return query<std::string>(sql); }
 
@@ -159,10 +122,8 @@ class SessionConsole : public HeritageTest {
     EXPECT_EQ(again.output().find("participant window open"), std::string::npos) << "refused before any window";
   }
 
-  std::filesystem::path protocol_path_, db_;
+  std::filesystem::path protocol_path_;
   std::map<std::string, std::string> codes_;  // arm -> participant code
-  std::optional<Xvfb> x_;
-  std::optional<Xdo> xdo_;
   std::string console_;
 };
 

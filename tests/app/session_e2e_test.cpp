@@ -36,31 +36,21 @@ constexpr int kWidth = 640, kHeight = 400;
 void sleep_s(double s) { std::this_thread::sleep_for(std::chrono::duration<double>(s)); }
 
 
-class SessionAppE2E : public HeritageTest {
+class SessionAppE2E : public XSessionTest {
  protected:
   void SetUp() override {
-    HeritageTest::SetUp();
-    if (!have_program("xdotool") || !have_program("Xvfb")) GTEST_SKIP() << "xdotool or Xvfb not installed";
+    XSessionTest::SetUp();
+    if (set_up_failed()) return;
     protocol_path_ = source_dir() / "protocols/session-test.json";
     if (std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()).find("Device") != std::string::npos) {
       // The same protocol without the simulated device: the multimodal arm needs a real (or the fake) runtime.
-      std::ifstream in(protocol_path_);
-      auto j = nlohmann::ordered_json::parse(in);
-      j["id"] = "session-test-no-sim";
-      j["haptics"]["allow_simulated_device"] = false;
-      for (auto& t : j["tasks"]) t["scene"] = (source_dir() / "protocols" / t["scene"].get<std::string>()).string();
-      protocol_path_ = scratch() / "session-test-no-sim.json";
-      std::ofstream(protocol_path_) << j.dump(2);
+      protocol_path_ = write_protocol_variant(protocol_path_, "session-test-no-sim", scratch() / "session-test-no-sim.json",
+                                              [](auto& j) { j["haptics"]["allow_simulated_device"] = false; });
     }
-    db_ = scratch() / "study.db";
     // Two women: one block of the gender stratum, so one of each arm.
     std::string failure;
     enrolled_ = init_and_enroll(protocol_path_, db_, 2, failure);
     ASSERT_TRUE(failure.empty()) << failure;
-    auto x = Xvfb::start();
-    ASSERT_TRUE(x.has_value()) << "could not start Xvfb";
-    x_.emplace(std::move(*x));
-    xdo_.emplace(x_->display());
     auto protocol = study::load_protocol(protocol_path_);
     ASSERT_TRUE(protocol.ok()) << protocol.error().message();
     protocol_.emplace(std::move(protocol).value());
@@ -193,22 +183,8 @@ class SessionAppE2E : public HeritageTest {
     xdo_->tap("Return");
   }
 
-  std::int64_t count(const std::string& sql) {
-    auto db = study::store::open_study(db_, true);
-    EXPECT_TRUE(db.ok());
-    if (!db.ok()) return -1;
-    auto q = db->prepare(sql);
-    EXPECT_TRUE(q.ok()) << sql;
-    if (!q.ok()) return -1;
-    auto row = q->step();
-    EXPECT_TRUE(row.ok() && *row) << sql;
-    return q->column_int(0);
-  }
-
-  std::filesystem::path protocol_path_, db_;
+  std::filesystem::path protocol_path_;
   std::vector<EnrolledParticipant> enrolled_;
-  std::optional<Xvfb> x_;
-  std::optional<Xdo> xdo_;
   std::optional<study::Protocol> protocol_;
 };
 

@@ -29,33 +29,16 @@ namespace {
 void sleep_s(double s) { std::this_thread::sleep_for(std::chrono::duration<double>(s)); }
 
 
-class SessionPracticeE2E : public HeritageTest {
+class SessionPracticeE2E : public XSessionTest {
  protected:
   void SetUp() override {
-    HeritageTest::SetUp();
-    if (!have_program("xdotool") || !have_program("Xvfb")) GTEST_SKIP() << "xdotool or Xvfb not installed";
-    db_ = scratch() / "study.db";
+    XSessionTest::SetUp();
+    if (set_up_failed()) return;
     std::string failure;  // one block of the gender stratum: one of each arm
     for (const auto& e : init_and_enroll(source_dir() / "protocols/session-test-practice.json", db_, 2, failure))
       if (e.arm == "visual_only") code_ = e.code;
     ASSERT_TRUE(failure.empty()) << failure;
     ASSERT_FALSE(code_.empty());
-    auto x = Xvfb::start();
-    ASSERT_TRUE(x.has_value()) << "could not start Xvfb";
-    x_.emplace(std::move(*x));
-    xdo_.emplace(x_->display());
-  }
-
-  std::int64_t count(const std::string& sql) {
-    auto db = study::store::open_study(db_, true);
-    EXPECT_TRUE(db.ok());
-    if (!db.ok()) return -1;
-    auto q = db->prepare(sql);
-    EXPECT_TRUE(q.ok()) << sql;
-    if (!q.ok()) return -1;
-    auto row = q->step();
-    EXPECT_TRUE(row.ok() && *row) << sql;
-    return q->column_int(0);
   }
 
   // The instructions screen: Left/Right choose practice/start, Enter confirms.
@@ -66,10 +49,7 @@ class SessionPracticeE2E : public HeritageTest {
     xdo_->tap("Return");
   }
 
-  std::filesystem::path db_;
   std::string code_;
-  std::optional<Xvfb> x_;
-  std::optional<Xdo> xdo_;
 };
 
 TEST_F(SessionPracticeE2E, PracticeTakenForOneTaskAndDeclinedForTheOther) {

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
 
 namespace heritage::testing {
 
@@ -55,6 +56,28 @@ std::vector<EnrolledParticipant> init_and_enroll(const std::filesystem::path& pr
     out.push_back(std::move(p));
   }
   return out;
+}
+
+std::filesystem::path write_protocol_variant(const std::filesystem::path& source, const std::string& id,
+                                             const std::filesystem::path& out,
+                                             const std::function<void(nlohmann::ordered_json&)>& edit) {
+  std::ifstream in(source);
+  auto j = nlohmann::ordered_json::parse(in);
+  j["id"] = id;
+  for (auto& t : j["tasks"]) t["scene"] = (source.parent_path() / t["scene"].get<std::string>()).string();
+  if (edit) edit(j);
+  std::ofstream(out) << j.dump(2);
+  return out;
+}
+
+void XSessionTest::SetUp() {
+  HeritageTest::SetUp();
+  if (!have_program("xdotool") || !have_program("Xvfb")) GTEST_SKIP() << "xdotool or Xvfb not installed";
+  db_ = scratch() / "study.db";
+  auto x = Xvfb::start();
+  ASSERT_TRUE(x.has_value()) << "could not start Xvfb";
+  x_.emplace(std::move(*x));
+  xdo_.emplace(x_->display());
 }
 
 std::optional<Xvfb> Xvfb::start(int width_px, int height_px) {

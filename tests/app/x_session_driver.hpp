@@ -9,13 +9,19 @@
 #include <sys/types.h>
 
 #include <condition_variable>
+#include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <mutex>
 #include <optional>
 #include <string>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "study/store/study_store.hpp"
 #include "tests/support/fixture.hpp"
 
 namespace heritage::testing {
@@ -95,5 +101,43 @@ struct EnrolledParticipant {
 // output and the list is what was enrolled so far.
 std::vector<EnrolledParticipant> init_and_enroll(const std::filesystem::path& protocol,
                                                  const std::filesystem::path& db, int count, std::string& failure);
+
+// `source` (a protocol under protocols/) as protocol `id`, its scene paths
+// made absolute and `edit` applied, written to `out`; returns `out`.
+std::filesystem::path write_protocol_variant(const std::filesystem::path& source, const std::string& id,
+                                             const std::filesystem::path& out,
+                                             const std::function<void(nlohmann::ordered_json&)>& edit);
+
+// The fixture of the xdotool-driven suites: skips the test when xdotool or
+// Xvfb is missing, else starts a private Xvfb with xdotool on it, and reads
+// the study database at db_. A subclass's SetUp calls this one first and
+// returns when it skipped or failed.
+class XSessionTest : public HeritageTest {
+ protected:
+  void SetUp() override;
+  bool set_up_failed() const { return IsSkipped() || HasFatalFailure(); }
+
+  // The first column of the first row of a query on db_, read-only.
+  template <typename T>
+  T query(const std::string& sql) {
+    auto db = study::store::open_study(db_, true);
+    EXPECT_TRUE(db.ok());
+    if (!db.ok()) return T{};
+    auto q = db->prepare(sql);
+    EXPECT_TRUE(q.ok()) << sql;
+    if (!q.ok()) return T{};
+    auto row = q->step();
+    EXPECT_TRUE(row.ok() && *row) << sql;
+    if (!row.ok() || !*row) return T{};
+    if constexpr (std::is_same_v<T, std::string>) return q->column_text(0);
+    else if constexpr (std::is_same_v<T, double>) return q->column_double(0);
+    else return q->column_int(0);
+  }
+  std::int64_t count(const std::string& sql) { return query<std::int64_t>(sql); }
+
+  std::filesystem::path db_;
+  std::optional<Xvfb> x_;
+  std::optional<Xdo> xdo_;
+};
 
 }  // namespace heritage::testing

@@ -296,12 +296,11 @@ TEST_F(XrDisplayTest, NoRuntimeIsAOneLineError) {
 
 // `heritage session run` for the multimodal participant of a fresh
 // session-test study (the simulated Touch is allowed), in a private Xvfb.
-class XrSessionAppTest : public HeritageTest {
+class XrSessionAppTest : public XSessionTest {
  protected:
   void SetUp() override {
-    HeritageTest::SetUp();
-    if (!have_program("xdotool") || !have_program("Xvfb")) GTEST_SKIP() << "xdotool or Xvfb not installed";
-    db_ = scratch() / "study.db";
+    XSessionTest::SetUp();
+    if (set_up_failed()) return;
     // The first multimodal participant whose first task is the glazing (the
     // cheaper scene on llvmpipe); two blocks of two hold one.
     std::string failure;
@@ -309,10 +308,6 @@ class XrSessionAppTest : public HeritageTest {
       if (code_.empty() && e.arm == "multimodal" && e.order.rfind("ceramic", 0) == 0) code_ = e.code;
     ASSERT_TRUE(failure.empty()) << failure;
     ASSERT_FALSE(code_.empty());
-    auto x = Xvfb::start();
-    ASSERT_TRUE(x.has_value()) << "could not start Xvfb";
-    x_.emplace(std::move(*x));
-    xdo_.emplace(x_->display());
   }
 
   // Runs the participant's first trial for `seconds`, then the app closes its
@@ -340,25 +335,14 @@ class XrSessionAppTest : public HeritageTest {
   }
 
   std::int64_t flag_events(study::app::SessionFlag flag) {
-    auto db = study::store::open_study(db_, true);
-    EXPECT_TRUE(db.ok());
-    if (!db.ok()) return -1;
-    auto q = db->prepare("SELECT COUNT(*) FROM event WHERE kind = 'session_flag' AND json_extract(data_json, '$.index') = " +
-                         std::to_string(static_cast<int>(flag)));
-    EXPECT_TRUE(q.ok());
-    if (!q.ok()) return -1;
-    auto row = q->step();
-    EXPECT_TRUE(row.ok() && *row);
-    return q->column_int(0);
+    return count("SELECT COUNT(*) FROM event WHERE kind = 'session_flag' AND json_extract(data_json, '$.index') = " +
+                 std::to_string(static_cast<int>(flag)));
   }
 
   std::filesystem::path report_path() const { return scratch() / "fake-openxr-report.json"; }
   std::filesystem::path measure_path() const { return scratch() / "measure.json"; }
 
-  std::filesystem::path db_;
   std::string code_;
-  std::optional<Xvfb> x_;
-  std::optional<Xdo> xdo_;
 };
 
 using study::app::SessionFlag;
