@@ -24,12 +24,8 @@ for dv in tct_s error_rate_percent; do
   echo
 done
 echo "== heritage check-summary: can the seed's reported summaries produce its reported p-values?"
-seed_tables=../shared/reference/seed-tables.json
-if [[ -f "$seed_tables" ]]; then
-  "$heritage" check-summary "$seed_tables"
-else
-  echo "($seed_tables not found beside the repository; skipped)"
-fi
+seed_tables=protocols/paper-replication.reported.json   # the seed's reported summaries, carried by the project
+"$heritage" check-summary "$seed_tables"
 echo
 {
   echo "# Heritage demo: the seed study with 120 simulated participants"
@@ -44,13 +40,11 @@ echo
     echo
     for svg in out/*"$dv"*.svg; do [[ -f "$svg" ]] && echo "![$dv interaction plot]($(basename "$svg"))"; done
   done
-  if [[ -f "$seed_tables" ]]; then
-    echo
-    echo "## Consistency of the seed's reported p-values"
-    echo
-    echo '```'
-    "$heritage" check-summary "$seed_tables"
-    echo '```'
-  fi
+  echo
+  echo "## Consistency of the seed's reported p-values"
+  echo
+  echo '```'
+  "$heritage" check-summary "$seed_tables"
+  echo '```'
 } > out/report.md
 echo "wrote out/report.md (with the SVG interaction plots in out/)"

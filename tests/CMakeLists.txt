@@ -7,7 +7,6 @@ target_include_directories(heritage_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(heritage_test_support PUBLIC heritage_common GTest::gtest GTest::gtest_main heritage_warnings)
 target_compile_definitions(heritage_test_support PUBLIC
   HERITAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  HERITAGE_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
   HERITAGE_BINARY_DIR="${PROJECT_BINARY_DIR}")
 
 # heritage_add_test_suite(NAME SOURCES... LIBS...)

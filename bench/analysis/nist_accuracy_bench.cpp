@@ -29,7 +29,7 @@ struct Data {
 const Data& smls09() {
   static const Data d = [] {
     Data out;
-    std::ifstream in(std::string(HERITAGE_SHARED_DIR) + "/reference/nist-strd-anova/SmLs09.dat");
+    std::ifstream in(std::string(HERITAGE_SOURCE_DIR) + "/tests/data/nist-strd-anova/SmLs09.dat");
     std::string line;
     for (int i = 1; std::getline(in, line); ++i) {
       if (i < 61) continue;

@@ -101,7 +101,7 @@ TEST_F(AnalysisCliTest, PowerGivesTheIssueCheck) {
 }
 
 TEST_F(AnalysisCliTest, CheckSummaryFlagsTheSeedCeramicsRow) {
-  const auto seed = (testing::shared_dir() / "reference" / "seed-tables.json").string();
+  const auto seed = testing::reported_summaries().string();
   auto r = heritage("check-summary " + seed);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("/tct_s/ceramics"), std::string::npos);

@@ -18,10 +18,10 @@ const SummaryCheck* find(const std::vector<SummaryCheck>& v, const std::string& 
 }
 
 TEST_F(ConsistencyTest, SeedCeramicsTctRowIsFlaggedAndTheOthersAreNot) {
-  std::ifstream in(testing::shared_dir() / "reference" / "seed-tables.json");
+  std::ifstream in(testing::reported_summaries());
   ASSERT_TRUE(in.good());
   const auto doc = nlohmann::json::parse(in);
-  auto checks = check_summaries(doc, "seed-tables.json");
+  auto checks = check_summaries(doc, "paper-replication.reported.json");
   ASSERT_TRUE(checks.ok()) << checks.error().message();
   EXPECT_EQ(checks->size(), 4u);  // TCT and error rate, ceramics and embroidery
 

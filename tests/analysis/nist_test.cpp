@@ -29,7 +29,7 @@ struct NistSet {
 };
 
 NistSet load(const std::string& name) {
-  std::ifstream in(testing::shared_dir() / "reference" / "nist-strd-anova" / (name + ".dat"));
+  std::ifstream in(testing::data_dir() / "nist-strd-anova" / (name + ".dat"));
   EXPECT_TRUE(in.good()) << name;
   std::vector<std::string> lines;
   for (std::string l; std::getline(in, l);) lines.push_back(l);

@@ -51,9 +51,9 @@ void HeritageTest::TearDown() {
 }
 
 std::filesystem::path source_dir() { return HERITAGE_SOURCE_DIR; }
-std::filesystem::path shared_dir() {
-  if (const char* env = std::getenv("HERITAGE_SHARED_DIR")) return env;
-  return std::filesystem::weakly_canonical(std::filesystem::path(HERITAGE_SHARED_DIR));
+std::filesystem::path data_dir() { return source_dir() / "tests" / "data"; }
+std::filesystem::path reported_summaries() {
+  return source_dir() / "protocols" / "paper-replication.reported.json";
 }
 std::filesystem::path heritage_bin() {
   if (const char* env = std::getenv("HERITAGE_BIN")) return env;
