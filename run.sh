@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Heritage's front door. Two commands:
-#   ./run.sh demo   install what is missing, build Release, run the main job
+#   ./run.sh demo   install what is missing, build the Release heritage binary, run the main job
 #   ./run.sh test   install what is missing, build the ASan+UBSan preset, run ctest
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -21,16 +21,17 @@ install_packages() {
   DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
 }
 
-build() {  # $1 = preset
-  cmake --preset "$1" >/dev/null
-  cmake --build --preset "$1" -j "$(nproc)"
+build() {  # $1 = preset, then the targets to build (default: all)
+  local preset=$1; shift
+  cmake --preset "$preset" >/dev/null
+  cmake --build --preset "$preset" -j "$(nproc)" ${1:+--target "$@"}
 }
 
 cmd=${1:-}
 case "$cmd" in
   demo)
     install_packages
-    build release
+    build release heritage   # only what the demo runs: no tests, no benchmarks
     exec ./scripts/demo.sh build/release/heritage
     ;;
   test)

@@ -1,5 +1,5 @@
 // The summary-statistics consistency check: given reported mean +- SD and n
-// per group (the layout of protocols/paper-replication.reported.json, or an explicit
+// per group (the layout of protocols/reported/paper-replication.json, or an explicit
 // "groups" array), recompute the t or F test and its p, over the whole range
 // the reported rounding allows, and flag every reported p that the summaries
 // cannot produce. The seed's ceramics TCT row (reported p = 0.12; its own

@@ -24,7 +24,7 @@ for dv in tct_s error_rate_percent; do
   echo
 done
 echo "== heritage check-summary: can the seed's reported summaries produce its reported p-values?"
-seed_tables=protocols/paper-replication.reported.json   # the seed's reported summaries, carried by the project
+seed_tables=protocols/reported/paper-replication.json   # the seed's reported summaries, carried by the project
 "$heritage" check-summary "$seed_tables"
 echo
 {

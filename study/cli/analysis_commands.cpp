@@ -375,7 +375,7 @@ void add_analysis_commands(CLI::App& app, Context& ctx) {
   auto summary_format = std::make_shared<std::string>("text");
   auto strict = std::make_shared<bool>(false);
   CLI::App* check = app.add_subcommand("check-summary", "check reported p-values against reported mean ± SD and n");
-  check->add_option("file", *summary_file, "JSON file of summaries (e.g. protocols/paper-replication.reported.json)")->required();
+  check->add_option("file", *summary_file, "JSON file of summaries (e.g. protocols/reported/paper-replication.json)")->required();
   check->add_option("--format", *summary_format, "text or json");
   check->add_flag("--strict", *strict, "exit 1 when a reported p is flagged");
   check->callback([&ctx, summary_file, summary_format, strict] { run_check_summary(ctx, *summary_file, *summary_format, *strict); });

@@ -21,7 +21,7 @@ TEST_F(ConsistencyTest, SeedCeramicsTctRowIsFlaggedAndTheOthersAreNot) {
   std::ifstream in(testing::reported_summaries());
   ASSERT_TRUE(in.good());
   const auto doc = nlohmann::json::parse(in);
-  auto checks = check_summaries(doc, "paper-replication.reported.json");
+  auto checks = check_summaries(doc, "reported/paper-replication.json");
   ASSERT_TRUE(checks.ok()) << checks.error().message();
   EXPECT_EQ(checks->size(), 4u);  // TCT and error rate, ceramics and embroidery
 

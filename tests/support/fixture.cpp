@@ -53,7 +53,7 @@ void HeritageTest::TearDown() {
 std::filesystem::path source_dir() { return HERITAGE_SOURCE_DIR; }
 std::filesystem::path data_dir() { return source_dir() / "tests" / "data"; }
 std::filesystem::path reported_summaries() {
-  return source_dir() / "protocols" / "paper-replication.reported.json";
+  return source_dir() / "protocols" / "reported" / "paper-replication.json";
 }
 std::filesystem::path heritage_bin() {
   if (const char* env = std::getenv("HERITAGE_BIN")) return env;

@@ -37,7 +37,7 @@ class HeritageTest : public ::testing::Test {
 
 std::filesystem::path source_dir();   // the repository root
 std::filesystem::path data_dir();            // tests/data: fixtures the project carries
-std::filesystem::path reported_summaries();  // protocols/paper-replication.reported.json
+std::filesystem::path reported_summaries();  // protocols/reported/paper-replication.json
 std::filesystem::path heritage_bin(); // the built `heritage` executable
 
 // Runs a shell command, capturing stdout+stderr; returns the exit status.
