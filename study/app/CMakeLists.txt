@@ -7,6 +7,14 @@ add_library(heritage_app STATIC
   task_view.cpp
   imgui_layer.cpp
   xr_display.cpp
+  window_input.cpp
+  frame_timing.cpp
+  screenshots.cpp
+  device_link.cpp
+  session_controller.cpp
+  headset.cpp
+  participant_view.cpp
+  console_view.cpp
   session_app.cpp)
 target_include_directories(heritage_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(heritage_app PUBLIC heritage_study heritage_render heritage_imgui PRIVATE heritage_warnings)

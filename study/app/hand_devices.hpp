@@ -18,7 +18,7 @@
 #include "common/seqlock.hpp"
 #include "engine/haptics/device.hpp"
 #include "engine/haptics/simulated_touch.hpp"
-#include "study/participants/mouse_mapping.hpp"
+#include "engine/haptics/mouse_mapping.hpp"
 
 namespace heritage::study::app {
 
@@ -39,7 +39,7 @@ class MouseDevice final : public engine::haptics::Device {
   const common::Seqlock<HandInput>& input_;
   double period_s_;
   engine::haptics::DeviceLimits limits_;
-  participants::MouseMapping mapping_;
+  engine::haptics::MouseMapping mapping_;
   std::uint64_t tick_ = 0;
 };
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "study/participants/mouse_mapping.hpp"
+#include "engine/haptics/mouse_mapping.hpp"
 
 namespace heritage::study::app {
 
@@ -76,7 +76,7 @@ void MouseControl::set_offset_m(double offset_m) {
   update_hand();
 }
 
-void MouseControl::wheel(double notches) { set_offset_m(offset_m_ + notches * participants::MouseMapping::kWheelStep_m); }
+void MouseControl::wheel(double notches) { set_offset_m(offset_m_ + notches * engine::haptics::MouseMapping::kWheelStep_m); }
 
 void MouseControl::left_drag(double dy_px) { set_offset_m(offset_m_ - dy_px * kDragStep_m); }
 

@@ -16,7 +16,7 @@
 //     as one camera check when the button is released; Enter or Space
 //     presses the "done" button (engine::button_done).
 //
-// The positions this produces go through participants::MouseMapping (the
+// The positions this produces go through engine::haptics::MouseMapping (the
 // mouse's resolution) in MouseDevice, like the simulated participants'.
 // Pure math: no GL, no GLFW.
 #pragma once

@@ -7,6 +7,14 @@
 // interrupted session resumes where it stopped (Session::resume marks a
 // trial left `running` interrupted).
 //
+// The parts, one role each: SessionController (session_controller.hpp, no
+// GL: the steps, trials, questionnaires, abort and withdraw), DeviceLink
+// (device_link.hpp: device choice and loss, the servo and logger threads),
+// ParticipantView with its Headset (participant_view.hpp, headset.hpp),
+// ConsoleView (console_view.hpp), FrameTiming and Screenshots
+// (frame_timing.hpp, screenshots.hpp). session_app.cpp opens them in order
+// and runs the frame loop.
+//
 // Threads (DESIGN.md): the haptic servo thread (ServoLoop, or the
 // OpenHaptics scheduler) runs LiveEngine: engine::step, passivity, Safety,
 // events and telemetry into the logger's rings, the snapshot out; this thread

@@ -1,7 +1,6 @@
 target_sources(heritage_study PRIVATE
   population.cpp
   trial_runner.cpp
-  trial_metrics.cpp
   response_model.cpp
   simulate.cpp
 )

@@ -18,7 +18,7 @@
 #include "study/enrollment/enrollment.hpp"
 #include "study/logger/logger.hpp"
 #include "study/participants/response_model.hpp"
-#include "study/participants/trial_metrics.hpp"
+#include "study/session/trial_metrics.hpp"
 #include "study/participants/trial_runner.hpp"
 #include "study/protocol/loader.hpp"
 #include "study/protocol/scene_overrides.hpp"
@@ -166,10 +166,8 @@ class Writer {
         HERITAGE_TRY(ref);
         for (const auto& e : outcome.events) offer_event({ref->trial_id, e});
         for (const auto& s : outcome.telemetry) offer_sample({ref->trial_id, s});
-        std::vector<Metric> metrics;
-        for (const auto& [name, value] : outcome.metrics) metrics.push_back({name, value, metric_unit(name)});
         clock_s += static_cast<double>(outcome.ticks) * 1e-3;
-        HERITAGE_TRY(session->end_trial(*ref, metrics, at(), [this] { return logger_.flush(); }));
+        HERITAGE_TRY(session->end_trial(*ref, outcome.metrics, at(), [this] { return logger_.flush(); }));
         report_.ticks += outcome.ticks;
         report_.simulated_s += static_cast<double>(outcome.ticks) * 1e-3;
       } else if (next->kind == NextStep::Kind::questionnaires) {

@@ -12,13 +12,14 @@
 #include "engine/haptics/passivity.hpp"
 #include "engine/haptics/simulated_touch.hpp"
 #include "engine/step.hpp"
-#include "study/participants/mouse_mapping.hpp"
-#include "study/participants/trial_metrics.hpp"
+#include "engine/haptics/mouse_mapping.hpp"
+#include "study/session/trial_metrics.hpp"
 
 namespace heritage::study::participants {
 
 namespace {
 
+using engine::haptics::MouseMapping;
 using glm::dvec2;
 using glm::dvec3;
 
@@ -424,8 +425,8 @@ TrialOutcome run(const TrialSetup& setup, Controller& controller, Rng& rng, doub
   out.experience.mean_force_N = contact_ticks ? contact_force_sum / static_cast<double>(contact_ticks) : 0.0;
   out.experience.time_pressure = static_cast<double>(out.ticks) * dt / time_limit_s;
   out.metrics = trial_metrics(model, state, {out.experience.camera_checks, out.experience.retries});
-  for (const auto& [name, value] : out.metrics)
-    if (name == "error_rate_percent") out.experience.error_fraction = value / 100.0;
+  for (const Metric& m : out.metrics)
+    if (m.name == "error_rate_percent") out.experience.error_fraction = m.value / 100.0;
   return out;
 }
 

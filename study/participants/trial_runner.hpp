@@ -19,6 +19,7 @@
 #include "engine/model.hpp"
 #include "study/logger/telemetry.hpp"
 #include "study/participants/population.hpp"
+#include "study/session/trial_metrics.hpp"
 
 namespace heritage::study::participants {
 
@@ -43,7 +44,7 @@ struct TrialOutcome {
   std::vector<engine::Event> events;
   std::vector<study::TelemetrySample> telemetry;  // at the protocol's rate
   std::uint64_t events_dropped = 0;              // the engine's event buffer overflowed
-  std::vector<std::pair<std::string, double>> metrics;  // name -> value (units in the name)
+  std::vector<study::Metric> metrics;            // with their declared units (study/session/trial_metrics.hpp)
   Experience experience;
   engine::haptics::SafetyCounters safety;
   std::uint64_t ticks = 0;

@@ -5,6 +5,11 @@ heritage_add_test_suite(heritage_app_tests
           x_session_driver.cpp session_e2e_test.cpp ../support/no_leak_check.cpp
           device_loss_test.cpp session_console_test.cpp
   LIBS heritage_app)
+# The session controller, headless: no window, no display, no xvfb.
+heritage_add_test_suite(heritage_app_controller_tests
+  SOURCES session_controller_test.cpp ../support/no_leak_check.cpp
+  LIBS heritage_app)
+
 # The fake OpenHaptics runtime of the haptics tests: the multimodal arm's real
 # OpenHapticsDevice path in a session.
 if(TARGET heritage_fake_hd)

@@ -7,7 +7,7 @@
 
 #include "engine/render/offscreen_render.hpp"
 #include "study/app/mouse_control.hpp"
-#include "study/participants/mouse_mapping.hpp"
+#include "engine/haptics/mouse_mapping.hpp"
 #include "study/protocol/loader.hpp"
 #include "study/protocol/scene_overrides.hpp"
 #include "tests/support/fixture.hpp"
@@ -51,7 +51,7 @@ TEST_F(MouseControlTest, EmbroideryNeedleFollowsTheCursorOnTheFabricPlane) {
   EXPECT_NEAR(hand.z, target.z, 2e-5);
   EXPECT_NEAR(hand.y, s.hoop->center_m.y + MouseControl::kHoverHeight_m, 1e-12);
   c.wheel(-4);
-  EXPECT_NEAR(c.hand_m().y - hand.y, -4 * study::participants::MouseMapping::kWheelStep_m, 1e-12);
+  EXPECT_NEAR(c.hand_m().y - hand.y, -4 * engine::haptics::MouseMapping::kWheelStep_m, 1e-12);
   c.left_drag(20);  // down the screen pushes in
   EXPECT_NEAR(c.hand_m().y - hand.y, -4 * 0.25e-3 - 20 * MouseControl::kDragStep_m, 1e-12);
   c.set_offset_m(1.0);

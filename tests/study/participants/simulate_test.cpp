@@ -232,7 +232,7 @@ class MechanismTest : public testing::HeritageTest {
       setup.traits = draw_traits(pop, traits);
       Rng rng = participant_stream(77, static_cast<std::uint64_t>(i), 1);
       const TrialOutcome out = run_trial(setup, rng);
-      for (const auto& [name, value] : out.metrics) {
+      for (const auto& [name, value, unit] : out.metrics) {
         if (name == "error_rate_percent") m.error_percent += value / n;
         if (name == "tct_s") m.tct_s += value / n;
         if (name == "mean_error_mm") m.mean_error_mm += value / n;

@@ -1,9 +1,10 @@
 // The visual-only arm's input device model: a desktop mouse moving the tool
 // directly, at the mouse's resolution (one pixel at the working distance in
 // the tool's plane, one wheel notch of depth), with no force display. The
-// simulated participants (trial_runner.cpp) and the live session app
-// (study/app/mouse_device.hpp) both turn hand positions into device samples
-// through this one class, so both arms of a study see the same quantization.
+// simulated participants (study/participants/trial_runner.cpp) and the live
+// session app (study/app/hand_devices.hpp) both turn hand positions into
+// device samples through this one class, so both arms of a study see the
+// same quantization.
 #pragma once
 
 #include <cmath>
@@ -13,7 +14,7 @@
 
 #include "engine/device_io.hpp"
 
-namespace heritage::study::participants {
+namespace heritage::engine::haptics {
 
 class MouseMapping {
  public:
@@ -43,4 +44,4 @@ class MouseMapping {
   bool have_last_ = false;
 };
 
-}  // namespace heritage::study::participants
+}  // namespace heritage::engine::haptics
