@@ -1,3 +1,8 @@
+// XrDisplay (see xr_display.hpp), a little over 500 lines on purpose: the
+// OpenXR chain it opens (instance, system, GLX binding, session, space,
+// swapchains) is one set of handles that the opening, the state events and
+// the frame loop all use; one file keeps them and their XrResult checks
+// together rather than behind a private header.
 #include "study/app/xr_display.hpp"
 
 #include <glm/gtc/matrix_transform.hpp>

@@ -10,6 +10,12 @@
 // submitted poses and FOVs, how many colours each eye's image held) as JSON
 // to $HERITAGE_FAKE_XR_REPORT. With $HERITAGE_FAKE_XR_LOSS_AFTER_FRAMES=N
 // it sends LOSS_PENDING after the N-th frame that carried a projection layer.
+//
+// One file of about 800 lines on purpose: it is one shared library whose
+// entry points the loader resolves by name through the table at its end
+// (xrGetInstanceProcAddr), and the runtime's objects (Instance, Session,
+// Swapchain, Space) with their call-order checks are used by nearly every
+// entry point; split, they would need a private header shared by all parts.
 #include "study/app/openxr_api.hpp"
 
 #include <time.h>
