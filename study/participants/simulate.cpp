@@ -18,7 +18,6 @@
 #include "study/enrollment/enrollment.hpp"
 #include "study/logger/logger.hpp"
 #include "study/participants/response_model.hpp"
-#include "study/session/trial_metrics.hpp"
 #include "study/participants/trial_runner.hpp"
 #include "study/protocol/loader.hpp"
 #include "study/protocol/scene_overrides.hpp"

@@ -9,10 +9,10 @@
 
 #include <glm/geometric.hpp>
 
+#include "engine/haptics/mouse_mapping.hpp"
 #include "engine/haptics/passivity.hpp"
 #include "engine/haptics/simulated_touch.hpp"
 #include "engine/step.hpp"
-#include "engine/haptics/mouse_mapping.hpp"
 #include "study/session/trial_metrics.hpp"
 
 namespace heritage::study::participants {
