@@ -1,5 +1,5 @@
 # heritage_analysis: datasets (CSV, study database), exact-decimal input,
-# ANOVA (one-way, two-way between, mixed), descriptives, power, summary
+# ANOVA (one-way, and any between x within factorial design), descriptives, power, summary
 # consistency checks and the report writers (DESIGN.md, issue 3).
 add_library(heritage_analysis STATIC
   bulk_memory.cpp
@@ -10,7 +10,7 @@ add_library(heritage_analysis STATIC
   linear_model.cpp
   oneway.cpp
   anova.cpp
-  mixed_anova.cpp
+  sphericity.cpp
   descriptives.cpp
   power.cpp
   consistency.cpp
@@ -21,4 +21,4 @@ add_library(heritage_analysis STATIC
 )
 target_include_directories(heritage_analysis PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(heritage_analysis
-  PUBLIC heritage_common Boost::headers nlohmann_json::nlohmann_json SQLite::SQLite3)
+  PUBLIC heritage_common Boost::headers Eigen3::Eigen nlohmann_json::nlohmann_json SQLite::SQLite3)

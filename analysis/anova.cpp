@@ -1,70 +1,98 @@
 #include "analysis/anova.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <span>
 #include <string>
 
 #include "analysis/bulk_memory.hpp"
 #include "analysis/linear_model.hpp"
-#include "analysis/mixed_anova.hpp"
+#include "analysis/sphericity.hpp"
 
 namespace heritage::analysis {
 
 namespace {
 
 constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// One observation per subject (rows averaged) with its between cell. Views
-// of the rows themselves when every subject has one row (or there is no
-// subject column), so a million-row table is not copied. Otherwise views of
-// own_*, which stay valid when Units moves (a vector's move keeps its buffer).
-struct Units {
-  std::span<const double> value;
-  std::span<const std::uint32_t> cell;
-  std::vector<double> own_value;
-  std::vector<std::uint32_t> own_cell;
-  size_t averaged_subjects = 0;
+// A term: indices into a factor list, ascending.
+using Term = std::vector<size_t>;
+
+// The terms of f1 * f2 * ... * fn as R orders them: by order, then
+// lexicographically (a, b, c, a:b, a:c, b:c, a:b:c).
+std::vector<Term> crossed_terms(size_t n) {
+  std::vector<Term> out;
+  for (size_t k = 1; k <= n; ++k) {
+    Term t(k);
+    std::iota(t.begin(), t.end(), size_t{0});
+    while (true) {
+      out.push_back(t);
+      size_t i = k;
+      while (i > 0 && t[i - 1] == n - k + i - 1) --i;
+      if (i == 0) break;
+      ++t[i - 1];
+      for (size_t j = i; j < k; ++j) t[j] = t[j - 1] + 1;
+    }
+  }
+  return out;
+}
+
+Term every_factor(size_t n) {
+  Term t(n);
+  std::iota(t.begin(), t.end(), size_t{0});
+  return t;
+}
+
+bool contains(const Term& big, const Term& small) {
+  return std::includes(big.begin(), big.end(), small.begin(), small.end());
+}
+
+std::string join_names(const std::vector<const Factor*>& factors, const Term& t, const std::string& sep = ":") {
+  std::string s;
+  for (size_t i : t) s += (s.empty() ? "" : sep) + factors[i]->name;
+  return s;
+}
+
+// Mixed-radix index of a combination of levels, the first factor slowest.
+struct Grid {
+  std::vector<const Factor*> factors;
+  std::vector<size_t> stride;
+  size_t cells = 1;
+
+  explicit Grid(std::vector<const Factor*> f) : factors(std::move(f)), stride(factors.size()) {
+    for (size_t i = factors.size(); i-- > 0;) {
+      stride[i] = cells;
+      cells *= factors[i]->levels.size();
+    }
+  }
+  std::uint32_t cell_of_row(size_t r) const {
+    size_t c = 0;
+    for (size_t i = 0; i < factors.size(); ++i) c += factors[i]->codes[r] * stride[i];
+    return static_cast<std::uint32_t>(c);
+  }
+  size_t level(size_t cell, size_t i) const { return cell / stride[i] % factors[i]->levels.size(); }
+  std::string label(size_t cell) const {
+    std::string s;
+    for (size_t i = 0; i < factors.size(); ++i)
+      s += (i ? ", " : "") + factors[i]->name + "=" + factors[i]->levels[level(cell, i)];
+    return s;
+  }
 };
 
-common::Result<Units> collect_units(const Dataset& data, const std::vector<std::uint32_t>& row_cell,
-                                    const std::vector<std::string>& cell_names) {
-  Units u;
-  // Every row has a subject code, so as many subjects as rows means one row each.
-  if (!data.subject || data.subject->size() == data.rows()) {
-    u.value = data.dv;
-    u.cell = row_cell;
-    return u;
+// Orthonormal basis of R^L: row 0 the constant 1/sqrt(L), rows 1..L-1 the
+// normalised Helmert contrasts.
+std::vector<std::vector<double>> orthonormal_basis(size_t L) {
+  std::vector<std::vector<double>> H(L, std::vector<double>(L, 0.0));
+  for (size_t j = 0; j < L; ++j) H[0][j] = 1.0 / std::sqrt(static_cast<double>(L));
+  for (size_t k = 1; k < L; ++k) {
+    const double norm = std::sqrt(static_cast<double>(k * (k + 1)));
+    for (size_t j = 0; j < k; ++j) H[k][j] = 1.0 / norm;
+    H[k][k] = -static_cast<double>(k) / norm;
   }
-  const SubjectIds& s = *data.subject;
-  const size_t n_subj = s.size();
-  std::vector<std::uint32_t> cell(n_subj, kNone), count(n_subj, 0), first_row(n_subj, 0);
-  std::vector<double> first(n_subj, 0.0), shifted_sum(n_subj, 0.0);
-  for (size_t r = 0; r < data.rows(); ++r) {
-    const std::uint32_t subj = s.codes[r];
-    if (cell[subj] == kNone) {
-      cell[subj] = row_cell[r];
-      first[subj] = data.dv[r];
-      first_row[subj] = static_cast<std::uint32_t>(r);
-    } else if (cell[subj] != row_cell[r]) {
-      return common::bad_input(
-          data.source, s.name,
-          "subject '" + std::string(s.id(subj)) + "' is in two between-subjects cells (" + cell_names[cell[subj]] + " at line " +
-              std::to_string(data.lines[first_row[subj]]) + ", " + cell_names[row_cell[r]] + " at line " +
-              std::to_string(data.lines[r]) + ")");
-    }
-    ++count[subj];
-    shifted_sum[subj] += data.dv[r] - first[subj];
-  }
-  u.own_value.resize(n_subj);
-  for (size_t j = 0; j < n_subj; ++j) {
-    u.own_value[j] = count[j] == 1 ? first[j] : first[j] + shifted_sum[j] / count[j];
-    if (count[j] > 1) ++u.averaged_subjects;
-  }
-  u.own_cell = std::move(cell);
-  u.value = u.own_value;
-  u.cell = u.own_cell;
-  return u;
+  return H;
 }
 
 // Sum-to-zero (contr.sum) columns of a factor over the cells.
@@ -88,176 +116,433 @@ DesignColumns product(const DesignColumns& a, const DesignColumns& b) {
   return out;
 }
 
-DesignColumns join(std::initializer_list<const DesignColumns*> parts) {
-  DesignColumns out;
-  for (const auto* p : parts) out.insert(out.end(), p->begin(), p->end());
+double safe_ratio(double num, double den) {
+  if (den > 0.0) return num / den;
+  return num > 0.0 ? std::numeric_limits<double>::infinity() : kNaN;
+}
+
+double share(double part, double whole) { return whole > 0.0 ? part / whole : kNaN; }
+
+// Each analysed unit (a subject, or a row when there is no subject column)
+// with its between cell and its mean in every within cell.
+struct Units {
+  std::vector<std::uint32_t> between_cell;  // per complete unit
+  std::vector<double> values;               // per complete unit: within cells, row-major
+  std::vector<Exclusion> excluded;
+  size_t averaged_slots = 0;
+  size_t rows_used = 0;
+};
+
+common::Result<Units> collect_units(const Dataset& data, const Grid& between, const Grid& within) {
+  const bool by_subject = data.subject.has_value();
+  const size_t n_units = by_subject ? data.subject->size() : data.rows();
+  const size_t W = within.cells;
+  auto unit_name = [&](size_t u) {
+    return by_subject ? std::string(data.subject->id(u)) : "row " + std::to_string(data.lines[u]);
+  };
+  std::vector<std::uint32_t> cell(n_units, kNone), cell_row(n_units, 0);
+  std::vector<double> first, sum;
+  std::vector<std::uint32_t> count;
+  reserve_bulk(first, n_units * W);
+  reserve_bulk(sum, n_units * W);
+  reserve_bulk(count, n_units * W);
+  first.assign(n_units * W, 0.0);
+  sum.assign(n_units * W, 0.0);
+  count.assign(n_units * W, 0);
+  for (size_t r = 0; r < data.rows(); ++r) {
+    const size_t u = by_subject ? data.subject->codes[r] : r;
+    const std::uint32_t c = between.cell_of_row(r);
+    if (cell[u] == kNone) {
+      cell[u] = c;
+      cell_row[u] = static_cast<std::uint32_t>(r);
+    } else if (cell[u] != c) {
+      return common::bad_input(data.source, by_subject ? data.subject->name : data.dv_name,
+                               "subject '" + unit_name(u) + "' is in two between-subjects cells (" + between.label(cell[u]) +
+                                   " at line " + std::to_string(data.lines[cell_row[u]]) + ", " + between.label(c) +
+                                   " at line " + std::to_string(data.lines[r]) + ")");
+    }
+    const size_t k = u * W + within.cell_of_row(r);
+    if (count[k] == 0) first[k] = data.dv[r];
+    else sum[k] += data.dv[r] - first[k];
+    ++count[k];
+  }
+
+  Units out;
+  reserve_bulk(out.values, n_units * W);
+  reserve_bulk(out.between_cell, n_units);
+  const std::string sep = within.factors.size() > 1 ? "; " : ", ";
+  for (size_t u = 0; u < n_units; ++u) {
+    if (cell[u] == kNone) continue;  // a subject code with no row left
+    std::string missing;
+    size_t n_missing = 0, used = 0;
+    for (size_t w = 0; w < W; ++w) {
+      const size_t k = u * W + w;
+      used += count[k];
+      if (count[k] > 0) continue;
+      if (++n_missing <= 6) missing += (missing.empty() ? "" : sep) + within.label(w);
+    }
+    if (n_missing > 0) {
+      if (n_missing > 6) missing += sep + "and " + std::to_string(n_missing - 6) + " more cells";
+      out.excluded.push_back(Exclusion{unit_name(u), "no observation for " + missing});
+      continue;
+    }
+    out.rows_used += used;
+    out.between_cell.push_back(cell[u]);
+    for (size_t w = 0; w < W; ++w) {
+      const size_t k = u * W + w;
+      if (count[k] > 1) ++out.averaged_slots;
+      out.values.push_back(count[k] == 1 ? first[k] : first[k] + sum[k] / static_cast<double>(count[k]));
+    }
+  }
   return out;
 }
 
-Effect make_effect(std::string name, double ss, double df1, double ss_error, double df_error) {
-  Effect e;
-  e.name = std::move(name);
-  e.df1 = df1;
-  e.df2 = df_error;
-  e.ss = ss;
-  e.ms = ss / df1;
-  const double mse = ss_error / df_error;
-  if (mse > 0.0) e.F = e.ms / mse;
-  else e.F = e.ms > 0.0 ? std::numeric_limits<double>::infinity() : std::numeric_limits<double>::quiet_NaN();
-  e.p = f_upper(e.F, df1, df_error);
-  const double denom = ss + ss_error;
-  e.partial_eta_sq = denom > 0.0 ? ss / denom : 0.0;
-  e.ges = e.partial_eta_sq;  // between-only: the only error SS is the residual
-  e.error_term = "residual";
-  return e;
+// The contrast scores of every unit: the within-cell means transformed by
+// the tensor product of each within factor's orthonormal basis, so that the
+// scores of within term T are the coefficients whose factor indices are
+// nonzero exactly on T. Each unit is first shifted by its first cell (the
+// contrasts do not see it); the constant score gets the shift back relative
+// to the first unit's, so a large common offset never enters a sum.
+std::vector<double> contrast_scores(const Units& units, const Grid& within) {
+  const size_t W = within.cells;
+  const size_t N = units.between_cell.size();
+  std::vector<std::vector<std::vector<double>>> bases;
+  for (const auto* f : within.factors) bases.push_back(orthonormal_basis(f->levels.size()));
+  std::vector<double> scores;
+  reserve_bulk(scores, N * W);
+  scores.resize(N * W);
+  const double reference = N > 0 ? units.values[0] : 0.0;
+  const double sqrt_w = std::sqrt(static_cast<double>(W));
+  std::vector<double> fiber_in, fiber_out;
+  for (size_t s = 0; s < N; ++s) {
+    double* y = &scores[s * W];
+    const double* v = &units.values[s * W];
+    const double y0 = v[0];
+    for (size_t w = 0; w < W; ++w) y[w] = v[w] - y0;
+    for (size_t f = 0; f < within.factors.size(); ++f) {
+      const size_t L = within.factors[f]->levels.size(), stride = within.stride[f];
+      fiber_in.resize(L);
+      fiber_out.resize(L);
+      for (size_t outer = 0; outer < W; outer += L * stride)
+        for (size_t inner = 0; inner < stride; ++inner) {
+          for (size_t j = 0; j < L; ++j) fiber_in[j] = y[outer + j * stride + inner];
+          for (size_t k = 0; k < L; ++k) {
+            CompensatedSum acc;
+            for (size_t j = 0; j < L; ++j) acc.add(bases[f][k][j] * fiber_in[j]);
+            fiber_out[k] = acc.value();
+          }
+          for (size_t k = 0; k < L; ++k) y[outer + k * stride + inner] = fiber_out[k];
+        }
+    }
+    y[0] = sqrt_w * ((y0 - reference) + y[0] / sqrt_w);
+  }
+  return scores;
+}
+
+struct WithinTerm {
+  Term factors;                 // indices into the within factors; empty: the between-subjects stratum
+  std::vector<size_t> columns;  // its score indices
+};
+
+std::vector<WithinTerm> within_terms(const Grid& within) {
+  std::vector<WithinTerm> terms{WithinTerm{}};
+  for (auto& t : crossed_terms(within.factors.size())) terms.push_back(WithinTerm{std::move(t), {}});
+  for (size_t w = 0; w < within.cells; ++w) {
+    Term nonzero;
+    for (size_t f = 0; f < within.factors.size(); ++f)
+      if (within.level(w, f) != 0) nonzero.push_back(f);
+    for (auto& t : terms)
+      if (t.factors == nonzero) t.columns.push_back(w);
+  }
+  return terms;
+}
+
+// The between-subjects model over the present cells: one contrast per term
+// (term 0 the intercept), each the part of the term that the SS type tests.
+struct BetweenModel {
+  std::vector<Term> terms;  // terms[0] is the intercept (empty)
+  std::vector<size_t> present;
+  std::vector<double> weight;
+  std::vector<CellContrast> contrasts;
+};
+
+common::Result<BetweenModel> between_model(const Dataset& data, const Grid& between, const std::vector<double>& count,
+                                           SsType type, const std::string& unit_word) {
+  BetweenModel m;
+  m.terms.push_back(Term{});
+  for (auto& t : crossed_terms(between.factors.size())) m.terms.push_back(std::move(t));
+  for (size_t c = 0; c < between.cells; ++c) {
+    if (count[c] > 0) {
+      m.present.push_back(c);
+      m.weight.push_back(count[c]);
+    } else if (type == SsType::type3) {
+      return common::bad_input(data.source, between.factors.back()->name,
+                               "cell " + between.label(c) + " has no " + unit_word +
+                                   "; Type III sums of squares need every cell (use --ss-type 2 or 1)");
+    }
+  }
+  const size_t n = m.present.size();
+  std::vector<DesignColumns> columns(m.terms.size());
+  columns[0] = DesignColumns{std::vector<double>(n, 1.0)};
+  std::vector<DesignColumns> main(between.factors.size());
+  for (size_t f = 0; f < between.factors.size(); ++f) {
+    std::vector<std::uint32_t> level(n);
+    for (size_t k = 0; k < n; ++k) level[k] = static_cast<std::uint32_t>(between.level(m.present[k], f));
+    main[f] = sum_columns(level, between.factors[f]->levels.size());
+  }
+  for (size_t t = 1; t < m.terms.size(); ++t) {
+    columns[t] = main[m.terms[t][0]];
+    for (size_t i = 1; i < m.terms[t].size(); ++i) columns[t] = product(columns[t], main[m.terms[t][i]]);
+  }
+  for (size_t b = 0; b < m.terms.size(); ++b) {
+    DesignColumns base;
+    auto add = [&](size_t t) { base.insert(base.end(), columns[t].begin(), columns[t].end()); };
+    for (size_t t = 0; t < m.terms.size(); ++t) {
+      if (t == b) continue;
+      const bool in_base = type == SsType::type3   ? true
+                           : type == SsType::type2 ? b != 0 && !contains(m.terms[t], m.terms[b])
+                                                   : t < b;
+      if (in_base) add(t);
+    }
+    m.contrasts.emplace_back(base, columns[b], m.weight);
+    if (b > 0 && m.contrasts.back().df() == 0) {
+      const std::string name = join_names(between.factors, m.terms[b]);
+      return common::bad_input(data.source, name,
+                               std::string(m.terms[b].size() > 1 ? "the interaction " : "the effect ") + name +
+                                   " cannot be estimated from the cells present");
+    }
+  }
+  return m;
+}
+
+// One stratum's data: the scores of each column by cell (means) and the
+// residual SSP matrix.
+struct StratumFit {
+  std::vector<std::vector<double>> cell_means;  // per column: per present cell
+  std::vector<std::vector<double>> error_ssp;
+};
+
+StratumFit fit_stratum(const std::vector<double>& scores, size_t W, const std::vector<size_t>& columns,
+                       const std::vector<std::uint32_t>& cell_index, size_t n_cells) {
+  const size_t p = columns.size();
+  const size_t N = cell_index.size();
+  StratumFit fit;
+  fit.cell_means.assign(p, std::vector<double>(n_cells, 0.0));
+  std::vector<double> n(n_cells, 0.0);
+  for (size_t s = 0; s < N; ++s) n[cell_index[s]] += 1.0;
+  // Means shifted by each cell's first value, so constant cells are exact.
+  std::vector<size_t> first_unit(n_cells, N);
+  for (size_t s = 0; s < N; ++s)
+    if (first_unit[cell_index[s]] == N) first_unit[cell_index[s]] = s;
+  for (size_t k = 0; k < p; ++k) {
+    std::vector<CompensatedSum> sums(n_cells);
+    for (size_t s = 0; s < N; ++s) {
+      const size_t c = cell_index[s];
+      sums[c].add(scores[s * W + columns[k]] - scores[first_unit[c] * W + columns[k]]);
+    }
+    for (size_t c = 0; c < n_cells; ++c)
+      fit.cell_means[k][c] = scores[first_unit[c] * W + columns[k]] + sums[c].value() / n[c];
+  }
+  std::vector<std::vector<CompensatedSum>> acc(p, std::vector<CompensatedSum>(p));
+  std::vector<double> r(p);
+  for (size_t s = 0; s < N; ++s) {
+    for (size_t k = 0; k < p; ++k) r[k] = scores[s * W + columns[k]] - fit.cell_means[k][cell_index[s]];
+    for (size_t k = 0; k < p; ++k)
+      for (size_t l = 0; l <= k; ++l) acc[k][l].add(r[k] * r[l]);
+  }
+  fit.error_ssp.assign(p, std::vector<double>(p, 0.0));
+  for (size_t k = 0; k < p; ++k)
+    for (size_t l = 0; l <= k; ++l) fit.error_ssp[k][l] = fit.error_ssp[l][k] = acc[k][l].value();
+  return fit;
 }
 
 }  // namespace
 
-common::Result<AnovaTable> between_anova(const Dataset& data, SsType type) {
-  const size_t nf = data.between.size();
-  if (nf < 1 || nf > 2)
-    return common::bad_input(data.source, "--between", "a between-subjects ANOVA needs one or two factors");
-  for (const auto& f : data.between)
-    if (f.levels.size() < 2)
-      return common::bad_input(data.source, f.name,
-                               "factor '" + f.name + "' has only one level ('" + f.levels.front() + "')");
-  const size_t a = data.between[0].levels.size();
-  const size_t b = nf == 2 ? data.between[1].levels.size() : 1;
-  const size_t n_cells = a * b;
-  std::vector<std::uint32_t> row_cell;
-  reserve_bulk(row_cell, data.rows());
-  if (nf == 2)
-    for (size_t r = 0; r < data.rows(); ++r)
-      row_cell.push_back(data.between[0].codes[r] * static_cast<std::uint32_t>(b) + data.between[1].codes[r]);
-  else
-    row_cell = data.between[0].codes;
-  std::vector<std::string> cell_names(n_cells);
-  for (size_t i = 0; i < a; ++i)
-    for (size_t j = 0; j < b; ++j)
-      cell_names[i * b + j] = data.between[0].name + "=" + data.between[0].levels[i] +
-                              (nf == 2 ? ", " + data.between[1].name + "=" + data.between[1].levels[j] : "");
+common::Result<AnovaTable> factorial_anova(const Dataset& data, const AnovaOptions& options) {
+  if (data.between.empty() && data.within.empty())
+    return common::bad_input(data.source, "--between", "name a between factor (--between) or a within factor (--within)");
+  if (!data.within.empty() && !data.subject)
+    return common::bad_input(data.source, "--subject", "a within-subjects factor needs the subject column");
+  std::vector<const Factor*> bf, wf, all;
+  for (const auto& f : data.between) bf.push_back(&f);
+  for (const auto& f : data.within) wf.push_back(&f);
+  all = bf;
+  all.insert(all.end(), wf.begin(), wf.end());
+  for (const auto* f : all)
+    if (f->levels.size() < 2)
+      return common::bad_input(data.source, f->name,
+                               "factor '" + f->name + "' has only one level ('" +
+                                   (f->levels.empty() ? std::string() : f->levels.front()) + "')");
+  for (const auto& o : options.observed)
+    if (std::none_of(all.begin(), all.end(), [&](const Factor* f) { return f->name == o; }))
+      return common::bad_input(data.source, "--observed", "observed factor '" + o + "' is not a factor of the design");
 
-  auto units = collect_units(data, row_cell, cell_names);
+  const bool has_within = !wf.empty();
+  const std::string unit_word = has_within ? "complete subjects" : "observations";
+  const Grid between(bf), within(wf);
+  auto units = collect_units(data, between, within);
   if (!units) return units.error();
-
-  // Cell sizes, means (shifted by each cell's first value so that constant
-  // cells give exact means) and within-cell SS.
-  std::vector<double> count(n_cells, 0.0), first(n_cells, 0.0);
-  std::vector<bool> seen(n_cells, false);
-  std::vector<CompensatedSum> sums(n_cells);
-  for (size_t i = 0; i < units->value.size(); ++i) {
-    const std::uint32_t c = units->cell[i];
-    if (c == kNone) continue;
-    if (!seen[c]) {
-      seen[c] = true;
-      first[c] = units->value[i];
-    }
-    count[c] += 1.0;
-    sums[c].add(units->value[i] - first[c]);
-  }
-  std::vector<double> mean(n_cells, 0.0);
-  for (size_t c = 0; c < n_cells; ++c)
-    if (count[c] > 0) mean[c] = first[c] + sums[c].value() / count[c];
-  CompensatedSum ss_within_sum;
-  for (size_t i = 0; i < units->value.size(); ++i) {
-    const std::uint32_t c = units->cell[i];
-    if (c == kNone) continue;
-    const double d = units->value[i] - mean[c];
-    ss_within_sum.add(d * d);
-  }
-  const double ss_within = ss_within_sum.value();
-
-  std::vector<size_t> present;
-  size_t n_units = 0;
-  for (size_t c = 0; c < n_cells; ++c) {
-    if (count[c] > 0) {
-      present.push_back(c);
-      n_units += static_cast<size_t>(count[c]);
-    } else if (type == SsType::type3) {
-      return common::bad_input(data.source, data.between.back().name,
-                               "cell " + cell_names[c] + " has no observations; Type III sums of squares need every cell "
-                               "(use --ss-type 2 or 1)");
-    }
-  }
-  const double df_resid = static_cast<double>(n_units) - static_cast<double>(present.size());
-  if (df_resid < 1.0)
-    return common::bad_input(data.source, data.dv_name,
-                             "zero residual degrees of freedom: " + std::to_string(n_units) + " observations in " +
-                                 std::to_string(present.size()) + " cells (each cell needs replicates)");
-
-  const size_t m = present.size();
-  std::vector<double> w(m), y(m);
-  std::vector<std::uint32_t> la(m), lb(m);
-  for (size_t k = 0; k < m; ++k) {
-    w[k] = count[present[k]];
-    y[k] = mean[present[k]];
-    la[k] = static_cast<std::uint32_t>(present[k] / b);
-    lb[k] = static_cast<std::uint32_t>(present[k] % b);
-  }
-  const DesignColumns intercept{std::vector<double>(m, 1.0)};
-  const DesignColumns A = sum_columns(la, a);
+  const size_t N = units->between_cell.size();
+  const size_t W = within.cells;
 
   AnovaTable t;
-  t.design = "between";
+  t.design = !has_within ? "between" : bf.empty() ? "within" : "mixed";
   t.dv = data.dv_name;
-  t.ss_type = type;
-  for (const auto& f : data.between) t.between.push_back(f.name);
-  t.n_subjects = n_units;
-  t.n_observations = data.rows();
-  if (units->averaged_subjects > 0)
-    t.notes.push_back("averaged the rows of " + std::to_string(units->averaged_subjects) +
-                      " subjects with more than one observation");
+  t.ss_type = options.type;
+  for (const auto* f : bf) t.between.push_back(f->name);
+  for (const auto* f : wf) t.within.push_back(f->name);
+  t.observed = options.observed;
+  t.excluded = std::move(units->excluded);
+  t.n_subjects = N;
+  t.n_observations = has_within ? units->rows_used : data.rows();
+  const std::string within_cells = join_names(wf, every_factor(wf.size()), " x ");
+  if (units->averaged_slots > 0)
+    t.notes.push_back(has_within ? "averaged replicate rows in " + std::to_string(units->averaged_slots) + " subject x " +
+                                       within_cells + " cells"
+                                 : "averaged the rows of " + std::to_string(units->averaged_slots) +
+                                       " subjects with more than one observation");
+  if (N == 0)
+    return common::bad_input(data.source, data.subject ? data.subject->name : data.dv_name,
+                             "no subject has an observation in every " + within_cells + " cell");
 
-  auto fit = [&](const DesignColumns& cols) { return fit_cells(cols, w, y); };
-  auto effect = [&](std::string name, const CellFit& big, const CellFit& small) {
-    return make_effect(std::move(name), ss_between_fits(big, small), static_cast<double>(big.rank - small.rank),
-                       ss_within, df_resid);
-  };
-
-  if (nf == 1) {
-    const CellFit f0 = fit(intercept), f1 = fit(join({&intercept, &A}));
-    t.effects.push_back(effect(data.between[0].name, f1, f0));
-  } else {
-    const DesignColumns B = sum_columns(lb, b);
-    const DesignColumns AB = product(A, B);
-    const std::string na = data.between[0].name, nb = data.between[1].name, nab = na + ":" + nb;
-    const CellFit f1 = fit(intercept);
-    const CellFit fa = fit(join({&intercept, &A}));
-    const CellFit fb = fit(join({&intercept, &B}));
-    const CellFit fab = fit(join({&intercept, &A, &B}));
-    const CellFit full = fit(join({&intercept, &A, &B, &AB}));
-    if (full.rank == fab.rank)
-      return common::bad_input(data.source, nab, "the interaction " + nab + " cannot be estimated from the cells present");
-    switch (type) {
-      case SsType::type1:
-        t.effects.push_back(effect(na, fa, f1));
-        t.effects.push_back(effect(nb, fab, fa));
-        break;
-      case SsType::type2:
-        t.effects.push_back(effect(na, fab, fb));
-        t.effects.push_back(effect(nb, fab, fa));
-        break;
-      case SsType::type3: {
-        const CellFit no_a = fit(join({&intercept, &B, &AB}));
-        const CellFit no_b = fit(join({&intercept, &A, &AB}));
-        t.effects.push_back(effect(na, full, no_a));
-        t.effects.push_back(effect(nb, full, no_b));
-        break;
+  // Between cells present after the exclusions.
+  std::vector<double> count(between.cells, 0.0);
+  for (auto c : units->between_cell) count[c] += 1.0;
+  if (has_within)
+    for (size_t f = 0; f < bf.size(); ++f)
+      for (size_t l = 0; l < bf[f]->levels.size(); ++l) {
+        double n = 0.0;
+        for (size_t c = 0; c < between.cells; ++c) n += between.level(c, f) == l ? count[c] : 0.0;
+        if (n == 0.0)
+          return common::bad_input(data.source, bf[f]->name,
+                                   "level " + bf[f]->name + "=" + bf[f]->levels[l] + " has no complete subjects" +
+                                       (t.excluded.empty() ? "" : " after excluding subjects with a missing cell"));
       }
+  auto model = between_model(data, between, count, options.type, unit_word);
+  if (!model) return model.error();
+  const size_t m = model->present.size();
+  const double df_resid = static_cast<double>(N) - static_cast<double>(m);
+  if (df_resid < 1.0)
+    return common::bad_input(data.source, data.dv_name,
+                             "zero residual degrees of freedom: " + std::to_string(N) +
+                                 (has_within ? " complete subjects in " + std::to_string(m) + " between cells"
+                                             : " observations in " + std::to_string(m) +
+                                                   " cells (each cell needs replicates)"));
+  if (m < between.cells) {
+    std::string note = "the design has " + std::to_string(between.cells - m) + " empty cell(s)";
+    for (size_t b = 1; b < model->terms.size(); ++b) {
+      size_t full_df = 1;
+      for (size_t f : model->terms[b]) full_df *= bf[f]->levels.size() - 1;
+      if (model->contrasts[b].df() < full_df)
+        note += "; " + join_names(bf, model->terms[b]) + " has " + std::to_string(model->contrasts[b].df()) + " df";
     }
-    t.effects.push_back(effect(nab, full, fab));
-    if (full.rank < n_cells)
-      t.notes.push_back("the design has " + std::to_string(n_cells - m) + " empty cell(s); the interaction has " +
-                        std::to_string(full.rank - fab.rank) + " df");
+    t.notes.push_back(note);
   }
-  t.strata.push_back(Stratum{"residual", df_resid, ss_within, ss_within / df_resid});
+  std::vector<std::uint32_t> cell_index(between.cells, kNone);
+  for (size_t k = 0; k < m; ++k) cell_index[model->present[k]] = static_cast<std::uint32_t>(k);
+  std::vector<std::uint32_t> unit_cell(N);
+  for (size_t s = 0; s < N; ++s) unit_cell[s] = cell_index[units->between_cell[s]];
+
+  const std::vector<double> scores = contrast_scores(*units, within);
+  units->values = {};
+  const std::vector<WithinTerm> wterms = within_terms(within);
+  const std::string subject_name = data.subject ? data.subject->name : "subject";
+  const std::string between_names = join_names(bf, every_factor(bf.size()));
+
+  struct Pending {
+    Effect effect;
+    std::vector<size_t> factors;  // indices into `all`
+  };
+  std::vector<Pending> effects;
+  double total_error_ss = 0.0;
+  for (const auto& wt : wterms) {
+    const double p = static_cast<double>(wt.columns.size());
+    const StratumFit fit = fit_stratum(scores, W, wt.columns, unit_cell, m);
+    CompensatedSum error_trace;
+    for (size_t k = 0; k < wt.columns.size(); ++k) error_trace.add(fit.error_ssp[k][k]);
+    const double error_ss = error_trace.value();
+    const double error_df = df_resid * p;
+    total_error_ss += error_ss;
+    const std::string wname = join_names(wf, wt.factors);
+    const std::string stratum = !has_within ? "residual"
+                                            : subject_name + (between_names.empty() ? "" : ":" + between_names) +
+                                                  (wname.empty() ? "" : ":" + wname);
+    t.strata.push_back(Stratum{stratum, error_df, error_ss, error_ss / error_df});
+
+    std::optional<SphericityTest> sph;
+    if (wt.columns.size() >= 2) {
+      sph = sphericity_test(fit.error_ssp, df_resid, W);
+      if (sph) t.sphericity.push_back(Mauchly{wname, sph->mauchly_W, sph->mauchly_p});
+      else
+        t.notes.push_back("no sphericity test or correction for " + wname +
+                          ": its error SSP matrix is singular (too few subjects or no variance)");
+    }
+    for (size_t b = wt.factors.empty() ? 1 : 0; b < model->terms.size(); ++b) {
+      CompensatedSum ss;
+      for (size_t k = 0; k < wt.columns.size(); ++k) ss.add(model->contrasts[b].ss(fit.cell_means[k]));
+      Pending pe;
+      Effect& e = pe.effect;
+      const std::string bname = join_names(bf, model->terms[b]);
+      e.name = bname.empty() ? wname : wname.empty() ? bname : bname + ":" + wname;
+      e.df1 = static_cast<double>(model->contrasts[b].df()) * p;
+      e.df2 = error_df;
+      e.ss = ss.value();
+      e.ms = e.ss / e.df1;
+      e.F = safe_ratio(e.ms, error_ss / error_df);
+      e.p = f_upper(e.F, e.df1, e.df2);
+      e.partial_eta_sq = share(e.ss, e.ss + error_ss);
+      e.error_term = stratum;
+      if (sph) {
+        auto corrected = [&](double eps, double uncapped) {
+          if (std::isnan(eps)) return CorrectedTest{eps, uncapped, kNaN, kNaN, PValue{1.0, PValue::Kind::undefined}};
+          return CorrectedTest{eps, uncapped, e.df1 * eps, e.df2 * eps, f_upper(e.F, e.df1 * eps, e.df2 * eps)};
+        };
+        e.greenhouse_geisser = corrected(sph->gg_epsilon, sph->gg_epsilon);
+        e.huynh_feldt = corrected(sph->hf_epsilon, sph->hf_epsilon_uncapped);
+      }
+      for (size_t f : model->terms[b]) pe.factors.push_back(f);
+      for (size_t f : wt.factors) pe.factors.push_back(bf.size() + f);
+      effects.push_back(std::move(pe));
+    }
+  }
+
+  // Generalized eta squared (afex): every stratum's error SS, plus the SS of
+  // the effects that involve an observed factor other than this one.
+  auto is_observed = [&](const Pending& pe) {
+    return std::any_of(pe.factors.begin(), pe.factors.end(), [&](size_t f) {
+      return std::find(options.observed.begin(), options.observed.end(), all[f]->name) != options.observed.end();
+    });
+  };
+  CompensatedSum observed_ss;
+  for (const auto& pe : effects)
+    if (is_observed(pe)) observed_ss.add(pe.effect.ss);
+  for (auto& pe : effects) {
+    const double own = is_observed(pe) ? pe.effect.ss : 0.0;
+    pe.effect.ges = share(pe.effect.ss, pe.effect.ss + total_error_ss + observed_ss.value() - own);
+    t.effects.push_back(std::move(pe.effect));
+  }
+  if (!t.excluded.empty())
+    t.notes.push_back("excluded " + std::to_string(t.excluded.size()) + " subject(s) with a missing " +
+                      (wf.size() == 1 ? wf[0]->name + " level" : within_cells + " cell"));
   return t;
 }
 
+common::Result<AnovaTable> between_anova(const Dataset& data, SsType type) {
+  if (!data.within.empty())
+    return common::bad_input(data.source, "--within", "a between-subjects ANOVA takes no within-subjects factor");
+  if (data.between.empty())
+    return common::bad_input(data.source, "--between", "a between-subjects ANOVA needs a between-subjects factor");
+  return factorial_anova(data, AnovaOptions{type, {}});
+}
+
+common::Result<AnovaTable> mixed_anova(const Dataset& data, SsType type) {
+  if (data.within.empty())
+    return common::bad_input(data.source, "--within", "a mixed ANOVA needs a within-subjects factor");
+  return factorial_anova(data, AnovaOptions{type, {}});
+}
+
 common::Result<AnovaTable> run_anova(const Dataset& data, SsType type) {
-  if (data.within) return mixed_anova(data, type);
-  return between_anova(data, type);
+  return factorial_anova(data, AnovaOptions{type, {}});
 }
 
 }  // namespace heritage::analysis

@@ -247,22 +247,26 @@ common::Result<Dataset> dataset_from_csv(const CsvTable& table, const DatasetSpe
   };
   auto dv_col = find(spec.dv, "--dv");
   if (!dv_col) return dv_col.error();
-  std::vector<size_t> factor_cols;  // between..., within, subject
-  for (const auto& b : spec.between) {
-    auto c = find(b, "--between");
+  std::vector<size_t> factor_cols;  // between..., within..., subject
+  std::vector<std::string> roles;
+  auto add = [&](const std::string& name, const char* role) -> common::Status {
+    auto c = find(name, role);
     if (!c) return c.error();
+    for (size_t i = 0; i < factor_cols.size(); ++i)
+      if (factor_cols[i] == *c)
+        return common::bad_input(table.file(), name,
+                                 "column '" + name + "' is named twice (" + roles[i] + " and " + role + ")");
+    if (*c == *dv_col) return common::bad_input(table.file(), name, "column '" + name + "' is the --dv column");
     factor_cols.push_back(*c);
-  }
-  if (spec.within) {
-    auto c = find(*spec.within, "--within");
-    if (!c) return c.error();
-    factor_cols.push_back(*c);
-  }
-  if (spec.subject) {
-    auto c = find(*spec.subject, "--subject");
-    if (!c) return c.error();
-    factor_cols.push_back(*c);
-  }
+    roles.emplace_back(role);
+    return {};
+  };
+  for (const auto& b : spec.between)
+    if (auto st = add(b, "--between"); !st) return st.error();
+  for (const auto& w : spec.within)
+    if (auto st = add(w, "--within"); !st) return st.error();
+  if (spec.subject)
+    if (auto st = add(*spec.subject, "--subject"); !st) return st.error();
 
   const size_t n = table.rows();
   // Rows kept: dv present and every factor present.
@@ -321,7 +325,7 @@ common::Result<Dataset> dataset_from_csv(const CsvTable& table, const DatasetSpe
   };
   size_t k = 0;
   for (const auto& b : spec.between) ds.between.push_back(builder(factor_cols[k++]).finish(b));
-  if (spec.within) ds.within = builder(factor_cols[k++]).finish(*spec.within);
+  for (const auto& w : spec.within) ds.within.push_back(builder(factor_cols[k++]).finish(w));
   if (spec.subject) {
     const size_t col = factor_cols[k++];
     auto numbered = numbered_ids(table, keep, col, *spec.subject);

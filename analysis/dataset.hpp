@@ -1,6 +1,6 @@
 // analysis::Dataset: long-format data (one row per observation) with a
-// numeric dependent variable, up to two between-subjects factors, an optional
-// within-subjects factor and an optional subject factor. Built from a CSV
+// numeric dependent variable, any number of between-subjects and
+// within-subjects factors and an optional subject factor. Built from a CSV
 // table or from a study database (study_dataset.hpp). The dependent variable
 // is held either exactly centred (exact-decimal input) or as parsed doubles.
 #pragma once
@@ -55,8 +55,8 @@ struct Dataset {
   std::string dv_offset_text = "0";    // the offset as exact decimal text ("0" for plain input)
   bool dv_exact = false;               // true when every value went through exact centring without rounding
   NumericInput input = NumericInput::exact_decimal;
-  std::vector<Factor> between;         // 0, 1 or 2 factors
-  std::optional<Factor> within;
+  std::vector<Factor> between;         // any number (the ANOVA crosses them all)
+  std::vector<Factor> within;          // any number; needs `subject`
   std::optional<SubjectIds> subject;
   std::vector<std::uint32_t> lines;    // source line of each row (0 when not from a file)
   size_t dropped_missing = 0;          // rows dropped because the dv or a factor was missing
@@ -68,12 +68,12 @@ struct DatasetSpec {
   std::string dv;
   std::optional<std::string> subject;
   std::vector<std::string> between;
-  std::optional<std::string> within;
+  std::vector<std::string> within;
   NumericInput input = NumericInput::exact_decimal;
 };
 
-// Bad input: a named column that is not in the header, a dv cell that is not
-// a number (file:line:column), or no rows left.
+// Bad input: a named column that is not in the header, a column named in two
+// roles, a dv cell that is not a number (file:line:column), or no rows left.
 common::Result<Dataset> dataset_from_csv(const CsvTable& table, const DatasetSpec& spec);
 
 // Builds a factor from level names given row by row (levels sorted).

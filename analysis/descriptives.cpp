@@ -39,7 +39,7 @@ double median_of(std::vector<double> v) {
 CellData cell_data(const Dataset& data) {
   std::vector<const Factor*> factors;
   for (const auto& f : data.between) factors.push_back(&f);
-  if (data.within) factors.push_back(&*data.within);
+  for (const auto& f : data.within) factors.push_back(&f);
   CellData out;
   size_t n_cells = 1;
   for (const auto* f : factors) {
@@ -56,15 +56,21 @@ CellData cell_data(const Dataset& data) {
   if (data.subject && data.subject->size() != data.rows()) {
     // Per-subject means within each cell. Between factors are constant per
     // subject (the ANOVA checks it), so a subject's cell is fixed by its
-    // within level: dense arrays over subject x within level, no hashing.
-    const size_t nw = data.within ? data.within->levels.size() : 1;
+    // within cell: dense arrays over subject x within cell, no hashing.
+    size_t nw = 1;
+    for (const auto& f : data.within) nw *= f.levels.size();
+    auto within_cell = [&](size_t r) {
+      size_t c = 0;
+      for (const auto& f : data.within) c = c * f.levels.size() + f.codes[r];
+      return c;
+    };
     const size_t slots = data.subject->size() * nw;
     std::vector<double> first(slots, 0.0), sum(slots, 0.0);
     std::vector<std::uint32_t> count(slots, 0);
     std::vector<size_t> cell(slots, 0);
     std::vector<size_t> order;  // slots in order of first appearance
     for (size_t r = 0; r < data.rows(); ++r) {
-      const size_t k = data.subject->codes[r] * nw + (data.within ? data.within->codes[r] : 0);
+      const size_t k = data.subject->codes[r] * nw + within_cell(r);
       if (count[k] == 0) {
         first[k] = data.dv[r];
         cell[k] = cell_of_row(r);
@@ -220,7 +226,7 @@ common::Result<TwoByK> two_by_k(const Dataset& data, const Descriptives* precomp
   TwoByK out;
   if (data.between.empty()) return common::bad_input(data.source, "--between", "simple effects need a between factor");
   out.arm = &data.between[0];
-  if (data.within) out.by = &*data.within;
+  if (data.within.size() == 1) out.by = &data.within[0];
   else if (data.between.size() == 2) out.by = &data.between[1];
   else return common::bad_input(data.source, "--within", "simple effects need a second factor");
   if (out.arm->levels.size() != 2)

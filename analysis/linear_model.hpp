@@ -1,10 +1,13 @@
-// Weighted least squares on cell means, the core of the between-subjects
-// ANOVA: a model with only categorical predictors fits each cell's mean, so
-// all sums of squares between nested models follow from the cell means
-// weighted by the cell sizes. Columns are orthogonalised by modified
-// Gram-Schmidt with re-orthogonalisation; a column that adds nothing (an empty
-// cell makes interaction columns dependent) is dropped and lowers the rank.
-// Also the compensated (Neumaier) sum used throughout the module.
+// Weighted least squares on cell means, the core of every ANOVA here: a
+// model with only categorical predictors fits each cell's mean, so the sum
+// of squares between two nested models follows from the cell means weighted
+// by the cell sizes. CellContrast holds an orthonormal (weighted) basis of
+// what the bigger model adds to the smaller one, built once per design and
+// applied to as many responses as needed (one per within contrast). Columns
+// are orthogonalised by modified Gram-Schmidt with re-orthogonalisation; a
+// column that adds nothing (an empty cell makes interaction columns
+// dependent) is dropped and lowers the df. Also the compensated (Neumaier)
+// sum used throughout the module.
 #pragma once
 
 #include <span>
@@ -32,15 +35,22 @@ class CompensatedSum {
 // Columns of a design matrix over cells: columns[k][c] is column k at cell c.
 using DesignColumns = std::vector<std::vector<double>>;
 
-struct CellFit {
-  std::vector<double> fitted_weighted;  // sqrt(w_c) * fitted_c
-  size_t rank = 0;
+class CellContrast {
+ public:
+  // The model spanned by `base` against the one spanned by base and `extra`,
+  // over cells with weights (cell sizes) `weights`.
+  CellContrast(const DesignColumns& base, const DesignColumns& extra, std::span<const double> weights);
+
+  size_t df() const { return extra_.size(); }  // rank(base + extra) - rank(base)
+
+  // RSS(base) - RSS(base + extra) for cell means y: the weighted squared
+  // length of y's projection on what extra adds. y is first freed of its
+  // base part (twice), so a large common offset does not cancel.
+  double ss(std::span<const double> y) const;
+
+ private:
+  std::vector<double> sqrt_w_;
+  std::vector<std::vector<double>> base_, extra_;  // orthonormal in the weighted inner product
 };
-
-// Fits y (cell means) on the columns with weights w (cell sizes).
-CellFit fit_cells(const DesignColumns& columns, std::span<const double> weights, std::span<const double> y);
-
-// Weighted squared distance between two fits: the SS between nested models.
-double ss_between_fits(const CellFit& bigger, const CellFit& smaller);
 
 }  // namespace heritage::analysis

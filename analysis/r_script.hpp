@@ -16,9 +16,10 @@ namespace heritage::analysis {
 struct RScriptSpec {
   std::string csv_path;                 // as the script should open it (usually relative: "data.csv")
   std::string dv;
-  std::optional<std::string> subject;   // required when `within` is set
+  std::optional<std::string> subject;   // required when `within` is not empty
   std::vector<std::string> between;
-  std::optional<std::string> within;
+  std::vector<std::string> within;
+  std::vector<std::string> observed;    // afex `observed` (generalized eta squared)
   SsType ss_type = SsType::type3;
   std::optional<std::string> filter_column;  // long exports with several metrics: keep rows where
   std::optional<std::string> filter_value;   // filter_column == filter_value

@@ -128,7 +128,8 @@ json to_json(const AnovaTable& t) {
   j["dv"] = t.dv;
   j["ss_type"] = static_cast<int>(t.ss_type);
   j["between"] = t.between;
-  j["within"] = t.within ? json(*t.within) : json(nullptr);
+  j["within"] = t.within;
+  j["observed"] = t.observed;
   j["n_subjects"] = t.n_subjects;
   j["n_observations"] = t.n_observations;
   json ex = json::array();
@@ -143,8 +144,16 @@ json to_json(const AnovaTable& t) {
     x["ges"] = num(e.ges);
     x["error_term"] = e.error_term;
     x["apa"] = apa_sentence(e);
-    for (const auto& [key, c] : {std::pair{"greenhouse_geisser", &e.greenhouse_geisser}, std::pair{"huynh_feldt", &e.huynh_feldt}})
-      if (*c) x[key] = p_fields(json{{"epsilon", num((*c)->epsilon)}, {"df1", num((*c)->df1)}, {"df2", num((*c)->df2)}}, (*c)->p);
+    if (e.greenhouse_geisser) {
+      const CorrectedTest& c = *e.greenhouse_geisser;
+      x["greenhouse_geisser"] = p_fields(json{{"epsilon", num(c.epsilon)}, {"df1", num(c.df1)}, {"df2", num(c.df2)}}, c.p);
+    }
+    if (e.huynh_feldt) {
+      const CorrectedTest& c = *e.huynh_feldt;
+      x["huynh_feldt"] = p_fields(json{{"epsilon", num(c.epsilon)}, {"epsilon_uncapped", num(c.epsilon_uncapped)},
+                                       {"df1", num(c.df1)}, {"df2", num(c.df2)}},
+                                  c.p);
+    }
     effects.push_back(x);
   }
   j["effects"] = effects;
@@ -288,7 +297,7 @@ void write_anova(std::ostream& os, const AnovaTable& t, Format format) {
     return;
   }
   TextTable tt;
-  std::string design = t.design == "mixed" ? "Mixed ANOVA" : "ANOVA";
+  const std::string design = t.design == "mixed" ? "Mixed ANOVA" : t.design == "within" ? "Repeated-measures ANOVA" : "ANOVA";
   tt.caption = design + " of " + t.dv + " (Type " + std::string(t.ss_type == SsType::type1 ? "I" : t.ss_type == SsType::type2 ? "II" : "III") +
                " sums of squares, " + std::to_string(t.n_subjects) + " subjects)";
   tt.header = {"Effect", "df1", "df2", "SS", "MS", "F", "p", "partial eta^2", "ges", "Error term"};
@@ -320,6 +329,11 @@ void write_anova(std::ostream& os, const AnovaTable& t, Format format) {
   for (const auto& e : t.effects) os << e.name << ": " << apa_sentence(e) << '\n';
   for (const auto& x : t.excluded) os << "excluded subject " << x.subject << ": " << x.reason << '\n';
   for (const auto& n : t.notes) os << "note: " << n << '\n';
+  if (!t.observed.empty()) {
+    std::string names;
+    for (const auto& o : t.observed) names += (names.empty() ? "" : ", ") + o;
+    os << "note: generalized eta squared treats " << names << " as observed (measured, not manipulated)\n";
+  }
   for (const auto& e : t.effects) {
     if (e.p.kind == PValue::Kind::underflow) os << "note: p of " << e.name << " is below 1e-300 (underflow), not 0\n";
     if (e.p.kind == PValue::Kind::exact_zero) os << "note: " << e.name << " has zero error variance: F is infinite and p is 0\n";

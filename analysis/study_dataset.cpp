@@ -203,8 +203,8 @@ common::Result<Dataset> study_dataset(const StudyData& data, const std::string& 
   ds.between.push_back(make_factor(data.design.between, between));
   order_levels(ds.between.back(), data.design.between_levels);
   if (data.design.within) {
-    ds.within = make_factor(*data.design.within, within);
-    order_levels(*ds.within, data.design.within_levels);
+    ds.within.push_back(make_factor(*data.design.within, within));
+    order_levels(ds.within.back(), data.design.within_levels);
   }
   return ds;
 }

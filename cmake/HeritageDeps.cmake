@@ -5,6 +5,7 @@ find_package(Threads REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(Boost 1.74 REQUIRED)            # Boost.Math is header-only
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)  # header-only: the sphericity eigenvalues
 find_package(glm REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(glfw3 3.3 REQUIRED)

@@ -51,7 +51,7 @@ void run(benchmark::State& state, NumericInput input) {
   double F = 0.0;
   for (auto _ : state) {
     auto table = read_csv(path);
-    auto ds = dataset_from_csv(*table, DatasetSpec{"tct_s", "id", {"mode", "material"}, std::nullopt, input});
+    auto ds = dataset_from_csv(*table, DatasetSpec{"tct_s", "id", {"mode", "material"}, {}, input});
     auto t = between_anova(*ds, SsType::type3);
     if (!t.ok()) state.SkipWithError(t.error().message().c_str());
     else F = t->effects[2].F;
@@ -74,7 +74,7 @@ void BM_stage_read_and_parse_csv(benchmark::State& state) {
 void BM_stage_build_dataset_dv_only(benchmark::State& state) {
   auto table = read_csv(csv_path());
   for (auto _ : state) {
-    auto ds = dataset_from_csv(*table, DatasetSpec{"tct_s", std::nullopt, {}, std::nullopt, NumericInput::exact_decimal});
+    auto ds = dataset_from_csv(*table, DatasetSpec{"tct_s", std::nullopt, {}, {}, NumericInput::exact_decimal});
     benchmark::DoNotOptimize(ds);
   }
 }
@@ -90,16 +90,16 @@ void BM_stage_subject_ids_hashed(benchmark::State& state) {
   }
   auto table = parse_csv(text, "ids.csv");
   for (auto _ : state) {
-    auto ds = dataset_from_csv(*table, DatasetSpec{"y", "id", {}, std::nullopt, NumericInput::plain_double});
+    auto ds = dataset_from_csv(*table, DatasetSpec{"y", "id", {}, {}, NumericInput::plain_double});
     benchmark::DoNotOptimize(ds);
   }
-  state.counters["subjects"] = static_cast<double>(dataset_from_csv(*table, DatasetSpec{"y", "id", {}, std::nullopt, NumericInput::plain_double})->subject->size());
+  state.counters["subjects"] = static_cast<double>(dataset_from_csv(*table, DatasetSpec{"y", "id", {}, {}, NumericInput::plain_double})->subject->size());
 }
 
 void BM_stage_build_dataset_exact(benchmark::State& state) {
   auto table = read_csv(csv_path());
   for (auto _ : state) {
-    auto ds = dataset_from_csv(*table, DatasetSpec{"tct_s", "id", {"mode", "material"}, std::nullopt, NumericInput::exact_decimal});
+    auto ds = dataset_from_csv(*table, DatasetSpec{"tct_s", "id", {"mode", "material"}, {}, NumericInput::exact_decimal});
     benchmark::DoNotOptimize(ds);
   }
 }
@@ -108,14 +108,14 @@ void BM_stage_build_dataset_exact(benchmark::State& state) {
 void BM_stage_build_dataset_exact_no_subject(benchmark::State& state) {
   auto table = read_csv(csv_path());
   for (auto _ : state) {
-    auto ds = dataset_from_csv(*table, DatasetSpec{"tct_s", std::nullopt, {"mode", "material"}, std::nullopt, NumericInput::exact_decimal});
+    auto ds = dataset_from_csv(*table, DatasetSpec{"tct_s", std::nullopt, {"mode", "material"}, {}, NumericInput::exact_decimal});
     benchmark::DoNotOptimize(ds);
   }
 }
 
 void BM_stage_fit_type3(benchmark::State& state) {
   auto table = read_csv(csv_path());
-  auto ds = dataset_from_csv(*table, DatasetSpec{"tct_s", "id", {"mode", "material"}, std::nullopt, NumericInput::exact_decimal});
+  auto ds = dataset_from_csv(*table, DatasetSpec{"tct_s", "id", {"mode", "material"}, {}, NumericInput::exact_decimal});
   for (auto _ : state) {
     auto t = between_anova(*ds, SsType::type3);
     benchmark::DoNotOptimize(t);

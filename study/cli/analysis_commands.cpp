@@ -74,8 +74,8 @@ struct AnalysisOutput {
   std::optional<BrownForsythe> levene;
 };
 
-common::Result<AnalysisOutput> analyse(const Dataset& data, SsType type) {
-  auto table = run_anova(data, type);
+common::Result<AnalysisOutput> analyse(const Dataset& data, const AnovaOptions& options) {
+  auto table = factorial_anova(data, options);
   if (!table) return table.error();
   AnalysisOutput out;
   out.anova = std::move(*table);
@@ -84,7 +84,7 @@ common::Result<AnalysisOutput> analyse(const Dataset& data, SsType type) {
   const CellData cells = cell_data(data);
   out.descriptives = describe(cells);
   const bool two_level_arm = !data.between.empty() && data.between[0].levels.size() == 2 &&
-                             (data.within || data.between.size() == 2);
+                             (!data.within.empty() || data.between.size() == 2);
   if (two_level_arm) {
     auto rows = arm_task_table(data, &out.descriptives);
     if (rows) out.arm_table = std::move(*rows);
@@ -135,12 +135,12 @@ void write_output(std::ostream& os, const AnalysisOutput& a, Format format) {
        << ") = " << a.levene->F << ", p = " << a.levene->p.text() << '\n';
 }
 
-struct AnovaOptions {
-  std::string csv, dv, subject, between, within, format = "text", input = "exact", svg, r_script;
+struct AnovaCommandOptions {
+  std::string csv, dv, subject, between, within, observed, format = "text", input = "exact", svg, r_script;
   int ss_type = 3;
 };
 
-int run_anova_command(Context& ctx, const AnovaOptions& o) {
+int run_anova_command(Context& ctx, const AnovaCommandOptions& o) {
   auto format = format_of(o.format);
   if (!format) return ctx.fail(format.error());
   auto type = ss_type_of(o.ss_type);
@@ -151,16 +151,16 @@ int run_anova_command(Context& ctx, const AnovaOptions& o) {
   spec.dv = o.dv;
   spec.subject = o.subject;
   spec.between = split_commas(o.between);
-  if (!o.within.empty()) spec.within = o.within;
+  spec.within = split_commas(o.within);
   spec.input = o.input == "exact" ? NumericInput::exact_decimal : NumericInput::plain_double;
-  if (spec.between.size() > 2) return ctx.fail(common::bad_input("--between", "", "at most two between factors"));
-  if (spec.between.empty() && !spec.within)
+  if (spec.between.empty() && spec.within.empty())
     return ctx.fail(common::bad_input("--between", "", "name a between factor (--between) or a within factor (--within)"));
+  const AnovaOptions options{*type, split_commas(o.observed)};
   auto table = read_csv(o.csv);
   if (!table) return ctx.fail(table.error());
   auto data = dataset_from_csv(*table, spec);
   if (!data) return ctx.fail(data.error());
-  auto result = analyse(*data, *type);
+  auto result = analyse(*data, options);
   if (!result) return ctx.fail(result.error());
   std::ostringstream svg;
   if (!o.svg.empty()) {
@@ -178,6 +178,7 @@ int run_anova_command(Context& ctx, const AnovaOptions& o) {
     r.subject = o.subject;
     r.between = spec.between;
     r.within = spec.within;
+    r.observed = options.observed;
     r.ss_type = *type;
     write_r_script(rs, r);
   }
@@ -213,7 +214,7 @@ int run_analyze_command(Context& ctx, const AnalyzeOptions& o) {
   for (const auto& m : metrics) {
     auto ds = study_dataset(*data, m);
     if (!ds) return ctx.fail(ds.error());
-    auto a = analyse(*ds, *type);
+    auto a = analyse(*ds, AnovaOptions{*type, {}});
     if (!a) return ctx.fail(a.error());
     outputs.emplace_back(m, std::move(*a));
   }
@@ -333,14 +334,18 @@ int run_check_summary(Context& ctx, const std::string& file, const std::string& 
 }  // namespace
 
 void add_analysis_commands(CLI::App& app, Context& ctx) {
-  auto anova_opts = std::make_shared<AnovaOptions>();
-  CLI::App* anova = app.add_subcommand("anova", "ANOVA of a long-format CSV (one-way, two-way between, or mixed)");
+  auto anova_opts = std::make_shared<AnovaCommandOptions>();
+  CLI::App* anova = app.add_subcommand(
+      "anova", "ANOVA of a long-format CSV: any between factors crossed with any within factors (as afex::aov_ez)");
   anova->add_option("--csv", anova_opts->csv, "long-format CSV file (RFC 4180, header row; empty or NA = missing)")->required();
   anova->add_option("--dv", anova_opts->dv, "dependent-variable column")->required();
   anova->add_option("--subject", anova_opts->subject, "subject column")->required();
-  anova->add_option("--between", anova_opts->between, "between-subjects factor column(s): A or A,B");
-  anova->add_option("--within", anova_opts->within, "within-subjects factor column");
-  anova->add_option("--ss-type", anova_opts->ss_type, "sums of squares type: 1, 2 or 3 (default 3, as SPSS)");
+  anova->add_option("--between", anova_opts->between, "between-subjects factor column(s), comma-separated: A or A,B,...");
+  anova->add_option("--within", anova_opts->within, "within-subjects factor column(s), comma-separated: W or W1,W2,...");
+  anova->add_option("--ss-type,--type", anova_opts->ss_type,
+                    "sums of squares type: 2 or 3 (default 3, as afex and SPSS); 1 = sequential");
+  anova->add_option("--observed", anova_opts->observed,
+                    "factor(s) measured rather than manipulated, comma-separated (afex `observed`, for ges)");
   anova->add_option("--format", anova_opts->format, "text, json, csv, markdown or latex");
   anova->add_option("--input", anova_opts->input, "exact (exact-decimal centring, default) or double");
   anova->add_option("--svg", anova_opts->svg, "also write an interaction plot (SVG) to this file");

@@ -315,7 +315,7 @@ int run_export(const ExportArgs& args, Context& ctx) {
     spec.dv = data->metric_units.count("tct_s") || data->metric_units.empty() ? "tct_s" : data->metric_units.begin()->first;
     spec.subject = "participant";
     for (const auto& [factor, levels] : data->between) spec.between.push_back(factor);
-    spec.within = data->within_factor;
+    spec.within = {data->within_factor};
     spec.filter_column = "analysable";
     spec.filter_value = "1";
     const auto script = (out.has_parent_path() ? out.parent_path() : std::filesystem::path(".")) / "analysis.R";

@@ -5,6 +5,8 @@ heritage_add_test_suite(heritage_analysis_tests
     nist_test.cpp
     twoway_test.cpp
     mixed_test.cpp
+    factorial_test.cpp
+    afex_compare.cpp
     hard_cases_test.cpp
     descriptives_test.cpp
     power_test.cpp

@@ -46,7 +46,7 @@ TEST_F(CsvTest, UnterminatedQuoteIsBadInput) {
 TEST_F(CsvTest, MissingValuesAreDroppedAndCounted) {
   auto t = parse_csv("s,g,y\n1,a,1.5\n2,a,NA\n3,b,\n4,b,2\n5,,3\n", "f.csv");
   ASSERT_TRUE(t.ok());
-  DatasetSpec spec{"y", "s", {"g"}, std::nullopt, NumericInput::exact_decimal};
+  DatasetSpec spec{"y", "s", {"g"}, {}, NumericInput::exact_decimal};
   auto ds = dataset_from_csv(*t, spec);
   ASSERT_TRUE(ds.ok()) << ds.error().message();
   EXPECT_EQ(ds->rows(), 2u);
@@ -59,7 +59,7 @@ TEST_F(CsvTest, MissingValuesAreDroppedAndCounted) {
 TEST_F(CsvTest, MissingColumnIsBadInputNamingIt) {
   auto t = parse_csv("s,g,y\n1,a,1\n", "f.csv");
   ASSERT_TRUE(t.ok());
-  DatasetSpec spec{"tct", "s", {"g"}, std::nullopt, NumericInput::exact_decimal};
+  DatasetSpec spec{"tct", "s", {"g"}, {}, NumericInput::exact_decimal};
   auto ds = dataset_from_csv(*t, spec);
   ASSERT_FALSE(ds.ok());
   EXPECT_EQ(ds.error().exit_code(), 2);
@@ -70,7 +70,7 @@ TEST_F(CsvTest, NonNumericValueNamesLineAndColumn) {
   for (NumericInput input : {NumericInput::exact_decimal, NumericInput::plain_double}) {
     auto t = parse_csv("s,g,y\n1,a,1\n2,b,4.2kg\n", "f.csv");
     ASSERT_TRUE(t.ok());
-    DatasetSpec spec{"y", "s", {"g"}, std::nullopt, input};
+    DatasetSpec spec{"y", "s", {"g"}, {}, input};
     auto ds = dataset_from_csv(*t, spec);
     ASSERT_FALSE(ds.ok());
     EXPECT_EQ(ds.error().message().rfind("f.csv:3:3:", 0), 0u) << ds.error().message();
@@ -81,7 +81,7 @@ TEST_F(CsvTest, NonNumericValueNamesLineAndColumn) {
 TEST_F(CsvTest, FactorLevelsAreSortedAsRSortsThem) {
   auto t = parse_csv("g,y\nzeta,1\nalpha,2\nmid,3\nalpha,4\n", "f.csv");
   ASSERT_TRUE(t.ok());
-  DatasetSpec spec{"y", std::nullopt, {"g"}, std::nullopt, NumericInput::plain_double};
+  DatasetSpec spec{"y", std::nullopt, {"g"}, {}, NumericInput::plain_double};
   auto ds = dataset_from_csv(*t, spec);
   ASSERT_TRUE(ds.ok());
   EXPECT_EQ(ds->between[0].levels, (std::vector<std::string>{"alpha", "mid", "zeta"}));
@@ -97,7 +97,7 @@ TEST_F(CsvTest, SubjectIdsAreCodedByFirstAppearanceWhateverTheirForm) {
     for (const auto& id : ids) csv += id + ",1\n";
     auto t = parse_csv(csv, "ids.csv");
     EXPECT_TRUE(t.ok());
-    auto ds = dataset_from_csv(*t, DatasetSpec{"y", "id", {}, std::nullopt, NumericInput::exact_decimal});
+    auto ds = dataset_from_csv(*t, DatasetSpec{"y", "id", {}, {}, NumericInput::exact_decimal});
     EXPECT_TRUE(ds.ok());
     std::vector<std::string> names;
     for (size_t k = 0; k < ds->subject->size(); ++k) names.emplace_back(ds->subject->id(k));

@@ -79,7 +79,7 @@ TEST_F(DescriptivesTest, CellsUseSubjectMeansAndTheOffsetIsUndone) {
                      "p1,a,z,1000000000005\np2,a,z,1000000000006\n",
                      "d.csv");
   ASSERT_TRUE(t.ok());
-  auto ds = dataset_from_csv(*t, DatasetSpec{"y", "participant", {"mode"}, "material", NumericInput::exact_decimal});
+  auto ds = dataset_from_csv(*t, DatasetSpec{"y", "participant", {"mode"}, {"material"}, NumericInput::exact_decimal});
   ASSERT_TRUE(ds.ok());
   const Descriptives d = describe(cell_data(*ds));
   ASSERT_EQ(d.cells.size(), 2u);
@@ -100,7 +100,7 @@ TEST_F(DescriptivesTest, SimpleEffectsAndArmTaskTable) {
   }
   auto t = parse_csv(csv, "s.csv");
   ASSERT_TRUE(t.ok());
-  auto ds = dataset_from_csv(*t, DatasetSpec{"y", "participant", {"mode"}, "material", NumericInput::exact_decimal});
+  auto ds = dataset_from_csv(*t, DatasetSpec{"y", "participant", {"mode"}, {"material"}, NumericInput::exact_decimal});
   ASSERT_TRUE(ds.ok());
   auto se = simple_effects(*ds);
   ASSERT_TRUE(se.ok()) << se.error().message();

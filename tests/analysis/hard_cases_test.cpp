@@ -18,7 +18,7 @@ namespace {
 Dataset from_csv(const std::string& text, std::vector<std::string> between, NumericInput input = NumericInput::exact_decimal) {
   auto t = parse_csv(text, "hard.csv");
   EXPECT_TRUE(t.ok());
-  auto ds = dataset_from_csv(*t, DatasetSpec{"y", "id", std::move(between), std::nullopt, input});
+  auto ds = dataset_from_csv(*t, DatasetSpec{"y", "id", std::move(between), {}, input});
   EXPECT_TRUE(ds.ok()) << ds.error().message();
   return *ds;
 }

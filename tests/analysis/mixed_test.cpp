@@ -7,7 +7,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "analysis/mixed_anova.hpp"
+#include "analysis/anova.hpp"
 #include "analysis/csv.hpp"
 #include "tests/support/fixture.hpp"
 
@@ -50,7 +50,7 @@ Dataset long_dataset(const Wide& w, const std::vector<std::pair<size_t, size_t>>
     }
   auto t = parse_csv(csv.str(), "mixed.csv");
   EXPECT_TRUE(t.ok());
-  auto ds = dataset_from_csv(*t, DatasetSpec{"y", "participant", {"mode"}, "material", NumericInput::exact_decimal});
+  auto ds = dataset_from_csv(*t, DatasetSpec{"y", "participant", {"mode"}, {"material"}, NumericInput::exact_decimal});
   EXPECT_TRUE(ds.ok()) << ds.error().message();
   return *ds;
 }
@@ -269,7 +269,7 @@ TEST_F(MixedTest, ReplicateRowsAreAveraged) {
                      "p3,b,x,4\np3,b,z,4\np4,b,x,6\np4,b,z,9\n",
                      "rep.csv");
   ASSERT_TRUE(t.ok());
-  auto ds = dataset_from_csv(*t, DatasetSpec{"y", "participant", {"mode"}, "material", NumericInput::exact_decimal});
+  auto ds = dataset_from_csv(*t, DatasetSpec{"y", "participant", {"mode"}, {"material"}, NumericInput::exact_decimal});
   ASSERT_TRUE(ds.ok());
   auto r = mixed_anova(*ds, SsType::type3);
   ASSERT_TRUE(r.ok()) << r.error().message();
@@ -285,7 +285,7 @@ TEST_F(MixedTest, ReplicateRowsAreAveraged) {
 TEST_F(MixedTest, SubjectInTwoGroupsIsBadInput) {
   auto t = parse_csv("participant,mode,material,y\np1,a,x,1\np1,b,z,5\np2,a,x,2\np2,a,z,7\n", "bad.csv");
   ASSERT_TRUE(t.ok());
-  auto ds = dataset_from_csv(*t, DatasetSpec{"y", "participant", {"mode"}, "material", NumericInput::exact_decimal});
+  auto ds = dataset_from_csv(*t, DatasetSpec{"y", "participant", {"mode"}, {"material"}, NumericInput::exact_decimal});
   ASSERT_TRUE(ds.ok());
   auto r = mixed_anova(*ds, SsType::type3);
   ASSERT_FALSE(r.ok());

@@ -1,6 +1,7 @@
 // Cross-check against R (car::Anova, anova(lm), aov with Error strata and
 // afex::aov_ez) on the same CSV files, through the `heritage anova` CLI and
-// its JSON. R is not a project dependency (too heavy for CI): every test here
+// its JSON, and on random unbalanced general designs (several between and
+// within factors) through tests/data/afex/make_reference.R --case. R is not a project dependency (too heavy for CI): every test here
 // is skipped unless Rscript with the car and afex packages is on the PATH
 // (Debian: r-base-core r-cran-car r-cran-afex). It also runs the R script
 // that `heritage anova --r-script` writes, which is otherwise never executed.
@@ -12,9 +13,13 @@
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <random>
 #include <sstream>
 
+#include "analysis/anova.hpp"
+#include "analysis/csv.hpp"
+#include "tests/analysis/afex_compare.hpp"
 #include "tests/support/fixture.hpp"
 
 namespace heritage::analysis {
@@ -100,23 +105,7 @@ bool have_r() {
          0;
 }
 
-// Largest relative difference per kind of quantity, printed at the end.
-struct Diffs {
-  std::map<std::string, double> max_rel;
-  std::map<std::string, std::string> worst;
-  void add(const std::string& kind, const std::string& what, double ours, double r) {
-    const double scale = std::max(std::fabs(r), 1e-300);
-    const double rel = std::fabs(ours - r) / scale;
-    if (rel >= max_rel[kind]) {
-      max_rel[kind] = rel;
-      worst[kind] = what;
-    }
-  }
-  void print(const std::string& title) const {
-    std::cout << title << ": max relative difference to R\n";
-    for (const auto& [k, v] : max_rel) std::cout << "  " << k << ": " << v << " (" << worst.at(k) << ")\n";
-  }
-};
+using testing_support::Diffs;
 
 class RCrossCheckTest : public testing::HeritageTest {
  protected:
@@ -301,6 +290,132 @@ TEST_F(RCrossCheckTest, GeneratedRScriptRuns) {
     auto r = testing::run_command("Rscript " + script);
     ASSERT_EQ(r.exit_code, 0) << r.output;
     EXPECT_NE(r.output.find("mode:material"), std::string::npos) << r.output;
+  }
+}
+
+// Random unbalanced designs, generated here with a fixed seed, analysed by
+// afex through the script that made tests/data/afex/reference.json.
+struct RandomDesign {
+  std::string name;
+  std::vector<int> between_levels;  // factors b0, b1, ...
+  std::vector<int> within_levels;   // factors w0, w1, ...
+  int min_per_cell, max_per_cell;
+  bool missing_cell = false;  // one subject misses one within cell (excluded)
+  bool replicates = false;    // some subjects have two rows in some cells (averaged)
+  std::vector<std::string> observed;
+};
+
+std::string join(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : ",") + x;
+  return s.empty() ? "-" : s;
+}
+
+class RandomDesignCrossCheckTest : public testing::HeritageTest {
+ protected:
+  void SetUp() override {
+    if (testing::run_command("Rscript -e 'suppressPackageStartupMessages({library(car); library(afex); library(jsonlite)})'")
+            .exit_code != 0)
+      GTEST_SKIP() << "Rscript with car, afex and jsonlite not found (optional: apt-get install r-base-core r-cran-car "
+                      "r-cran-afex r-cran-jsonlite)";
+  }
+
+  // Writes the design's CSV (columns s, b0.., w0.., y) and returns its path.
+  std::string write(const RandomDesign& d, std::mt19937_64& rng, std::vector<std::string>& between,
+                    std::vector<std::string>& within) {
+    std::normal_distribution<double> noise(0.0, 1.0);
+    std::uniform_int_distribution<int> size(d.min_per_cell, d.max_per_cell);
+    between.clear();
+    within.clear();
+    for (size_t i = 0; i < d.between_levels.size(); ++i) between.push_back("b" + std::to_string(i));
+    for (size_t i = 0; i < d.within_levels.size(); ++i) within.push_back("w" + std::to_string(i));
+    size_t n_between = 1, n_within = 1;
+    for (int l : d.between_levels) n_between *= static_cast<size_t>(l);
+    for (int l : d.within_levels) n_within *= static_cast<size_t>(l);
+    std::ostringstream csv;
+    csv << "s";
+    for (const auto& b : between) csv << "," << b;
+    for (const auto& w : within) csv << "," << w;
+    csv << ",y\n";
+    int subject = 0;
+    for (size_t bc = 0; bc < n_between; ++bc) {
+      const int n = size(rng);
+      for (int k = 0; k < n; ++k, ++subject) {
+        const double level = 4.0 * noise(rng);
+        for (size_t wc = 0; wc < n_within; ++wc) {
+          if (d.missing_cell && subject == 1 && wc == n_within / 2) continue;
+          const int rows = d.replicates && subject % 3 == 0 && wc % 2 == 0 ? 2 : 1;
+          for (int r = 0; r < rows; ++r) {
+            csv << "S" << subject;
+            size_t rest = bc;
+            std::vector<size_t> levels(d.between_levels.size());
+            for (size_t i = d.between_levels.size(); i-- > 0;) {
+              levels[i] = rest % static_cast<size_t>(d.between_levels[i]);
+              rest /= static_cast<size_t>(d.between_levels[i]);
+            }
+            for (size_t l : levels) csv << ",L" << l;
+            rest = wc;
+            std::vector<size_t> wl(d.within_levels.size());
+            for (size_t i = d.within_levels.size(); i-- > 0;) {
+              wl[i] = rest % static_cast<size_t>(d.within_levels[i]);
+              rest /= static_cast<size_t>(d.within_levels[i]);
+            }
+            for (size_t l : wl) csv << ",M" << l;
+            // Effects of every factor, an interaction, and within variances
+            // that grow with the cell (not spherical).
+            double y = 50.0 + level + 1.5 * static_cast<double>(bc % 3) + 2.0 * static_cast<double>(wc % 4) +
+                       (bc % 2 == 1 ? 1.2 * static_cast<double>(wc % 3) : 0.0) +
+                       (1.0 + 0.4 * static_cast<double>(wc)) * noise(rng);
+            char buf[32];
+            std::snprintf(buf, sizeof buf, ",%.4f\n", y);
+            csv << buf;
+          }
+        }
+      }
+    }
+    const auto path = (scratch() / (d.name + ".csv")).string();
+    std::ofstream(path) << csv.str();
+    return path;
+  }
+};
+
+TEST_F(RandomDesignCrossCheckTest, UnbalancedGeneralDesignsMatchAfex) {
+  const std::vector<RandomDesign> designs = {
+      {"b2x3_w3x2_missing", {2, 3}, {3, 2}, 2, 6, true, false, {}},
+      {"b3_w2x2x3", {3}, {2, 2, 3}, 3, 7, false, false, {}},
+      {"b2x2x2_between_only", {2, 2, 2}, {}, 2, 6, false, false, {}},
+      {"w4x3_within_only", {}, {4, 3}, 9, 9, false, false, {}},
+      {"b2x2_w4_replicates_observed", {2, 2}, {4}, 1, 5, false, true, {"b1"}},
+  };
+  std::mt19937_64 rng(20261221);
+  Diffs d;
+  const std::string script = (testing::source_dir() / "tests" / "data" / "afex" / "make_reference.R").string();
+  for (const auto& design : designs) {
+    std::vector<std::string> between, within;
+    const std::string csv = write(design, rng, between, within);
+    for (int type : {2, 3}) {
+      const std::string label = design.name + " type " + std::to_string(type);
+      SCOPED_TRACE(label);
+      auto r = testing::run_command("Rscript " + script + " --case " + csv + " y s " + join(between) + " " + join(within) +
+                                    " " + std::to_string(type) + (design.observed.empty() ? "" : " " + join(design.observed)));
+      ASSERT_EQ(r.exit_code, 0) << r.output;
+      const json ref = json::parse(r.output.substr(r.output.find('{')));
+      auto table = read_csv(csv);
+      ASSERT_TRUE(table.ok());
+      auto ds = dataset_from_csv(*table, DatasetSpec{"y", "s", between, within, NumericInput::exact_decimal});
+      ASSERT_TRUE(ds.ok()) << ds.error().message();
+      auto t = factorial_anova(*ds, AnovaOptions{type == 2 ? SsType::type2 : SsType::type3, design.observed});
+      ASSERT_TRUE(t.ok()) << t.error().message();
+      testing_support::compare_with_afex(*t, ref, label, d);
+      if (design.missing_cell) {
+        EXPECT_EQ(t->excluded.size(), 1u);
+      }
+    }
+  }
+  d.print("random unbalanced designs");
+  for (const char* k : {"SS", "error SS", "F", "epsilon", "ges", "partial eta^2", "Mauchly W", "p"}) {
+    ASSERT_TRUE(d.max_rel.count(k)) << k;
+    EXPECT_LE(d.max_rel[k], 1e-10) << k << ": " << d.worst[k];
   }
 }
 

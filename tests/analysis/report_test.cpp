@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "analysis/csv.hpp"
-#include "analysis/mixed_anova.hpp"
+#include "analysis/anova.hpp"
 #include "analysis/r_script.hpp"
 #include "analysis/report.hpp"
 #include "analysis/svg_plot.hpp"
@@ -25,7 +25,7 @@ class ReportTest : public testing::HeritageTest {
     }
     auto t = parse_csv(csv, "r.csv");
     EXPECT_TRUE(t.ok());
-    auto ds = dataset_from_csv(*t, DatasetSpec{"tct_s", "participant", {"mode"}, "material", NumericInput::exact_decimal});
+    auto ds = dataset_from_csv(*t, DatasetSpec{"tct_s", "participant", {"mode"}, {"material"}, NumericInput::exact_decimal});
     EXPECT_TRUE(ds.ok());
     return *ds;
   }
@@ -103,7 +103,7 @@ TEST_F(ReportTest, RScriptUsesAfexAndCar) {
   spec.dv = "tct_s";
   spec.subject = "participant";
   spec.between = {"mode"};
-  spec.within = "material";
+  spec.within = {"material"};
   std::ostringstream os;
   write_r_script(os, spec);
   const std::string r = os.str();

@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "analysis/mixed_anova.hpp"
+#include "analysis/anova.hpp"
 #include "analysis/study_dataset.hpp"
 #include "tests/support/fixture.hpp"
 
@@ -81,7 +81,7 @@ TEST_F(StudyDatasetTest, LoadsTheDesignAndCompletedNonPracticeTrials) {
   EXPECT_EQ(ds->rows(), 20u);
   // Levels come in the protocol's declared order, not alphabetically.
   EXPECT_EQ(ds->between[0].levels, (std::vector<std::string>{"visual_only", "multimodal"}));
-  EXPECT_EQ(ds->within->levels, (std::vector<std::string>{"ceramic", "embroidery"}));
+  EXPECT_EQ(ds->within[0].levels, (std::vector<std::string>{"ceramic", "embroidery"}));
   auto t = mixed_anova(*ds, SsType::type3);
   ASSERT_TRUE(t.ok()) << t.error().message();
   EXPECT_EQ(t->effects[0].name, "mode");

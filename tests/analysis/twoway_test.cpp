@@ -44,7 +44,7 @@ Dataset to_dataset(const std::vector<Obs>& obs, double offset = 0.0) {
     csv << "s" << i << ",a" << obs[i].a << ",b" << obs[i].b << "," << (obs[i].y + offset) << "\n";
   auto t = parse_csv(csv.str(), "twoway.csv");
   EXPECT_TRUE(t.ok());
-  auto ds = dataset_from_csv(*t, DatasetSpec{"y", "id", {"A", "B"}, std::nullopt, NumericInput::exact_decimal});
+  auto ds = dataset_from_csv(*t, DatasetSpec{"y", "id", {"A", "B"}, {}, NumericInput::exact_decimal});
   EXPECT_TRUE(ds.ok());
   return *ds;
 }

@@ -1,0 +1,26 @@
+// Comparison of an AnovaTable with afex's results for the same design, in
+// the JSON that tests/data/afex/make_reference.R writes (one element of its
+// "cases", or what its --case mode prints): the largest relative difference
+// per kind of quantity, and test failures for anything structural (effect
+// names and order, df, excluded subjects, which effects have corrections).
+#pragma once
+
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "analysis/anova_table.hpp"
+
+namespace heritage::analysis::testing_support {
+
+// Largest relative difference per kind of quantity.
+struct Diffs {
+  std::map<std::string, double> max_rel;
+  std::map<std::string, std::string> worst;
+  void add(const std::string& kind, const std::string& what, double ours, double reference);
+  void print(const std::string& title) const;
+};
+
+void compare_with_afex(const AnovaTable& ours, const nlohmann::json& reference, const std::string& label, Diffs& d);
+
+}  // namespace heritage::analysis::testing_support
