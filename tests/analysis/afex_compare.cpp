@@ -9,10 +9,10 @@
 
 namespace heritage::analysis::testing_support {
 
-void Diffs::add(const std::string& kind, const std::string& what, double ours, double reference) {
+void Diffs::add(const std::string& kind, const std::string& what, double ours, double reference, double floor) {
   double rel = 0.0;
   if (std::isnan(ours) || std::isnan(reference)) rel = std::isnan(ours) && std::isnan(reference) ? 0.0 : INFINITY;
-  else rel = std::fabs(ours - reference) / std::max(std::fabs(reference), 1e-300);
+  else rel = std::fabs(ours - reference) / std::max(std::fabs(reference), floor);
   const auto it = max_rel.find(kind);
   if (it == max_rel.end() || rel > it->second) {
     max_rel[kind] = rel;
@@ -70,12 +70,14 @@ void compare_with_afex(const AnovaTable& ours, const nlohmann::json& ref, const 
     }
     EXPECT_EQ(e->df1, r["df1"].get<double>()) << what;
     EXPECT_EQ(e->df2, r["df2"].get<double>()) << what;
-    d.add("SS", what, e->ss, r["ss"].get<double>());
-    d.add("error SS", what, stratum_ss(ours, e->error_term), r["error_ss"].get<double>());
-    d.add("F", what, e->F, r["F"].get<double>());
+    // SS against the size of its stratum; F, eta^2 absolute below 1e-12.
+    const double ss_floor = 1e-12 * (std::fabs(r["ss"].get<double>()) + std::fabs(r["error_ss"].get<double>()));
+    d.add("SS", what, e->ss, r["ss"].get<double>(), ss_floor);
+    d.add("error SS", what, stratum_ss(ours, e->error_term), r["error_ss"].get<double>(), ss_floor);
+    d.add("F", what, e->F, r["F"].get<double>(), 1e-12);
     d.add("p", what, e->p.p, r["p"].get<double>());
-    d.add("partial eta^2", what, e->partial_eta_sq, r["pes"].get<double>());
-    d.add("ges", what, e->ges, r["ges"].get<double>());
+    d.add("partial eta^2", what, e->partial_eta_sq, r["pes"].get<double>(), 1e-12);
+    d.add("ges", what, e->ges, r["ges"].get<double>(), 1e-12);
     EXPECT_EQ(e->greenhouse_geisser.has_value(), r.contains("gg_eps")) << what;
     if (!e->greenhouse_geisser || !r.contains("gg_eps")) continue;
     d.add("epsilon", what + " GG", e->greenhouse_geisser->epsilon, r["gg_eps"].get<double>());

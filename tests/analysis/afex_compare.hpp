@@ -13,11 +13,14 @@
 
 namespace heritage::analysis::testing_support {
 
-// Largest relative difference per kind of quantity.
+// Largest relative difference per kind of quantity: |ours - reference| /
+// max(|reference|, floor). The floor keeps a quantity whose true value is 0
+// (an effect the data balance out exactly, SS 1e-31 in R, 1e-30 here) from
+// counting rounding noise as a relative error of order 1.
 struct Diffs {
   std::map<std::string, double> max_rel;
   std::map<std::string, std::string> worst;
-  void add(const std::string& kind, const std::string& what, double ours, double reference);
+  void add(const std::string& kind, const std::string& what, double ours, double reference, double floor = 1e-300);
   void print(const std::string& title) const;
 };
 

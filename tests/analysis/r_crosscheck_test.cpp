@@ -399,7 +399,10 @@ TEST_F(RandomDesignCrossCheckTest, UnbalancedGeneralDesignsMatchAfex) {
       auto r = testing::run_command("Rscript " + script + " --case " + csv + " y s " + join(between) + " " + join(within) +
                                     " " + std::to_string(type) + (design.observed.empty() ? "" : " " + join(design.observed)));
       ASSERT_EQ(r.exit_code, 0) << r.output;
-      const json ref = json::parse(r.output.substr(r.output.find('{')));
+      // The JSON, without any warning R printed around it.
+      const size_t open = r.output.find('{'), close = r.output.rfind('}');
+      ASSERT_TRUE(open != std::string::npos && close != std::string::npos) << r.output;
+      const json ref = json::parse(r.output.substr(open, close - open + 1));
       auto table = read_csv(csv);
       ASSERT_TRUE(table.ok());
       auto ds = dataset_from_csv(*table, DatasetSpec{"y", "s", between, within, NumericInput::exact_decimal});
