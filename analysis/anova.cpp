@@ -140,6 +140,16 @@ common::Result<Units> collect_units(const Dataset& data, const Grid& between, co
   auto unit_name = [&](size_t u) {
     return by_subject ? std::string(data.subject->id(u)) : "row " + std::to_string(data.lines[u]);
   };
+  if (W == 1 && n_units == data.rows()) {
+    // One row per unit (every row has its own subject code): the rows are the
+    // units, and no unit can be in two cells or miss a cell.
+    Units out;
+    out.values = data.dv;
+    reserve_bulk(out.between_cell, n_units);
+    for (size_t r = 0; r < data.rows(); ++r) out.between_cell.push_back(between.cell_of_row(r));
+    out.rows_used = data.rows();
+    return out;
+  }
   std::vector<std::uint32_t> cell(n_units, kNone), cell_row(n_units, 0);
   std::vector<double> first, sum;
   std::vector<std::uint32_t> count;

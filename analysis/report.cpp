@@ -321,8 +321,9 @@ void write_anova(std::ostream& os, const AnovaTable& t, Format format) {
                            fmt(e.huynh_feldt->epsilon, "%.4f"), p_cell(e.huynh_feldt->p)});
     os << '\n';
     write_table(os, ct, format);
+    if (!t.sphericity.empty()) os << '\n';
     for (const auto& m : t.sphericity)
-      os << "\nMauchly's test for " << m.effect << ": W = " << fmt(m.W, "%.4f") << ", p = " << p_cell(m.p) << '\n';
+      os << "Mauchly's test for " << m.effect << ": W = " << fmt(m.W, "%.4f") << ", p = " << p_cell(m.p) << '\n';
   }
   if (format == Format::latex) return;
   os << '\n';

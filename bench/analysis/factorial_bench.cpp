@@ -32,7 +32,7 @@ Dataset mixed_dataset(int subjects) {
     const double level = 2.0 * noise(rng);
     for (int p = 0; p < 3; ++p)
       for (int h = 0; h < 5; ++h) {
-        id.push_back("s" + std::to_string(s));
+        id.push_back(std::to_string(s));
         treatment.push_back(treatments[s % 3]);
         gender.push_back(genders[(s / 3) % 2]);
         phase.push_back(phases[p]);
