@@ -47,8 +47,8 @@ void write_r_script(std::ostream& os, const RScriptSpec& spec) {
   if (spec.within.size() == 1) os << ", within = " << q(spec.within[0]);
   else if (!spec.within.empty()) os << ", within = " << r_vector(spec.within);
   const std::string observed = spec.observed.empty() ? "" : ", observed = " + r_vector(spec.observed);
-  os << ", type = " << (type == 1 ? 2 : type) << ", fun_aggregate = mean,\n"
-     << "              anova_table = list(es = c(\"pes\", \"ges\"), correction = \"none\"" << observed << "))\n"
+  os << ", type = " << (type == 1 ? 2 : type) << ", fun_aggregate = mean" << observed << ",\n"
+     << "              anova_table = list(es = c(\"pes\", \"ges\"), correction = \"none\"))\n"
      << "print(nice(fit, es = c(\"pes\", \"ges\"), correction = \"none\", sig_symbols = rep(\"\", 4)" << observed << "))\n"
      << "print(anova(fit, es = c(\"pes\", \"ges\"), correction = \"none\"" << observed << "), digits = 10)\n";
   if (!spec.within.empty()) os << "print(summary(fit))  # Mauchly's test and Greenhouse-Geisser / Huynh-Feldt corrections\n";

@@ -379,6 +379,20 @@ class RandomDesignCrossCheckTest : public testing::HeritageTest {
   }
 };
 
+// The script `--r-script` writes for several between and within factors and
+// an observed factor runs in R.
+TEST_F(RandomDesignCrossCheckTest, GeneratedRScriptRunsForAGeneralDesign) {
+  const auto script = (scratch() / "general.R").string();
+  auto h = testing::run_command(testing::heritage_bin().string() + " anova --csv " +
+                                (testing::data_dir() / "afex" / "obk_long.csv").string() +
+                                " --dv value --subject id --between treatment,gender --within phase,hour --observed gender"
+                                " --r-script " + script);
+  ASSERT_EQ(h.exit_code, 0) << h.output;
+  auto r = testing::run_command("Rscript " + script);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("treatment:gender:phase:hour"), std::string::npos) << r.output;
+}
+
 TEST_F(RandomDesignCrossCheckTest, UnbalancedGeneralDesignsMatchAfex) {
   const std::vector<RandomDesign> designs = {
       {"b2x3_w3x2_missing", {2, 3}, {3, 2}, 2, 6, true, false, {}},
