@@ -1,4 +1,5 @@
-# heritage_analysis: datasets (CSV, study database), exact-decimal input,
+# heritage_analysis: datasets (CSV; study databases reach it through
+# study/dataset), exact-decimal input,
 # ANOVA (one-way, two-way between, mixed), descriptives, power, summary
 # consistency checks and the report writers (DESIGN.md, issue 3).
 add_library(heritage_analysis STATIC
@@ -17,8 +18,7 @@ add_library(heritage_analysis STATIC
   report.cpp
   r_script.cpp
   svg_plot.cpp
-  study_dataset.cpp
 )
 target_include_directories(heritage_analysis PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(heritage_analysis
-  PUBLIC heritage_common Boost::headers nlohmann_json::nlohmann_json SQLite::SQLite3)
+  PUBLIC heritage_common Boost::headers nlohmann_json::nlohmann_json)

@@ -1,7 +1,7 @@
 // analysis::Dataset: long-format data (one row per observation) with a
 // numeric dependent variable, up to two between-subjects factors, an optional
 // within-subjects factor and an optional subject factor. Built from a CSV
-// table or from a study database (study_dataset.hpp). The dependent variable
+// table, or by the study layer from a study database (study/dataset). The dependent variable
 // is held either exactly centred (exact-decimal input) or as parsed doubles.
 #pragma once
 

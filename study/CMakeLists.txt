@@ -10,3 +10,8 @@ foreach(sub store protocol enrollment session questionnaire export logger partic
     add_subdirectory(${sub})
   endif()
 endforeach()
+# study/dataset builds the analysis module's neutral Dataset from a study
+# database: its own target, since it is the study layer's one edge into analysis.
+if(HERITAGE_WITH_ANALYSIS)
+  add_subdirectory(dataset)
+endif()

@@ -18,9 +18,9 @@
 #include "analysis/power.hpp"
 #include "analysis/r_script.hpp"
 #include "analysis/report.hpp"
-#include "analysis/study_dataset.hpp"
 #include "analysis/svg_plot.hpp"
 #include "study/cli/commands.hpp"
+#include "study/dataset/study_dataset.hpp"
 
 namespace heritage::cli {
 
@@ -199,7 +199,7 @@ int run_analyze_command(Context& ctx, const AnalyzeOptions& o) {
   if (!format) return ctx.fail(format.error());
   auto type = ss_type_of(o.ss_type);
   if (!type) return ctx.fail(type.error());
-  auto data = load_study_data(o.db);
+  auto data = study::load_study_data(o.db);
   if (!data) return ctx.fail(data.error());
   if (data->rows.empty())
     return ctx.fail(common::failure(o.db, "trial_metric",
@@ -211,7 +211,7 @@ int run_analyze_command(Context& ctx, const AnalyzeOptions& o) {
   if (!o.dv.empty()) metrics = {o.dv};
   std::vector<std::pair<std::string, AnalysisOutput>> outputs;
   for (const auto& m : metrics) {
-    auto ds = study_dataset(*data, m);
+    auto ds = study::study_dataset(*data, m);
     if (!ds) return ctx.fail(ds.error());
     auto a = analyse(*ds, *type);
     if (!a) return ctx.fail(a.error());

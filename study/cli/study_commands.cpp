@@ -1,8 +1,6 @@
 // Registers the study subcommands: study init|enroll|status|withdraw|correct|verify|export.
-// Each opens the database, does one thing through the study API (no SQL
-// beyond read-only status queries), and prints a short human report.
-#include <nlohmann/json.hpp>
-
+// Each opens the database, does one thing through the study API and the
+// store's typed queries (no SQL here), and prints a short human report.
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -19,7 +17,9 @@
 #include "study/session/record_check.hpp"
 #include "study/session/session.hpp"
 #include "study/store/audit.hpp"
+#include "study/store/allocation_slots.hpp"
 #include "study/store/migrations.hpp"
+#include "study/store/protocol_snapshot.hpp"
 #include "study/store/study_store.hpp"
 #ifdef HERITAGE_HAVE_ANALYSIS
 #include "analysis/r_script.hpp"
@@ -127,22 +127,12 @@ int run_status(const DbArgs& args, Context& ctx) {
   if (!db.ok()) return ctx.fail(db.error());
   auto data = study::load_export_data(*db);
   if (!data.ok()) return ctx.fail(data.error());
-  int target_n = 0;
-  if (auto snap = study::store::protocol_snapshot(*db); snap.ok()) {
-    const auto j = nlohmann::json::parse(*snap, nullptr, false);
-    if (!j.is_discarded()) target_n = j.value("/design/target_n"_json_pointer, 0);
-  }
-  std::map<std::string, int> table;
-  {
-    auto q = db->prepare("SELECT stratum, count(*) FROM allocation GROUP BY stratum ORDER BY stratum");
-    if (!q.ok()) return ctx.fail(q.error());
-    for (;;) {
-      auto r = q->step();
-      if (!r.ok()) return ctx.fail(r.error());
-      if (!*r) break;
-      table[q->column_text(0)] = static_cast<int>(q->column_int(1));
-    }
-  }
+  auto design = study::store::read_snapshot_design(*db);
+  if (!design.ok()) return ctx.fail(design.error());
+  const int target_n = design->target_n;
+  auto slots_per_stratum = study::store::slots_per_stratum(*db);
+  if (!slots_per_stratum.ok()) return ctx.fail(slots_per_stratum.error());
+  const std::map<std::string, int>& table = *slots_per_stratum;
   struct ArmFlow {
     int allocated = 0, in_progress = 0, completed = 0, withdrawn = 0, aborted = 0, analysable = 0;
     std::map<std::string, int> per_stratum;
@@ -197,22 +187,13 @@ int run_status(const DbArgs& args, Context& ctx) {
     }
   // Sessions with a trial still `running` (the process stopped mid-trial or is
   // running it now) and trials already marked interrupted on resume.
-  auto q = db->prepare(
-      "SELECT p.code, t.task, t.trial_index, t.attempt, t.status, t.started_utc FROM trial t "
-      "JOIN session s ON s.id = t.session_id JOIN participant p ON p.id = s.participant_id "
-      "WHERE t.status IN ('running', 'interrupted') ORDER BY p.id, t.id");
-  if (!q.ok()) return ctx.fail(q.error());
-  bool header = false;
-  for (;;) {
-    auto r = q->step();
-    if (!r.ok()) return ctx.fail(r.error());
-    if (!*r) break;
-    if (!header) ctx.out << "\ninterrupted sessions (running: resume to mark it interrupted and continue)\n";
-    header = true;
-    ctx.out << "  " << q->column_text(0) << ": " << q->column_text(1) << " trial " << q->column_int(2) << " attempt "
-            << q->column_int(3) << " " << q->column_text(4) << " (started " << q->column_text(5) << ")\n";
-  }
-  if (!header) ctx.out << "\nno interrupted sessions\n";
+  auto unfinished = study::store::unfinished_trials(*db);
+  if (!unfinished.ok()) return ctx.fail(unfinished.error());
+  if (!unfinished->empty()) ctx.out << "\ninterrupted sessions (running: resume to mark it interrupted and continue)\n";
+  for (const auto& u : *unfinished)
+    ctx.out << "  " << u.code << ": " << u.trial.task << " trial " << u.trial.trial_index << " attempt " << u.trial.attempt << " "
+            << u.trial.status << " (started " << u.trial.started_utc << ")\n";
+  if (unfinished->empty()) ctx.out << "\nno interrupted sessions\n";
   if (data->corrected_cells > 0)
     ctx.out << "\n" << data->corrected_cells
             << " exported cells carry corrections (originals kept in the database; `study export` flags them)\n";

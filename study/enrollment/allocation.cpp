@@ -235,22 +235,27 @@ common::Result<std::vector<AllocationRow>> generate_allocation(const Protocol& p
 }
 
 common::Status write_allocation(store::Database& db, const std::vector<AllocationRow>& rows) {
-  auto ins = db.prepare(
-      "INSERT INTO allocation (slot, stratum, stratum_position, block_index, block_size, arm, sub_arm, within_order) "
-      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
-  HERITAGE_TRY(ins);
-  for (const auto& r : rows) {
-    ins->bind(1, r.slot)
-        .bind(2, r.stratum)
-        .bind(3, r.stratum_position)
-        .bind(4, r.block_index)
-        .bind(5, r.block_size)
-        .bind(6, arm_json(r.arm))
-        .bind(7, r.sub_arm)
-        .bind(8, order_json(r.within_order));
-    HERITAGE_TRY(ins->run());
-  }
+  for (const auto& r : rows)
+    HERITAGE_TRY(store::insert_allocation_slot(
+        db, {r.slot, r.stratum, r.stratum_position, r.block_index, r.block_size, arm_json(r.arm), r.sub_arm, order_json(r.within_order)}));
   return {};
+}
+
+common::Result<AllocationRow> allocation_row(const store::AllocationSlot& s) {
+  AllocationRow row;
+  row.slot = s.slot;
+  row.stratum = s.stratum;
+  row.stratum_position = s.stratum_position;
+  row.block_index = s.block_index;
+  row.block_size = s.block_size;
+  auto arm = parse_arm_json(s.arm_json);
+  HERITAGE_TRY(arm);
+  row.arm = std::move(*arm);
+  row.sub_arm = s.sub_arm;
+  auto order = parse_order_json(s.within_order_json);
+  HERITAGE_TRY(order);
+  row.within_order = std::move(*order);
+  return row;
 }
 
 std::string arm_json(const ArmLevels& arm) {

@@ -15,6 +15,7 @@
 
 #include "common/result.hpp"
 #include "study/protocol/protocol.hpp"
+#include "study/store/allocation_slots.hpp"
 #include "study/store/database.hpp"
 
 namespace heritage::study {
@@ -56,6 +57,8 @@ common::Result<std::vector<AllocationRow>> generate_allocation(const Protocol& p
 
 // Inserts the rows into `allocation` (inside the caller's transaction).
 common::Status write_allocation(store::Database& db, const std::vector<AllocationRow>& rows);
+// The typed form of a stored allocation slot; a failure when its arm or order JSON is malformed.
+common::Result<AllocationRow> allocation_row(const store::AllocationSlot& slot);
 
 // JSON forms stored in the allocation table.
 std::string arm_json(const ArmLevels& arm);

@@ -7,8 +7,9 @@
 #include <cerrno>
 
 #include "study/enrollment/random_stream.hpp"
-#include "study/protocol/loader.hpp"
 #include "study/store/audit.hpp"
+#include "study/store/participants.hpp"
+#include "study/store/sessions.hpp"
 
 namespace heritage::study {
 
@@ -40,25 +41,6 @@ common::Status validate_code(const std::string& code) {
   return {};
 }
 
-common::Result<bool> code_taken(Database& db, const std::string& code) {
-  auto q = db.prepare("SELECT 1 FROM participant WHERE code = ?1");
-  HERITAGE_TRY(q);
-  q->bind(1, code);
-  return q->step();
-}
-
-AllocationRow read_allocation_row(store::Statement& q, int first_col) {
-  AllocationRow row;
-  row.slot = static_cast<int>(q.column_int(first_col));
-  row.stratum = q.column_text(first_col + 1);
-  row.stratum_position = static_cast<int>(q.column_int(first_col + 2));
-  row.block_index = static_cast<int>(q.column_int(first_col + 3));
-  row.block_size = static_cast<int>(q.column_int(first_col + 4));
-  if (auto arm = parse_arm_json(q.column_text(first_col + 5)); arm.ok()) row.arm = *arm;
-  if (!q.is_null(first_col + 6)) row.sub_arm = q.column_text(first_col + 6);
-  if (auto order = parse_order_json(q.column_text(first_col + 7)); order.ok()) row.within_order = *order;
-  return row;
-}
 
 }  // namespace
 
@@ -91,27 +73,22 @@ common::Result<Enrollment> enroll(Database& db, const Protocol& protocol, const 
   auto tx = store::Transaction::begin(db, /*immediate=*/true);
   HERITAGE_TRY(tx);
 
-  auto count = db.prepare("SELECT count(*) FROM participant");
+  auto count = store::count_participants(db);
   HERITAGE_TRY(count);
-  HERITAGE_TRY(count->step());
-  const std::int64_t ordinal = count->column_int(0);
+  const std::int64_t ordinal = *count;
 
-  auto free_slot = db.prepare(
-      "SELECT slot, stratum, stratum_position, block_index, block_size, arm, sub_arm, within_order FROM allocation "
-      "WHERE stratum = ?1 AND participant_id IS NULL ORDER BY stratum_position LIMIT 1");
+  auto free_slot = store::first_free_slot(db, *stratum);
   HERITAGE_TRY(free_slot);
-  free_slot->bind(1, *stratum);
-  auto has_slot = free_slot->step();
-  HERITAGE_TRY(has_slot);
-  if (!*has_slot)
+  if (!*free_slot)
     return failure(db.path(), "allocation", "the allocation table of stratum '" + *stratum +
                                                 "' is exhausted; no participant can be enrolled in it");
   Enrollment e;
-  e.allocation = read_allocation_row(*free_slot, 0);
-  free_slot->reset();
+  auto allocation = allocation_row(**free_slot);
+  HERITAGE_TRY(allocation);
+  e.allocation = std::move(*allocation);
 
   if (request.code) {
-    auto taken = code_taken(db, *request.code);
+    auto taken = store::participant_code_taken(db, *request.code);
     HERITAGE_TRY(taken);
     if (*taken) return bad_input("--participant", "", "code '" + *request.code + "' is already enrolled");
     e.code = *request.code;
@@ -120,42 +97,21 @@ common::Result<Enrollment> enroll(Database& db, const Protocol& protocol, const 
     for (int attempt = 0;; ++attempt) {
       CHECK_LT(attempt, 64);  // 40-bit codes: 64 collisions in a row means a broken source
       e.code = format_participant_code(codes(ordinal, attempt));
-      auto taken = code_taken(db, e.code);
+      auto taken = store::participant_code_taken(db, e.code);
       HERITAGE_TRY(taken);
       if (!*taken) break;
     }
   }
 
-  auto ins = db.prepare(
-      "INSERT INTO participant (code, gender, age_years, simulated, enrolled_utc) VALUES (?1, ?2, ?3, ?4, ?5)");
-  HERITAGE_TRY(ins);
-  ins->bind(1, e.code)
-      .bind(2, std::string(1, request.gender))
-      .bind(3, request.age_years)
-      .bind(4, request.simulated ? 1 : 0)
-      .bind(5, context.at_utc);
-  HERITAGE_TRY(ins->run());
-  e.participant_id = db.last_insert_rowid();
-
-  auto reveal = db.prepare(
-      "UPDATE allocation SET participant_id = ?1, revealed_utc = ?2 WHERE slot = ?3 AND participant_id IS NULL");
-  HERITAGE_TRY(reveal);
-  reveal->bind(1, e.participant_id).bind(2, context.at_utc).bind(3, e.allocation.slot);
-  HERITAGE_TRY(reveal->run());
-  CHECK_EQ(db.changes(), 1);  // we hold the write lock and just read the slot as free
-
-  auto session = db.prepare(
-      "INSERT INTO session (participant_id, state, step_index, created_utc, updated_utc) VALUES (?1, 'created', 0, ?2, ?2)");
+  auto participant = store::insert_participant(
+      db, {0, e.code, request.gender, request.age_years, request.simulated, context.at_utc});
+  HERITAGE_TRY(participant);
+  e.participant_id = *participant;
+  HERITAGE_TRY(store::reveal_slot(db, e.allocation.slot, e.participant_id, context.at_utc));
+  auto session = store::insert_session(db, e.participant_id, context.at_utc);
   HERITAGE_TRY(session);
-  session->bind(1, e.participant_id).bind(2, context.at_utc);
-  HERITAGE_TRY(session->run());
-  e.session_id = db.last_insert_rowid();
-  auto tr = db.prepare(
-      "INSERT INTO session_transition (session_id, from_state, to_state, step_index, at_utc, note) "
-      "VALUES (?1, '', 'created', 0, ?2, 'enrolled')");
-  HERITAGE_TRY(tr);
-  tr->bind(1, e.session_id).bind(2, context.at_utc);
-  HERITAGE_TRY(tr->run());
+  e.session_id = *session;
+  HERITAGE_TRY(store::insert_session_transition(db, {e.session_id, "", "created", 0, context.at_utc, "enrolled"}));
 
   nlohmann::ordered_json enroll_details = {{"gender", std::string(1, request.gender)},
                                            {"age_years", request.age_years ? nlohmann::ordered_json(*request.age_years)
@@ -178,53 +134,27 @@ common::Result<Enrollment> enroll(Database& db, const Protocol& protocol, const 
 }
 
 common::Result<Enrollment> find_enrollment(Database& db, const std::string& code) {
-  auto q = db.prepare(
-      "SELECT p.id, s.id, a.slot, a.stratum, a.stratum_position, a.block_index, a.block_size, a.arm, a.sub_arm, "
-      "a.within_order FROM participant p JOIN allocation a ON a.participant_id = p.id "
-      "JOIN session s ON s.participant_id = p.id WHERE p.code = ?1");
-  HERITAGE_TRY(q);
-  q->bind(1, code);
-  auto row = q->step();
-  HERITAGE_TRY(row);
-  if (!*row) return bad_input("--participant", "", "no enrolled participant has the code '" + code + "'");
+  auto found = store::find_enrolled(db, code);
+  HERITAGE_TRY(found);
+  if (!*found) return bad_input("--participant", "", "no enrolled participant has the code '" + code + "'");
   Enrollment e;
-  e.participant_id = q->column_int(0);
-  e.session_id = q->column_int(1);
+  e.participant_id = (*found)->participant.id;
+  e.session_id = (*found)->session_id;
   e.code = code;
-  e.allocation = read_allocation_row(*q, 2);
+  auto allocation = allocation_row((*found)->allocation);
+  HERITAGE_TRY(allocation);
+  e.allocation = std::move(*allocation);
   return e;
 }
 
 common::Result<std::vector<std::string>> enrolled_codes(Database& db) {
-  auto q = db.prepare("SELECT code FROM participant ORDER BY id");
-  HERITAGE_TRY(q);
-  std::vector<std::string> out;
-  for (;;) {
-    auto row = q->step();
-    HERITAGE_TRY(row);
-    if (!*row) break;
-    out.push_back(q->column_text(0));
-  }
-  return out;
+  return store::participant_codes(db);
 }
 
 common::Status populate_allocation(Database& db, const Protocol& protocol) {
   auto rows = generate_allocation(protocol);
   HERITAGE_TRY(rows);
   return write_allocation(db, *rows);
-}
-
-common::Result<Protocol> study_protocol(Database& db) {
-  auto q = db.prepare("SELECT json, source_path FROM protocol_snapshot ORDER BY id LIMIT 1");
-  HERITAGE_TRY(q);
-  auto row = q->step();
-  HERITAGE_TRY(row);
-  if (!*row) return bad_input(db.path(), "protocol_snapshot", "has no protocol snapshot");
-  const std::string text = q->column_text(0);
-  const std::filesystem::path source = q->column_text(1);
-  auto p = parse_protocol(text, db.path() + " (protocol snapshot of " + source.string() + ")", source.parent_path());
-  if (p.ok()) p->source_path = source;
-  return p;
 }
 
 }  // namespace heritage::study

@@ -17,6 +17,7 @@
 #include "study/enrollment/allocation.hpp"
 #include "study/protocol/protocol.hpp"
 #include "study/store/database.hpp"
+#include "study/store/protocol_snapshot.hpp"
 
 namespace heritage::study {
 
@@ -66,7 +67,7 @@ common::Result<std::vector<std::string>> enrolled_codes(store::Database& db);
 common::Status populate_allocation(store::Database& db, const Protocol& protocol);
 
 // The protocol a study was created with, parsed from its stored snapshot
-// (scene paths resolve against the original protocol's folder).
-common::Result<Protocol> study_protocol(store::Database& db);
+// (scene paths resolve against the original protocol's folder): the store's.
+using store::study_protocol;
 
 }  // namespace heritage::study

@@ -11,6 +11,14 @@
 
 #include "study/questionnaire/nasa_tlx.hpp"
 #include "study/store/audit.hpp"
+#include "study/store/effective_values.hpp"
+#include "study/store/participants.hpp"
+#include "study/store/protocol_snapshot.hpp"
+#include "study/store/questionnaires.hpp"
+#include "study/store/sessions.hpp"
+#include "study/store/study_record.hpp"
+#include "study/store/trial_metrics.hpp"
+#include "study/store/trials.hpp"
 
 namespace heritage::study {
 
@@ -39,16 +47,6 @@ std::string csv_field(const std::string& s) {
 
 Json opt_json(const std::optional<std::string>& v) { return v ? Json(*v) : Json(nullptr); }
 
-struct SnapshotTask {
-  std::string id, within_level;
-  int trials = 1;
-};
-
-struct SnapshotOverride {
-  std::string name, shader;
-  std::vector<std::string> tasks;
-};
-
 }  // namespace
 
 Result<ExportFormat> parse_export_format(const std::string& text) {
@@ -71,160 +69,75 @@ std::string_view to_string(ExportFormat f) {
 
 Result<ExportData> load_export_data(Database& db) {
   ExportData d;
-  {
-    auto q = db.prepare("SELECT protocol_id, title, seed, created_utc, tool_version FROM study WHERE id = 1");
-    HERITAGE_TRY(q);
-    auto row = q->step();
-    HERITAGE_TRY(row);
-    if (!*row) return failure(db.path(), "study", "has no study row");
-    d.protocol_id = q->column_text(0);
-    d.title = q->column_text(1);
-    d.seed = static_cast<std::uint64_t>(q->column_int(2));
-    d.created_utc = q->column_text(3);
-    d.tool_version = q->column_text(4);
+  auto study = store::read_study(db);
+  HERITAGE_TRY(study);
+  d.protocol_id = study->protocol_id;
+  d.title = study->title;
+  d.seed = study->seed;
+  d.created_utc = study->created_utc;
+  d.tool_version = study->tool_version;
+  auto design = store::read_snapshot_design(db);
+  HERITAGE_TRY(design);
+  d.protocol_sha256 = design->snapshot.sha256;
+  d.between = design->between;
+  if (design->within_factor) {
+    d.within_factor = *design->within_factor;
+    d.within_levels = design->within_levels;
   }
-  std::vector<SnapshotTask> tasks;
-  std::vector<SnapshotOverride> overrides;
-  {
-    auto q = db.prepare("SELECT json, sha256 FROM protocol_snapshot ORDER BY id LIMIT 1");
-    HERITAGE_TRY(q);
-    auto row = q->step();
-    HERITAGE_TRY(row);
-    if (!*row) return failure(db.path(), "protocol_snapshot", "has no protocol snapshot");
-    d.protocol_sha256 = q->column_text(1);
-    const auto j = nlohmann::json::parse(q->column_text(0), nullptr, false);
-    if (j.is_discarded() || !j.is_object()) return failure(db.path(), "protocol_snapshot", "is not valid JSON");
-    // The snapshot passed the loader at init; read only the names the export needs.
-    try {
-      const auto& design = j.at("design");
-      for (const auto& f : design.at("between")) d.between.emplace_back(f.at("name").get<std::string>(), f.at("levels").get<std::vector<std::string>>());
-      if (design.contains("within") && !design.at("within").empty()) {
-        d.within_factor = design.at("within")[0].at("name").get<std::string>();
-        d.within_levels = design.at("within")[0].at("levels").get<std::vector<std::string>>();
-      }
-      for (const auto& t : j.at("tasks")) {
-        SnapshotTask st{t.at("id").get<std::string>(), t.at("within_level").get<std::string>(), t.value("trials", 1)};
-        tasks.push_back(st);
-        d.task_ids.push_back(st.id);
-        d.task_trials[st.id] = st.trials;
-        if (d.within_levels.empty() || std::find(d.within_levels.begin(), d.within_levels.end(), st.within_level) == d.within_levels.end())
-          if (std::find(d.within_levels.begin(), d.within_levels.end(), st.within_level) == d.within_levels.end())
-            d.within_levels.push_back(st.within_level);
-      }
-      if (design.contains("overrides"))
-        for (const auto& o : design.at("overrides")) {
-          SnapshotOverride so{o.at("name").get<std::string>(), o.at("set").value("shader", std::string()),
-                              o.at("tasks").get<std::vector<std::string>>()};
-          d.sub_arms.push_back(so.name);
-          overrides.push_back(std::move(so));
-        }
-    } catch (const nlohmann::json::exception& e) {
-      return failure(db.path(), "protocol_snapshot", std::string("is not a protocol this build can export: ") + e.what());
-    }
+  for (const auto& t : design->tasks) {
+    d.task_ids.push_back(t.id);
+    d.task_trials[t.id] = t.trials;
+    if (std::find(d.within_levels.begin(), d.within_levels.end(), t.within_level) == d.within_levels.end())
+      d.within_levels.push_back(t.within_level);
   }
+  for (const auto& o : design->overrides) d.sub_arms.push_back(o.name);
 
-  auto all_corrections = load_corrections(db);
-  HERITAGE_TRY(all_corrections);
-  const auto latest = latest_corrections(*all_corrections);
-  // The exported value of a cell: its latest correction, else the stored value.
-  auto corrected = [&](const std::string& table, const std::string& key, const std::string& column) -> const CorrectionRecord* {
-    const auto it = latest.find({table, key, column});
-    if (it == latest.end()) return nullptr;
-    ++d.corrected_cells;
-    return &it->second;
-  };
-  auto corrected_number = [](const CorrectionRecord& c, double stored) {
-    // A correction's new value passed the same checks as the stored value; a NULL keeps the stored one.
-    double v = stored;
-    if (c.new_value) (void)std::from_chars(c.new_value->data(), c.new_value->data() + c.new_value->size(), v);
-    return v;
-  };
-
-  auto pq = db.prepare(
-      "SELECT p.id, p.code, p.gender, p.age_years, p.simulated, p.enrolled_utc, a.slot, a.stratum, a.stratum_position, "
-      "a.block_index, a.block_size, a.arm, a.sub_arm, a.within_order, s.id, s.state "
-      "FROM participant p JOIN allocation a ON a.participant_id = p.id JOIN session s ON s.participant_id = p.id "
-      "ORDER BY p.id");
-  HERITAGE_TRY(pq);
-  auto wq = db.prepare("SELECT reason FROM withdrawal WHERE participant_id = ?1 ORDER BY id LIMIT 1");
-  HERITAGE_TRY(wq);
-  auto tq = db.prepare(
-      "SELECT id, task, trial_index, started_utc, ended_utc FROM trial WHERE session_id = ?1 AND status = 'completed' "
-      "AND practice = 0 ORDER BY task, trial_index");
-  HERITAGE_TRY(tq);
-  auto mq = db.prepare("SELECT name, value, unit FROM trial_metric WHERE trial_id = ?1 ORDER BY name");
-  HERITAGE_TRY(mq);
-  auto qq = db.prepare("SELECT instrument, task, item, value FROM questionnaire_response WHERE session_id = ?1 ORDER BY id");
-  HERITAGE_TRY(qq);
-  // The NASA-TLX comparisons as shown (schema v2; a v1 study opened read-only has none).
-  std::optional<store::Statement> xq;
-  {
-    auto has = db.prepare("SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = 'tlx_presentation'");
-    HERITAGE_TRY(has);
-    auto r = has->step();
-    HERITAGE_TRY(r);
-    if (has->column_int(0) > 0) {
-      auto x = db.prepare(
-          "SELECT task, position, pair_index, left_item, right_item, chosen, order_seed FROM tlx_presentation "
-          "WHERE session_id = ?1 ORDER BY task, position");
-      HERITAGE_TRY(x);
-      xq.emplace(std::move(x).value());
-    }
-  }
-  for (;;) {
-    auto row = pq->step();
-    HERITAGE_TRY(row);
-    if (!*row) break;
+  // Every cell's exported value is its effective value: the latest correction, else the stored value.
+  auto effective = store::EffectiveValues::load(db);
+  HERITAGE_TRY(effective);
+  auto enrolled = store::enrolled_participants(db);
+  HERITAGE_TRY(enrolled);
+  for (const auto& e : *enrolled) {
     ExportParticipant p;
-    const std::int64_t pid = pq->column_int(0);
-    p.code = pq->column_text(1);
-    p.gender = pq->column_text(2).empty() ? 'X' : pq->column_text(2)[0];
-    if (!pq->is_null(3)) p.age_years = static_cast<int>(pq->column_int(3));
-    p.simulated = pq->column_int(4) != 0;
-    p.enrolled_utc = pq->column_text(5);
-    p.allocation.slot = static_cast<int>(pq->column_int(6));
-    p.allocation.stratum = pq->column_text(7);
-    p.allocation.stratum_position = static_cast<int>(pq->column_int(8));
-    p.allocation.block_index = static_cast<int>(pq->column_int(9));
-    p.allocation.block_size = static_cast<int>(pq->column_int(10));
-    auto arm = parse_arm_json(pq->column_text(11));
-    HERITAGE_TRY(arm);
-    p.allocation.arm = *arm;
-    if (!pq->is_null(12)) p.allocation.sub_arm = pq->column_text(12);
-    auto order = parse_order_json(pq->column_text(13));
-    HERITAGE_TRY(order);
-    p.allocation.within_order = *order;
-    const std::int64_t sid = pq->column_int(14);
-    p.session_state = pq->column_text(15);
-
-    wq->bind(1, pid);
-    auto w = wq->step();
-    HERITAGE_TRY(w);
-    if (*w) p.withdrawal_reason = wq->column_text(0);
-    wq->reset();
+    p.code = e.participant.code;
+    p.gender = e.participant.gender;
+    p.age_years = e.participant.age_years;
+    p.simulated = e.participant.simulated;
+    p.enrolled_utc = e.participant.enrolled_utc;
+    auto allocation = allocation_row(e.allocation);
+    HERITAGE_TRY(allocation);
+    p.allocation = std::move(*allocation);
+    p.session_state = e.session_state;
+    auto withdrawal = store::withdrawal_reason(db, e.participant.id);
+    HERITAGE_TRY(withdrawal);
+    p.withdrawal_reason = *withdrawal;
     p.analysable = p.session_state == "complete" && !p.withdrawal_reason;
-    if (const auto* c = corrected("participant", p.code, "gender"); c && c->new_value && c->new_value->size() == 1) {
-      p.gender = (*c->new_value)[0];
-      p.corrected.insert("gender");
+    if (const auto* c = effective->participant_cell(p.code, "gender")) {
+      ++d.corrected_cells;
+      if (c->new_value && c->new_value->size() == 1) {
+        p.gender = (*c->new_value)[0];
+        p.corrected.insert("gender");
+      }
     }
-    if (const auto* c = corrected("participant", p.code, "age_years")) {
+    if (const auto* c = effective->participant_cell(p.code, "age_years")) {
+      ++d.corrected_cells;
       p.age_years.reset();
       int age = 0;
       if (c->new_value && std::from_chars(c->new_value->data(), c->new_value->data() + c->new_value->size(), age).ec == std::errc())
         p.age_years = age;
       p.corrected.insert("age_years");
     }
-    for (const auto& c : *all_corrections)
-      if (correction_participant(c) == p.code) p.corrections.push_back(c);
+    p.corrections = effective->of_participant(p.code);
 
     for (const auto& level : p.allocation.within_order) {
-      const auto it = std::find_if(tasks.begin(), tasks.end(), [&](const SnapshotTask& t) { return t.within_level == level; });
-      if (it == tasks.end()) continue;
+      const auto it = std::find_if(design->tasks.begin(), design->tasks.end(),
+                                   [&](const store::SnapshotTask& t) { return t.within_level == level; });
+      if (it == design->tasks.end()) continue;
       ExportTask t;
       t.task_id = it->id;
       t.within_level = it->within_level;
       t.position = static_cast<int>(p.tasks.size());
-      for (const auto& o : overrides)
+      for (const auto& o : design->overrides)
         if (p.allocation.sub_arm && o.name == *p.allocation.sub_arm && !o.shader.empty() &&
             std::find(o.tasks.begin(), o.tasks.end(), t.task_id) != o.tasks.end())
           t.shader_override = o.shader;
@@ -236,66 +149,51 @@ Result<ExportData> load_export_data(Database& db) {
       return nullptr;
     };
 
-    tq->bind(1, sid);
-    for (;;) {
-      auto tr = tq->step();
-      HERITAGE_TRY(tr);
-      if (!*tr) break;
-      ExportTask* t = task_of(tq->column_text(1));
+    auto trials = store::completed_counted_trial_rows(db, e.session_id);
+    HERITAGE_TRY(trials);
+    for (const auto& row : *trials) {
+      ExportTask* t = task_of(row.task);
       if (!t) continue;
       ExportTrial trial;
-      trial.trial_index = static_cast<int>(tq->column_int(2));
-      trial.started_utc = tq->column_text(3);
-      trial.ended_utc = tq->column_text(4);
-      mq->bind(1, tq->column_int(0));
-      for (;;) {
-        auto m = mq->step();
-        HERITAGE_TRY(m);
-        if (!*m) break;
-        const std::string name = mq->column_text(0);
-        double value = mq->column_double(1);
-        if (const auto* c = corrected("trial_metric", trial_row_key(p.code, t->task_id, trial.trial_index), name)) {
-          value = corrected_number(*c, value);
-          trial.corrected.insert(name);
+      trial.trial_index = row.trial_index;
+      trial.started_utc = row.started_utc;
+      trial.ended_utc = row.ended_utc;
+      auto metrics = store::trial_metrics(db, row.id);
+      HERITAGE_TRY(metrics);
+      for (const auto& m : *metrics) {
+        auto value = effective->trial_metric(p.code, t->task_id, trial.trial_index, m.name, m.value);
+        HERITAGE_TRY(value);
+        if (value->corrected) {
+          ++d.corrected_cells;
+          trial.corrected.insert(m.name);
         }
-        trial.metrics[name] = {value, mq->column_text(2)};
-        d.metric_units[mq->column_text(0)] = mq->column_text(2);
+        trial.metrics[m.name] = {value->value, m.unit};
+        d.metric_units[m.name] = m.unit;
       }
-      mq->reset();
       t->trials.push_back(std::move(trial));
     }
-    tq->reset();
 
-    qq->bind(1, sid);
-    for (;;) {
-      auto r = qq->step();
-      HERITAGE_TRY(r);
-      if (!*r) break;
-      ExportTask* t = task_of(qq->column_text(1));
+    auto items = store::questionnaire_items(db, e.session_id);
+    HERITAGE_TRY(items);
+    for (const auto& i : *items) {
+      ExportTask* t = task_of(i.task);
       if (!t) continue;
-      const std::string instrument = qq->column_text(0), item = qq->column_text(2);
-      double value = qq->column_double(3);
-      if (const auto* c = corrected("questionnaire_response", questionnaire_row_key(p.code, t->task_id, instrument), item)) {
-        value = corrected_number(*c, value);
-        t->corrected.insert(item);
+      auto value = effective->questionnaire_item(p.code, t->task_id, i.instrument, i.item, i.value);
+      HERITAGE_TRY(value);
+      if (value->corrected) {
+        ++d.corrected_cells;
+        t->corrected.insert(i.item);
       }
-      if (instrument == "nasa_tlx") t->nasa_tlx[item] = value;
-      else if (instrument == "realism_likert7") t->realism = value;
+      if (i.instrument == "nasa_tlx") t->nasa_tlx[i.item] = value->value;
+      else if (i.instrument == "realism_likert7") t->realism = value->value;
     }
-    qq->reset();
-    if (xq) {
-      xq->bind(1, sid);
-      for (;;) {
-        auto r = xq->step();
-        HERITAGE_TRY(r);
-        if (!*r) break;
-        ExportTask* t = task_of(xq->column_text(0));
-        if (!t) continue;
-        t->tlx_order_seed = xq->column_text(6);
-        t->tlx_presentation.push_back({static_cast<int>(xq->column_int(1)), static_cast<int>(xq->column_int(2)),
-                                       xq->column_text(3), xq->column_text(4), xq->column_text(5)});
-      }
-      xq->reset();
+    auto shown = store::tlx_presentation(db, e.session_id);
+    HERITAGE_TRY(shown);
+    for (const auto& x : *shown) {
+      ExportTask* t = task_of(x.task);
+      if (!t) continue;
+      t->tlx_order_seed = x.order_seed;
+      t->tlx_presentation.push_back({x.position, x.pair_index, x.left_item, x.right_item, x.chosen});
     }
     d.participants.push_back(std::move(p));
   }

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "study/store/database.hpp"
+#include "study/store/recordings.hpp"
 
 namespace heritage::study {
 
@@ -97,11 +98,9 @@ struct Logger::State {
 
   common::Result<int> next_chunk_index(std::int64_t trial_id, TrialTelemetry& tt) {
     if (!tt.next_chunk) {
-      auto q = db.prepare("SELECT coalesce(max(chunk_index) + 1, 0) FROM telemetry_chunk WHERE trial_id = ?1");
-      HERITAGE_TRY(q);
-      q->bind(1, trial_id);
-      HERITAGE_TRY(q->step());
-      tt.next_chunk = static_cast<int>(q->column_int(0));
+      auto next = store::next_telemetry_chunk_index(db, trial_id);
+      HERITAGE_TRY(next);
+      tt.next_chunk = *next;
     }
     return (*tt.next_chunk)++;
   }

@@ -5,6 +5,8 @@
 #include <bit>
 #include <cstring>
 
+#include "study/store/recordings.hpp"
+
 namespace heritage::study {
 
 namespace {
@@ -64,43 +66,27 @@ common::Result<std::vector<TelemetrySample>> decode_telemetry(std::span<const st
 
 common::Status write_events(store::Database& db, std::int64_t trial_id, std::span<const engine::Event> events) {
   if (events.empty()) return {};
-  auto ins = db.prepare_cached("INSERT INTO event (trial_id, t_s, kind, data_json) VALUES (?1, ?2, ?3, ?4)");
-  HERITAGE_TRY(ins);
   for (const auto& e : events) {
     nlohmann::ordered_json data = {{"tick", e.tick},
                                    {"position_m", {e.position_m.x, e.position_m.y, e.position_m.z}},
                                    {"value", e.value},
                                    {"index", e.index},
                                    {"flag", e.flag}};
-    ins->get().bind(1, trial_id).bind(2, e.time_s).bind(3, engine::event_kind_name(e.kind)).bind(4, data.dump());
-    HERITAGE_TRY(ins->get().run());
+    HERITAGE_TRY(store::insert_event(db, {trial_id, e.time_s, std::string(engine::event_kind_name(e.kind)), data.dump()}));
   }
   return {};
 }
 
 common::Status write_event_drops(store::Database& db, std::int64_t trial_id, double t_s, std::uint64_t dropped) {
-  auto ins = db.prepare_cached("INSERT INTO event (trial_id, t_s, kind, data_json) VALUES (?1, ?2, 'logger.events_dropped', ?3)");
-  HERITAGE_TRY(ins);
-  ins->get().bind(1, trial_id).bind(2, t_s).bind(3, nlohmann::json({{"count", dropped}}).dump());
-  return ins->get().run();
+  return store::insert_event(db, {trial_id, t_s, "logger.events_dropped", nlohmann::json({{"count", dropped}}).dump()});
 }
 
 common::Status write_telemetry_chunk(store::Database& db, std::int64_t trial_id, int chunk_index, double rate_Hz,
                                      std::span<const TelemetrySample> samples, std::uint64_t dropped) {
-  auto ins = db.prepare_cached(
-      "INSERT INTO telemetry_chunk (trial_id, chunk_index, t0_s, rate_Hz, sample_count, dropped_count, format, data) "
-      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
-  HERITAGE_TRY(ins);
   const auto blob = encode_telemetry(samples);
-  ins->get().bind(1, trial_id)
-      .bind(2, chunk_index)
-      .bind(3, samples.empty() ? 0.0 : samples.front().t_s)
-      .bind(4, rate_Hz)
-      .bind(5, static_cast<std::int64_t>(samples.size()))
-      .bind(6, static_cast<std::int64_t>(dropped))
-      .bind(7, kTelemetryFormat)
-      .bind_blob(8, blob);
-  return ins->get().run();
+  return store::insert_telemetry_chunk(db, {trial_id, chunk_index, samples.empty() ? 0.0 : samples.front().t_s, rate_Hz,
+                                            static_cast<std::int64_t>(samples.size()), static_cast<std::int64_t>(dropped),
+                                            kTelemetryFormat, blob});
 }
 
 }  // namespace heritage::study

@@ -10,6 +10,11 @@
 #include "study/questionnaire/likert.hpp"
 #include "study/questionnaire/nasa_tlx.hpp"
 #include "study/store/audit.hpp"
+#include "study/store/participants.hpp"
+#include "study/store/questionnaires.hpp"
+#include "study/store/sessions.hpp"
+#include "study/store/trial_metrics.hpp"
+#include "study/store/trials.hpp"
 
 namespace heritage::study {
 
@@ -45,81 +50,48 @@ std::optional<int> parse_int(const std::string& text) {
   return v;
 }
 
-// Splits "A/B/C" into n parts from the right, so the first part (the
-// participant code) may itself hold a '/'.
-std::optional<std::vector<std::string>> split_key(const std::string& key, size_t n) {
-  std::vector<std::string> parts(n);
-  std::string rest = key;
-  for (size_t i = n - 1; i > 0; --i) {
-    const auto slash = rest.rfind('/');
-    if (slash == std::string::npos) return std::nullopt;
-    parts[i] = rest.substr(slash + 1);
-    rest.resize(slash);
-  }
-  parts[0] = rest;
-  for (const auto& p : parts)
-    if (p.empty()) return std::nullopt;
-  return parts;
-}
-
 Result<std::int64_t> session_of(Database& db, const std::string& code) {
-  auto q = db.prepare("SELECT s.id FROM session s JOIN participant p ON p.id = s.participant_id WHERE p.code = ?1");
-  HERITAGE_TRY(q);
-  q->bind(1, code);
-  auto row = q->step();
-  HERITAGE_TRY(row);
-  if (!*row) return bad_input(db.path(), "--row", "no enrolled participant has the code '" + code + "'");
-  return q->column_int(0);
+  auto session = store::session_of(db, code);
+  HERITAGE_TRY(session);
+  if (!*session) return bad_input(db.path(), "--row", "no enrolled participant has the code '" + code + "'");
+  return **session;
 }
 
 Result<Row> resolve_row(Database& db, const std::string& table, const std::string& key) {
   const std::string& file = db.path();
   Row row;
-  if (table == "participant") {
-    auto q = db.prepare("SELECT id, gender, age_years FROM participant WHERE code = ?1");
-    HERITAGE_TRY(q);
-    q->bind(1, key);
-    auto r = q->step();
-    HERITAGE_TRY(r);
-    if (!*r) return bad_input(file, "--row", "no enrolled participant has the code '" + key + "'");
-    row.locator["participant_id"] = q->column_int(0);
-    row.original["gender"] = q->column_text(1);
-    row.original["age_years"] = q->is_null(2) ? std::nullopt : std::optional<std::string>(std::to_string(q->column_int(2)));
+  if (table == store::kParticipantTable) {
+    auto p = store::find_participant(db, key);
+    HERITAGE_TRY(p);
+    if (!*p) return bad_input(file, "--row", "no enrolled participant has the code '" + key + "'");
+    row.locator["participant_id"] = (*p)->id;
+    row.original["gender"] = std::string(1, (*p)->gender);
+    row.original["age_years"] = (*p)->age_years ? std::optional<std::string>(std::to_string(*(*p)->age_years)) : std::nullopt;
     return row;
   }
   if (table == "trial_metric") {
-    const auto parts = split_key(key, 3);
+    const auto parts = store::split_row_key(key, 3);
     const auto index = parts ? parse_int((*parts)[2]) : std::nullopt;
     if (!parts || !index) return bad_input(file, "--row", "a trial_metric row is CODE/TASK/TRIAL_INDEX, not '" + key + "'");
     auto session = session_of(db, (*parts)[0]);
     HERITAGE_TRY(session);
-    auto t = db.prepare(
-        "SELECT id, practice FROM trial WHERE session_id = ?1 AND task = ?2 AND trial_index = ?3 AND status = 'completed'");
+    auto t = store::find_completed_trial(db, *session, (*parts)[1], *index);
     HERITAGE_TRY(t);
-    t->bind(1, *session).bind(2, (*parts)[1]).bind(3, *index);
-    auto r = t->step();
-    HERITAGE_TRY(r);
-    if (!*r)
+    if (!*t)
       return bad_input(file, "--row", "participant '" + (*parts)[0] + "' has no completed trial " + (*parts)[2] + " of task '" +
                                           (*parts)[1] + "'");
-    if (t->column_int(1) != 0)
+    if ((*t)->practice)
       return bad_input(file, "--row", "trial " + (*parts)[2] + " of task '" + (*parts)[1] + "' is the practice trial of '" +
                                           (*parts)[0] + "'; it is never analysed or exported, so there is nothing to correct");
-    const std::int64_t trial_id = t->column_int(0);
+    const std::int64_t trial_id = (*t)->id;
     row.locator["trial_id"] = trial_id;
-    auto m = db.prepare("SELECT name, value FROM trial_metric WHERE trial_id = ?1 ORDER BY name");
-    HERITAGE_TRY(m);
-    m->bind(1, trial_id);
-    for (;;) {
-      auto mr = m->step();
-      HERITAGE_TRY(mr);
-      if (!*mr) break;
-      row.original[m->column_text(0)] = correction_number_text(m->column_double(1));
-    }
+    auto metrics = store::trial_metrics(db, trial_id);
+    HERITAGE_TRY(metrics);
+    for (const auto& m : *metrics) row.original[m.name] = correction_number_text(m.value);
     return row;
   }
   if (table == "questionnaire_response") {
-    const auto parts = split_key(key, 3);
+    const auto parts = store::split_row_key(key, 3);
     if (!parts) return bad_input(file, "--row", "a questionnaire_response row is CODE/TASK/INSTRUMENT, not '" + key + "'");
     row.instrument = (*parts)[2];
     if (row.instrument != kTlxInstrument && row.instrument != kRealismInstrument)
@@ -127,15 +99,10 @@ Result<Row> resolve_row(Database& db, const std::string& table, const std::strin
     auto session = session_of(db, (*parts)[0]);
     HERITAGE_TRY(session);
     row.locator["session_id"] = *session;
-    auto q = db.prepare("SELECT item, value FROM questionnaire_response WHERE session_id = ?1 AND instrument = ?2 AND task = ?3");
-    HERITAGE_TRY(q);
-    q->bind(1, *session).bind(2, row.instrument).bind(3, (*parts)[1]);
-    for (;;) {
-      auto r = q->step();
-      HERITAGE_TRY(r);
-      if (!*r) break;
-      row.original[q->column_text(0)] = correction_number_text(q->column_double(1));
-    }
+    auto items = store::questionnaire_items(db, *session);
+    HERITAGE_TRY(items);
+    for (const auto& i : *items)
+      if (i.instrument == row.instrument && i.task == (*parts)[1]) row.original[i.item] = correction_number_text(i.value);
     if (row.original.empty())
       return bad_input(file, "--row", "participant '" + (*parts)[0] + "' has no " + row.instrument + " answer for task '" +
                                           (*parts)[1] + "'");
@@ -211,13 +178,9 @@ Json audit_details(const CorrectionRecord& c) {
 }
 
 Status insert(Database& db, CorrectionRecord& c, const Json& locator, const std::string& actor) {
-  auto ins = db.prepare(
-      "INSERT INTO correction (table_name, row_key, column_name, old_value, new_value, reason, at_utc) "
-      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)");
-  HERITAGE_TRY(ins);
-  ins->bind(1, c.table).bind(2, c.row_key).bind(3, c.column).bind(4, c.old_value).bind(5, c.new_value).bind(6, c.reason).bind(7, c.at_utc);
-  HERITAGE_TRY(ins->run());
-  c.id = db.last_insert_rowid();
+  auto id = store::insert_correction(db, c);
+  HERITAGE_TRY(id);
+  c.id = *id;
   Json details = audit_details(c);
   for (const auto& [k, v] : locator.items()) details[k] = v;
   auto seq = store::append_audit(db, {c.at_utc, actor, "correction", c.table + "/" + c.row_key, details.dump()});
@@ -231,20 +194,6 @@ std::string correction_number_text(double v) {
   char buf[64];
   const auto r = std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, r.ptr);
-}
-
-std::string trial_row_key(const std::string& code, const std::string& task, int trial_index) {
-  return code + "/" + task + "/" + std::to_string(trial_index);
-}
-
-std::string correction_participant(const CorrectionRecord& c) {
-  if (c.table == "participant") return c.row_key;
-  const auto parts = split_key(c.row_key, 3);
-  return parts ? (*parts)[0] : std::string();
-}
-
-std::string questionnaire_row_key(const std::string& code, const std::string& task, const std::string& instrument) {
-  return code + "/" + task + "/" + instrument;
 }
 
 Result<std::vector<CorrectionRecord>> append_correction(Database& db, const CorrectionEdit& edit, const std::string& at_utc,
@@ -296,30 +245,6 @@ Result<std::vector<CorrectionRecord>> append_correction(Database& db, const Corr
   return out;
 }
 
-Result<std::vector<CorrectionRecord>> load_corrections(Database& db) {
-  auto q = db.prepare("SELECT id, table_name, row_key, column_name, old_value, new_value, reason, at_utc FROM correction ORDER BY id");
-  HERITAGE_TRY(q);
-  std::vector<CorrectionRecord> out;
-  for (;;) {
-    auto r = q->step();
-    HERITAGE_TRY(r);
-    if (!*r) break;
-    auto opt = [&](int col) { return q->is_null(col) ? std::nullopt : std::optional<std::string>(q->column_text(col)); };
-    out.push_back({q->column_int(0), q->column_text(1), q->column_text(2), q->column_text(3), opt(4), opt(5), q->column_text(6),
-                   q->column_text(7)});
-  }
-  return out;
-}
-
-std::map<CellKey, CorrectionRecord> latest_corrections(const std::vector<CorrectionRecord>& all) {
-  std::map<CellKey, CorrectionRecord> out;
-  for (const auto& c : all) {
-    auto& slot = out[{c.table, c.row_key, c.column}];
-    if (c.id >= slot.id) slot = c;
-  }
-  return out;
-}
-
 Result<CorrectionVerification> verify_corrections(Database& db) {
   auto all = load_corrections(db);
   HERITAGE_TRY(all);
@@ -334,17 +259,14 @@ Result<CorrectionVerification> verify_corrections(Database& db) {
     Json details;
   };
   std::map<std::int64_t, Audited> audited;
-  auto q = db.prepare("SELECT at_utc, details_json FROM audit_log WHERE action = 'correction' ORDER BY seq");
-  HERITAGE_TRY(q);
-  for (;;) {
-    auto r = q->step();
-    HERITAGE_TRY(r);
-    if (!*r) break;
-    const auto details = Json::parse(q->column_text(1), nullptr, false);
+  auto audit = store::audit_rows(db, "correction");
+  HERITAGE_TRY(audit);
+  for (const auto& row : *audit) {
+    const auto details = Json::parse(row.entry.details_json, nullptr, false);
     if (details.is_discarded() || !details.contains("correction_id") || !details["correction_id"].is_number_integer()) continue;
     Audited& a = audited[details["correction_id"].get<std::int64_t>()];
     ++a.rows;
-    a.at_utc = q->column_text(0);
+    a.at_utc = row.entry.at_utc;
     a.details = details;
   }
 

@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "common/result.hpp"
+#include "study/store/corrections.hpp"
 #include "study/store/database.hpp"
 
 namespace heritage::study {
@@ -42,14 +43,14 @@ struct CorrectionEdit {
   std::string reason;  // required, stored verbatim
 };
 
-struct CorrectionRecord {
-  std::int64_t id = 0;
-  std::string table, row_key, column;
-  std::optional<std::string> old_value;  // the cell's value before this correction (empty: NULL)
-  std::optional<std::string> new_value;
-  std::string reason;
-  std::string at_utc;
-};
+// The stored form, the cell keys and the latest-correction rule are the store's.
+using store::CellKey;
+using store::correction_participant;
+using store::CorrectionRecord;
+using store::latest_corrections;
+using store::load_corrections;
+using store::questionnaire_row_key;
+using store::trial_row_key;
 
 // Checks the edit against the database and appends one correction per changed
 // cell (plus the recomputed TLX scores) with their audit rows, atomically.
@@ -59,20 +60,6 @@ struct CorrectionRecord {
 // Returns the records appended, in order.
 common::Result<std::vector<CorrectionRecord>> append_correction(store::Database& db, const CorrectionEdit& edit,
                                                                 const std::string& at_utc, const std::string& actor);
-
-// Every correction, in the order appended.
-common::Result<std::vector<CorrectionRecord>> load_corrections(store::Database& db);
-
-// The latest correction of each cell, keyed by (table, row key, column).
-using CellKey = std::tuple<std::string, std::string, std::string>;
-std::map<CellKey, CorrectionRecord> latest_corrections(const std::vector<CorrectionRecord>& all);
-
-// Row keys as the exports print them.
-std::string trial_row_key(const std::string& code, const std::string& task, int trial_index);
-std::string questionnaire_row_key(const std::string& code, const std::string& task, const std::string& instrument);
-
-// The participant code a correction's row belongs to.
-std::string correction_participant(const CorrectionRecord& correction);
 
 // The text form of a stored number in a correction (shortest round-trip).
 std::string correction_number_text(double value);

@@ -5,6 +5,11 @@
 #include <map>
 #include <utility>
 
+#include "study/store/audit.hpp"
+#include "study/store/migrations.hpp"
+#include "study/store/questionnaires.hpp"
+#include "study/store/sessions.hpp"
+
 namespace heritage::study {
 
 namespace {
@@ -22,23 +27,19 @@ struct Audited {
 
 // The audit rows of one action, by (subject, details.task).
 Result<std::map<Key, Audited>> audited(store::Database& db, const char* action) {
-  auto q = db.prepare("SELECT seq, subject, details_json, at_utc FROM audit_log WHERE action = ?1 ORDER BY seq");
-  HERITAGE_TRY(q);
-  q->bind(1, action);
+  auto rows = store::audit_rows(db, action);
+  HERITAGE_TRY(rows);
   std::map<Key, Audited> out;
-  for (;;) {
-    auto r = q->step();
-    HERITAGE_TRY(r);
-    if (!*r) break;
-    auto details = Json::parse(q->column_text(2), nullptr, false);
+  for (const auto& row : *rows) {
+    auto details = Json::parse(row.entry.details_json, nullptr, false);
     const std::string task = !details.is_discarded() && details.contains("task") && details["task"].is_string()
                                  ? details["task"].get<std::string>()
                                  : "";
-    Audited& a = out[{q->column_text(1), task}];
+    Audited& a = out[{row.entry.subject, task}];
     if (a.rows++ == 0) {
-      a.seq = q->column_int(0);
+      a.seq = row.seq;
       a.details = std::move(details);
-      a.at_utc = q->column_text(3);
+      a.at_utc = row.entry.at_utc;
     }
   }
   return out;
@@ -51,11 +52,11 @@ std::string where(const Key& k) { return k.first + "/" + k.second; }
 Result<SessionRecordVerification> verify_session_records(store::Database& db) {
   SessionRecordVerification v;
   // A schema-v1 study opened read-only (not migrated) has neither table, nor any such audit row.
-  auto has = db.prepare("SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name IN ('tlx_presentation', 'practice_skip')");
-  HERITAGE_TRY(has);
-  auto counted = has->step();
-  HERITAGE_TRY(counted);
-  if (has->column_int(0) < 2) return v;
+  auto has_tlx = store::has_table(db, "tlx_presentation");
+  HERITAGE_TRY(has_tlx);
+  auto has_skip = store::has_table(db, "practice_skip");
+  HERITAGE_TRY(has_skip);
+  if (!*has_tlx || !*has_skip) return v;
   std::optional<std::pair<Key, std::string>> first;  // reported in (code, task) order, TLX before practice
   auto flag = [&](const Key& k, std::string why) {
     if (!first) first.emplace(k, std::move(why));
@@ -65,21 +66,15 @@ Result<SessionRecordVerification> verify_session_records(store::Database& db) {
   auto tlx_audit = audited(db, "tlx_presentation");
   HERITAGE_TRY(tlx_audit);
   std::map<Key, Json> stored;
-  auto q = db.prepare(
-      "SELECT p.code, x.task, x.position, x.pair_index, x.left_item, x.right_item, x.chosen, x.order_seed "
-      "FROM tlx_presentation x JOIN session s ON s.id = x.session_id JOIN participant p ON p.id = s.participant_id "
-      "ORDER BY p.code, x.task, x.position");
-  HERITAGE_TRY(q);
-  for (;;) {
-    auto r = q->step();
-    HERITAGE_TRY(r);
-    if (!*r) break;
-    const Key k{q->column_text(0), q->column_text(1)};
+  auto presentations = store::all_tlx_presentations(db);
+  HERITAGE_TRY(presentations);
+  for (const auto& x : *presentations) {
+    const Key k{x.code, x.task};
     Json& j = stored[k];
-    if (j.is_null()) j = {{"task", k.second}, {"order_seed", q->column_text(7)}, {"pairs", Json::array()}};
-    if (q->column_text(7) != j["order_seed"].get<std::string>()) j["order_seed"] = "(differs between rows)";
-    if (q->column_int(2) != static_cast<std::int64_t>(j["pairs"].size()) + 1) j["gap_before_position"] = q->column_int(2);
-    j["pairs"].push_back({q->column_int(3), q->column_text(4), q->column_text(5), q->column_text(6)});
+    if (j.is_null()) j = {{"task", k.second}, {"order_seed", x.order_seed}, {"pairs", Json::array()}};
+    if (x.order_seed != j["order_seed"].get<std::string>()) j["order_seed"] = "(differs between rows)";
+    if (x.position != static_cast<std::int64_t>(j["pairs"].size()) + 1) j["gap_before_position"] = x.position;
+    j["pairs"].push_back({x.pair_index, x.left_item, x.right_item, x.chosen});
   }
   for (const auto& [k, j] : stored) {
     ++v.tlx_presentations;
@@ -98,16 +93,9 @@ Result<SessionRecordVerification> verify_session_records(store::Database& db) {
   auto skip_audit = audited(db, "practice_skipped");
   HERITAGE_TRY(skip_audit);
   std::map<Key, std::string> skips;  // -> at_utc
-  auto s = db.prepare(
-      "SELECT p.code, k.task, k.at_utc FROM practice_skip k JOIN session s ON s.id = k.session_id "
-      "JOIN participant p ON p.id = s.participant_id ORDER BY p.code, k.task");
-  HERITAGE_TRY(s);
-  for (;;) {
-    auto r = s->step();
-    HERITAGE_TRY(r);
-    if (!*r) break;
-    skips[{s->column_text(0), s->column_text(1)}] = s->column_text(2);
-  }
+  auto skip_rows = store::practice_skips(db);
+  HERITAGE_TRY(skip_rows);
+  for (const auto& k : *skip_rows) skips[{k.code, k.task}] = k.at_utc;
   for (const auto& [k, at_utc] : skips) {
     ++v.practice_skips;
     const auto a = skip_audit->find(k);
@@ -125,10 +113,9 @@ Result<SessionRecordVerification> verify_session_records(store::Database& db) {
       flag(k, "the declined practice of " + where(k) + " is audited (seq " + std::to_string(a.seq) + ") but its row is gone");
 
   // Aborted tasks (schema v3; a v2 study opened read-only has no such table).
-  auto has_abort = db.prepare("SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = 'task_abort'");
+  auto has_abort = store::has_table(db, "task_abort");
   HERITAGE_TRY(has_abort);
-  HERITAGE_TRY(has_abort->step());
-  if (has_abort->column_int(0) == 1) {
+  if (*has_abort) {
     auto abort_audit = audited(db, "task_aborted");
     HERITAGE_TRY(abort_audit);
     struct AbortRow {
@@ -136,17 +123,10 @@ Result<SessionRecordVerification> verify_session_records(store::Database& db) {
       Json trial;  // the aborted trial's id, or null
     };
     std::map<Key, AbortRow> aborts;
-    auto a = db.prepare(
-        "SELECT p.code, k.task, k.reason, k.at_utc, k.aborted_trial_id FROM task_abort k JOIN session s ON s.id = k.session_id "
-        "JOIN participant p ON p.id = s.participant_id ORDER BY p.code, k.task");
-    HERITAGE_TRY(a);
-    for (;;) {
-      auto r = a->step();
-      HERITAGE_TRY(r);
-      if (!*r) break;
-      aborts[{a->column_text(0), a->column_text(1)}] = {a->column_text(2), a->column_text(3),
-                                                         a->is_null(4) ? Json(nullptr) : Json(a->column_int(4))};
-    }
+    auto abort_rows = store::task_aborts(db);
+    HERITAGE_TRY(abort_rows);
+    for (const auto& a : *abort_rows)
+      aborts[{a.code, a.task}] = {a.reason, a.at_utc, a.aborted_trial_id ? Json(*a.aborted_trial_id) : Json(nullptr)};
     for (const auto& [k, row] : aborts) {
       ++v.task_aborts;
       const auto au = abort_audit->find(k);

@@ -8,6 +8,10 @@
 
 #include "study/questionnaire/likert.hpp"
 #include "study/store/audit.hpp"
+#include "study/store/questionnaires.hpp"
+#include "study/store/sessions.hpp"
+#include "study/store/trial_metrics.hpp"
+#include "study/store/trials.hpp"
 
 namespace heritage::study {
 
@@ -18,28 +22,15 @@ using common::failure;
 using common::Result;
 using common::Status;
 using store::Database;
-using store::Statement;
 using Json = nlohmann::ordered_json;
 
 
 Status write_transition(Database& db, std::int64_t session_id, const std::string& code, SessionState from,
                         SessionState to, int step_index, const std::string& at_utc, const std::string& note,
                         const std::string& actor) {
-  auto up = db.prepare_cached("UPDATE session SET state = ?1, step_index = ?2, updated_utc = ?3 WHERE id = ?4");
-  HERITAGE_TRY(up);
-  up->get().bind(1, std::string(to_string(to))).bind(2, step_index).bind(3, at_utc).bind(4, session_id);
-  HERITAGE_TRY(up->get().run());
-  auto ins = db.prepare_cached(
-      "INSERT INTO session_transition (session_id, from_state, to_state, step_index, at_utc, note) "
-      "VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
-  HERITAGE_TRY(ins);
-  ins->get().bind(1, session_id)
-      .bind(2, std::string(to_string(from)))
-      .bind(3, std::string(to_string(to)))
-      .bind(4, step_index)
-      .bind(5, at_utc)
-      .bind(6, note);
-  HERITAGE_TRY(ins->get().run());
+  HERITAGE_TRY(store::update_session(db, session_id, {std::string(to_string(to)), step_index}, at_utc));
+  HERITAGE_TRY(store::insert_session_transition(
+      db, {session_id, std::string(to_string(from)), std::string(to_string(to)), step_index, at_utc, note}));
   Json details = {{"from", to_string(from)}, {"to", to_string(to)}, {"step_index", step_index}, {"note", note}};
   auto audit = store::append_audit(db, {at_utc, actor, "transition", code, details.dump()});
   if (!audit.ok()) return audit.error();
@@ -52,15 +43,12 @@ struct SessionRow {
 };
 
 Result<SessionRow> read_session(Database& db, std::int64_t session_id) {
-  auto q = db.prepare_cached("SELECT state, step_index FROM session WHERE id = ?1");
-  HERITAGE_TRY(q);
-  q->get().bind(1, session_id);
-  auto row = q->get().step();
+  auto row = store::read_session(db, session_id);
   HERITAGE_TRY(row);
   if (!*row) return failure(db.path(), "session", "session " + std::to_string(session_id) + " does not exist");
-  auto state = parse_session_state(q->get().column_text(0));
+  auto state = parse_session_state((*row)->state);
   HERITAGE_TRY(state);
-  return SessionRow{*state, static_cast<int>(q->get().column_int(1))};
+  return SessionRow{*state, (*row)->step_index};
 }
 
 Status check_reason(const std::string& reason) {
@@ -81,18 +69,10 @@ Status terminate_session(Database& db, std::int64_t session_id, std::int64_t par
   if (to == SessionState::aborted && is_terminal(row->state))
     return bad_input("--participant", "", "the session of '" + code + "' has already ended (" +
                                               std::string(to_string(row->state)) + ")");
-  auto stop = db.prepare("UPDATE trial SET status = 'aborted', ended_utc = ?1 WHERE session_id = ?2 AND status = 'running'");
-  HERITAGE_TRY(stop);
-  stop->bind(1, at_utc).bind(2, session_id);
-  HERITAGE_TRY(stop->run());
-  const int aborted_trials = db.changes();
-  if (to == SessionState::withdrawn) {
-    auto w = db.prepare("INSERT INTO withdrawal (participant_id, reason, at_utc) VALUES (?1, ?2, ?3)");
-    HERITAGE_TRY(w);
-    w->bind(1, participant_id).bind(2, reason).bind(3, at_utc);
-    HERITAGE_TRY(w->run());
-  }
-  Json details = {{"reason", reason}, {"from", to_string(row->state)}, {"aborted_trials", aborted_trials}};
+  auto aborted_trials = store::abort_running_trials(db, session_id, at_utc);
+  HERITAGE_TRY(aborted_trials);
+  if (to == SessionState::withdrawn) HERITAGE_TRY(store::insert_withdrawal(db, participant_id, reason, at_utc));
+  Json details = {{"reason", reason}, {"from", to_string(row->state)}, {"aborted_trials", *aborted_trials}};
   HERITAGE_TRY(store::append_audit(db, {at_utc, actor, to == SessionState::withdrawn ? "withdraw" : "abort", code, details.dump()}));
   HERITAGE_TRY(write_transition(db, session_id, code, row->state, to, row->step_index, at_utc, reason, actor));
   return tx->commit();
@@ -101,24 +81,14 @@ Status terminate_session(Database& db, std::int64_t session_id, std::int64_t par
 // The presentation rows and their audit row (the response's transaction is open).
 Status store_tlx_presentation(Database& db, std::int64_t session_id, const std::string& code, const std::string& task_id,
                               const TlxPresentationRecord& p, const std::string& at_utc, const std::string& actor) {
-  auto ins = db.prepare_cached(
-      "INSERT INTO tlx_presentation (session_id, task, position, pair_index, left_item, right_item, chosen, order_seed) "
-      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
-  HERITAGE_TRY(ins);
   const std::string seed = std::to_string(p.order_seed);
   auto name = [](TlxDimension d) { return std::string(kTlxNames[static_cast<size_t>(d)]); };
   Json pairs = Json::array();
   for (size_t k = 0; k < p.pairs.size(); ++k) {
     const TlxPresentedPair& pair = p.pairs[k];
-    ins->get().bind(1, session_id)
-        .bind(2, task_id)
-        .bind(3, static_cast<int>(k + 1))
-        .bind(4, pair.pair_index)
-        .bind(5, name(pair.left))
-        .bind(6, name(pair.right))
-        .bind(7, name(p.chosen[k]))
-        .bind(8, seed);
-    HERITAGE_TRY(ins->get().run());
+    HERITAGE_TRY(store::insert_tlx_presentation(db, session_id,
+                                                {"", task_id, static_cast<int>(k + 1), pair.pair_index, name(pair.left),
+                                                 name(pair.right), name(p.chosen[k]), seed}));
     pairs.push_back({pair.pair_index, name(pair.left), name(pair.right), name(p.chosen[k])});
   }
   Json details = {{"task", task_id}, {"order_seed", seed}, {"pairs", pairs}};
@@ -189,10 +159,7 @@ Status Session::reload() {
 }
 
 Result<bool> Session::has_running_trial() {
-  auto q = db_->prepare_cached("SELECT 1 FROM trial WHERE session_id = ?1 AND status = 'running' LIMIT 1");
-  HERITAGE_TRY(q);
-  q->get().bind(1, session_id_);
-  return q->get().step();
+  return store::has_running_trial(*db_, session_id_);
 }
 
 Result<NextStep> Session::compute_next() {
@@ -205,17 +172,13 @@ Result<NextStep> Session::compute_next() {
   }
   if (state_ == SessionState::questionnaires) {
     next.kind = NextStep::Kind::questionnaires;
-    auto q = db_->prepare("SELECT 1 FROM questionnaire_response WHERE session_id = ?1 AND instrument = ?2 AND task = ?3 LIMIT 1");
-    HERITAGE_TRY(q);
     for (const auto& t : condition_.tasks) {
       auto aborted = task_aborted(t.task_id);  // an aborted task's questionnaires are not asked
       HERITAGE_TRY(aborted);
       if (*aborted) continue;
       for (const auto instrument : protocol_->questionnaires) {
-        q->bind(1, session_id_).bind(2, instrument_name(instrument)).bind(3, t.task_id);
-        auto has = q->step();
+        auto has = store::has_questionnaire_response(*db_, session_id_, std::string(instrument_name(instrument)), t.task_id);
         HERITAGE_TRY(has);
-        q->reset();
         if (!*has) next.pending.emplace_back(t.task_id, instrument);
       }
     }
@@ -239,26 +202,13 @@ Result<std::optional<int>> Session::next_trial_index() {
   HERITAGE_TRY(aborted);
   if (*aborted) return std::optional<int>();
   const bool skip = protocol_->interrupted_trial_policy == InterruptedTrialPolicy::skip;
-  auto q = db_->prepare_cached(
-      "SELECT DISTINCT trial_index FROM trial WHERE session_id = ?1 AND task = ?2 AND "
-      "(status = 'completed' OR (?3 AND status = 'interrupted'))");
-  HERITAGE_TRY(q);
-  q->get().bind(1, session_id_).bind(2, t.task_id).bind(3, skip ? 1 : 0);
-  std::set<int> done;
-  for (;;) {
-    auto row = q->get().step();
-    HERITAGE_TRY(row);
-    if (!*row) break;
-    done.insert(static_cast<int>(q->get().column_int(0)));
-  }
+  auto done_indices = store::done_trial_indices(*db_, session_id_, t.task_id, skip);
+  HERITAGE_TRY(done_indices);
+  std::set<int>& done = *done_indices;
   if (t.practice_trial) {
-    auto skipped = db_->prepare_cached("SELECT 1 FROM practice_skip WHERE session_id = ?1 AND task = ?2");
+    auto skipped = store::practice_skipped(*db_, session_id_, t.task_id);
     HERITAGE_TRY(skipped);
-    skipped->get().bind(1, session_id_).bind(2, t.task_id);
-    auto row = skipped->get().step();
-    HERITAGE_TRY(row);
-    skipped->get().reset();
-    if (*row) done.insert(0);
+    if (*skipped) done.insert(0);
   }
   for (int i = 0; i < t.total_trials(); ++i)
     if (!done.count(i)) return std::optional<int>(i);
@@ -266,13 +216,7 @@ Result<std::optional<int>> Session::next_trial_index() {
 }
 
 Result<bool> Session::task_aborted(const std::string& task_id) {
-  auto q = db_->prepare_cached("SELECT 1 FROM task_abort WHERE session_id = ?1 AND task = ?2");
-  HERITAGE_TRY(q);
-  q->get().bind(1, session_id_).bind(2, task_id);
-  auto row = q->get().step();
-  HERITAGE_TRY(row);
-  q->get().reset();
-  return *row;
+  return store::task_aborted(*db_, session_id_, task_id);
 }
 
 Result<NextStep> Session::next() {
@@ -307,26 +251,15 @@ Result<ResumeReport> Session::resume(const std::string& at_utc) {
     auto tx = store::Transaction::begin(*db_);
     HERITAGE_TRY(tx);
     HERITAGE_TRY(reload());
-    auto q = db_->prepare("SELECT id, task, trial_index, attempt FROM trial WHERE session_id = ?1 AND status = 'running' ORDER BY id");
-    HERITAGE_TRY(q);
-    q->bind(1, session_id_);
+    auto running = store::running_trials(*db_, session_id_);
+    HERITAGE_TRY(running);
     std::vector<Json> interrupted;
-    for (;;) {
-      auto row = q->step();
-      HERITAGE_TRY(row);
-      if (!*row) break;
-      interrupted.push_back({{"trial_id", q->column_int(0)},
-                             {"task", q->column_text(1)},
-                             {"trial_index", q->column_int(2)},
-                             {"attempt", q->column_int(3)}});
-    }
+    for (const auto& t : *running)
+      interrupted.push_back({{"trial_id", t.id}, {"task", t.task}, {"trial_index", t.trial_index}, {"attempt", t.attempt}});
     if (!interrupted.empty()) {
-      auto mark = db_->prepare("UPDATE trial SET status = 'interrupted', ended_utc = ?1 WHERE id = ?2 AND status = 'running'");
-      HERITAGE_TRY(mark);
       const char* policy = protocol_->interrupted_trial_policy == InterruptedTrialPolicy::rerun ? "rerun" : "skip";
       for (auto& t : interrupted) {
-        mark->bind(1, at_utc).bind(2, t["trial_id"].get<std::int64_t>());
-        HERITAGE_TRY(mark->run());
+        HERITAGE_TRY(store::end_trial_row(*db_, t["trial_id"].get<std::int64_t>(), "interrupted", at_utc));
         t["policy"] = policy;
         HERITAGE_TRY(store::append_audit(*db_, {at_utc, actor_, "trial_interrupted", code(), t.dump()}));
       }
@@ -361,26 +294,21 @@ Result<TrialRef> Session::begin_trial(const std::string& at_utc) {
     ref.task_id = t.task_id;
     ref.trial_index = next->trial_index;
     ref.practice = t.is_practice(next->trial_index);
-    auto att = db_->prepare_cached("SELECT coalesce(max(attempt), 0) FROM trial WHERE session_id = ?1 AND task = ?2 AND trial_index = ?3");
-    HERITAGE_TRY(att);
-    att->get().bind(1, session_id_).bind(2, t.task_id).bind(3, ref.trial_index);
-    HERITAGE_TRY(att->get().step());
-    ref.attempt = static_cast<int>(att->get().column_int(0)) + 1;
-    att->get().reset();
-    auto ins = db_->prepare_cached(
-        "INSERT INTO trial (session_id, task, within_level, trial_index, attempt, practice, status, condition_json, started_utc) "
-        "VALUES (?1, ?2, ?3, ?4, ?5, ?6, 'running', ?7, ?8)");
-    HERITAGE_TRY(ins);
-    ins->get().bind(1, session_id_)
-        .bind(2, t.task_id)
-        .bind(3, t.within_level)
-        .bind(4, ref.trial_index)
-        .bind(5, ref.attempt)
-        .bind(6, ref.practice ? 1 : 0)
-        .bind(7, condition_.task_json(t))
-        .bind(8, at_utc);
-    HERITAGE_TRY(ins->get().run());
-    ref.trial_id = db_->last_insert_rowid();
+    auto last = store::last_attempt(*db_, session_id_, t.task_id, ref.trial_index);
+    HERITAGE_TRY(last);
+    ref.attempt = *last + 1;
+    store::TrialRecord row;
+    row.session_id = session_id_;
+    row.task = t.task_id;
+    row.within_level = t.within_level;
+    row.trial_index = ref.trial_index;
+    row.attempt = ref.attempt;
+    row.practice = ref.practice;
+    row.condition_json = condition_.task_json(t);
+    row.started_utc = at_utc;
+    auto id = store::insert_trial(*db_, row);
+    HERITAGE_TRY(id);
+    ref.trial_id = *id;
     return tx->commit();
   }();
   if (!s.ok()) {
@@ -407,10 +335,7 @@ Status Session::skip_practice(const std::string& task_id, const std::string& at_
                        t.practice_trial ? "the practice trial is already done or declined; the next trial is a counted one"
                                         : "the protocol gives this task no practice trial");
     if (state_ == SessionState::created) HERITAGE_TRY(transition(SessionState::task, 0, at_utc, "first task"));
-    auto ins = db_->prepare_cached("INSERT INTO practice_skip (session_id, task, at_utc) VALUES (?1, ?2, ?3)");
-    HERITAGE_TRY(ins);
-    ins->get().bind(1, session_id_).bind(2, task_id).bind(3, at_utc);
-    HERITAGE_TRY(ins->get().run());
+    HERITAGE_TRY(store::insert_practice_skip(*db_, session_id_, task_id, at_utc));
     Json details = {{"task", task_id}, {"trial_index", next->trial_index}};
     HERITAGE_TRY(store::append_audit(*db_, {at_utc, actor_, "practice_skipped", code(), details.dump()}));
     HERITAGE_TRY(advance_if_task_done(at_utc));
@@ -434,40 +359,23 @@ Status Session::abort_task(const std::string& task_id, const std::string& reason
     const TaskCondition& t = condition_.tasks[static_cast<size_t>(position)];
     if (t.task_id != task_id)
       return bad_input("task", task_id, "the current task of '" + code() + "' is '" + t.task_id + "'");
-    auto q = db_->prepare("SELECT id, task, trial_index, attempt FROM trial WHERE session_id = ?1 AND status = 'running' ORDER BY id");
-    HERITAGE_TRY(q);
-    q->bind(1, session_id_);
+    auto running = store::running_trials(*db_, session_id_);
+    HERITAGE_TRY(running);
     Json aborted_trial = nullptr;
     std::optional<std::int64_t> aborted_id;
-    for (;;) {
-      auto row = q->step();
-      HERITAGE_TRY(row);
-      if (!*row) break;
-      if (q->column_text(1) != task_id || aborted_id)
-        return failure(db_->path(), "trial", "trial " + std::to_string(q->column_int(0)) + " of '" + code() +
+    for (const auto& r : *running) {
+      if (r.task != task_id || aborted_id)
+        return failure(db_->path(), "trial", "trial " + std::to_string(r.id) + " of '" + code() +
                                                  "' is running but is not the current trial of '" + task_id + "'");
-      aborted_id = q->column_int(0);
-      aborted_trial = {{"trial_id", *aborted_id}, {"trial_index", q->column_int(2)}, {"attempt", q->column_int(3)}};
+      aborted_id = r.id;
+      aborted_trial = {{"trial_id", r.id}, {"trial_index", r.trial_index}, {"attempt", r.attempt}};
     }
-    if (aborted_id) {
-      auto up = db_->prepare("UPDATE trial SET status = 'aborted', ended_utc = ?1 WHERE id = ?2 AND status = 'running'");
-      HERITAGE_TRY(up);
-      up->bind(1, at_utc).bind(2, *aborted_id);
-      HERITAGE_TRY(up->run());
-    }
-    auto done = db_->prepare("SELECT count(DISTINCT trial_index) FROM trial WHERE session_id = ?1 AND task = ?2 AND status = 'completed' AND practice = 0");
+    if (aborted_id) HERITAGE_TRY(store::end_trial_row(*db_, *aborted_id, "aborted", at_utc));
+    auto done = store::completed_counted_trials(*db_, session_id_, task_id);
     HERITAGE_TRY(done);
-    done->bind(1, session_id_).bind(2, task_id);
-    HERITAGE_TRY(done->step());
-    const std::int64_t completed = done->column_int(0);
+    const std::int64_t completed = *done;
     if (state_ == SessionState::created) HERITAGE_TRY(transition(SessionState::task, 0, at_utc, "first task"));
-    auto ins = db_->prepare(
-        "INSERT INTO task_abort (session_id, task, reason, aborted_trial_id, at_utc) VALUES (?1, ?2, ?3, ?4, ?5)");
-    HERITAGE_TRY(ins);
-    ins->bind(1, session_id_).bind(2, task_id).bind(3, reason).bind(5, at_utc);
-    if (aborted_id) ins->bind(4, *aborted_id);
-    else ins->bind_null(4);
-    HERITAGE_TRY(ins->run());
+    HERITAGE_TRY(store::insert_task_abort(*db_, {session_id_, "", task_id, reason, aborted_id, at_utc}));
     Json details = {{"task", task_id},
                     {"reason", reason},
                     {"aborted_trial", aborted_trial},
@@ -496,36 +404,25 @@ Status Session::end_trial(const TrialRef& trial, const std::vector<Metric>& metr
     auto tx = store::Transaction::begin(*db_);
     HERITAGE_TRY(tx);
     {
-      auto q = db_->prepare_cached(
-          "SELECT s.state, s.step_index, t.status FROM session s LEFT JOIN trial t ON t.id = ?2 AND t.session_id = s.id "
-          "WHERE s.id = ?1");
-      HERITAGE_TRY(q);
-      Statement& read = q->get();
-      read.bind(1, session_id_).bind(2, trial.trial_id);
-      auto row = read.step();
-      HERITAGE_TRY(row);
-      if (!*row) return failure(db_->path(), "session", "session " + std::to_string(session_id_) + " does not exist");
-      auto state = parse_session_state(read.column_text(0));
+      auto check = store::read_commit_check(*db_, session_id_, trial.trial_id);
+      HERITAGE_TRY(check);
+      if (!*check) return failure(db_->path(), "session", "session " + std::to_string(session_id_) + " does not exist");
+      auto state = parse_session_state((*check)->session_state);
       HERITAGE_TRY(state);
       state_ = *state;
-      step_index_ = static_cast<int>(read.column_int(1));
-      if (read.is_null(2))
+      step_index_ = (*check)->step_index;
+      const auto& status = (*check)->trial_status;
+      if (!status)
         return failure(db_->path(), "trial", "trial " + std::to_string(trial.trial_id) + " is not a trial of '" + code() + "'");
-      if (read.column_text(2) != "running")
-        return failure(db_->path(), "trial", "trial " + std::to_string(trial.trial_id) + " is " + read.column_text(2) + ", not running");
+      if (*status != "running")
+        return failure(db_->path(), "trial", "trial " + std::to_string(trial.trial_id) + " is " + *status + ", not running");
     }
-    auto ins = db_->prepare_cached("INSERT INTO trial_metric (trial_id, name, value, unit) VALUES (?1, ?2, ?3, ?4)");
-    HERITAGE_TRY(ins);
     Json metric_json = Json::object();
     for (const auto& m : metrics) {
-      ins->get().bind(1, trial.trial_id).bind(2, m.name).bind(3, m.value).bind(4, m.unit);
-      HERITAGE_TRY(ins->get().run());
+      HERITAGE_TRY(store::insert_trial_metric(*db_, trial.trial_id, {m.name, m.value, m.unit}));
       metric_json[m.name] = m.value;
     }
-    auto up = db_->prepare_cached("UPDATE trial SET status = 'completed', ended_utc = ?1 WHERE id = ?2");
-    HERITAGE_TRY(up);
-    up->get().bind(1, at_utc).bind(2, trial.trial_id);
-    HERITAGE_TRY(up->get().run());
+    HERITAGE_TRY(store::end_trial_row(*db_, trial.trial_id, "completed", at_utc));
     Json details = {{"trial_id", trial.trial_id}, {"task", trial.task_id}, {"trial_index", trial.trial_index},
                     {"attempt", trial.attempt},   {"practice", trial.practice}, {"metrics", metric_json}};
     HERITAGE_TRY(store::append_audit(*db_, {at_utc, actor_, "trial_end", code(), details.dump()}));
@@ -554,21 +451,12 @@ Status Session::record_items(const std::string& instrument, const std::string& t
     auto aborted = task_aborted(task_id);
     HERITAGE_TRY(aborted);
     if (*aborted) return bad_input(instrument, task_id, "the task was aborted; its questionnaires are not asked");
-    auto has = db_->prepare("SELECT 1 FROM questionnaire_response WHERE session_id = ?1 AND instrument = ?2 AND task = ?3 LIMIT 1");
-    HERITAGE_TRY(has);
-    has->bind(1, session_id_).bind(2, instrument).bind(3, task_id);
-    auto row = has->step();
-    HERITAGE_TRY(row);
-    if (*row)
+    auto answered = store::has_questionnaire_response(*db_, session_id_, instrument, task_id);
+    HERITAGE_TRY(answered);
+    if (*answered)
       return bad_input(instrument, task_id, "already answered; a change is a correction, which appends rather than overwrites");
-    has->reset();
-    auto ins = db_->prepare(
-        "INSERT INTO questionnaire_response (session_id, instrument, task, item, value, recorded_utc) VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
-    HERITAGE_TRY(ins);
-    for (const auto& [item, value] : items) {
-      ins->bind(1, session_id_).bind(2, instrument).bind(3, task_id).bind(4, item).bind(5, value).bind(6, at_utc);
-      HERITAGE_TRY(ins->run());
-    }
+    for (const auto& [item, value] : items)
+      HERITAGE_TRY(store::insert_questionnaire_item(*db_, session_id_, {instrument, task_id, item, value}, at_utc));
     if (also) HERITAGE_TRY(also());
     return tx->commit();
   }();

@@ -9,6 +9,17 @@ target_sources(heritage_study PRIVATE
   migrations.cpp
   audit.cpp
   study_store.cpp
+  study_record.cpp
+  protocol_snapshot.cpp
+  participants.cpp
+  allocation_slots.cpp
+  sessions.cpp
+  trials.cpp
+  trial_metrics.cpp
+  questionnaires.cpp
+  recordings.cpp
+  corrections.cpp
+  effective_values.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/migrations_embedded.cpp
 )
 find_package(OpenSSL REQUIRED)

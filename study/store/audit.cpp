@@ -45,12 +45,10 @@ Result<std::int64_t> append_audit(Database& db, const AuditEntry& entry) {
   {
     auto last = db.prepare_cached("SELECT seq, hash FROM audit_log ORDER BY seq DESC LIMIT 1");
     HERITAGE_TRY(last);
-    auto row = last->get().step();
-    HERITAGE_TRY(row);
-    if (*row) {
-      seq = last->get().column_int(0) + 1;
-      prev = last->get().column_text(1);
-    }
+    HERITAGE_TRY(read_one_row(last->get(), [&](Statement& r) {
+      seq = r.column_int(0) + 1;
+      prev = r.column_text(1);
+    }));
   }
   auto ins = db.prepare_cached(
       "INSERT INTO audit_log (seq, at_utc, actor, action, subject, details_json, prev_hash, hash) "
@@ -76,27 +74,37 @@ Result<AuditVerification> verify_audit(Database& db) {
   AuditVerification v;
   std::string prev = kGenesisHash;
   std::int64_t expected_seq = 1;
-  for (;;) {
-    auto row = q->step();
-    HERITAGE_TRY(row);
-    if (!*row) break;
+  bool broken = false;
+  HERITAGE_TRY(for_each_row(*q, [&](Statement& r) {
+    if (broken) return;
     ++v.rows;
-    const std::int64_t seq = q->column_int(0);
-    AuditEntry e{q->column_text(1), q->column_text(2), q->column_text(3), q->column_text(4), q->column_text(5)};
-    const std::string stored_prev = q->column_text(6);
-    const std::string stored_hash = q->column_text(7);
-    auto broken = [&](std::string why) {
+    const std::int64_t seq = r.column_int(0);
+    AuditEntry e{r.column_text(1), r.column_text(2), r.column_text(3), r.column_text(4), r.column_text(5)};
+    const std::string stored_prev = r.column_text(6);
+    const std::string stored_hash = r.column_text(7);
+    auto fail = [&](std::string why) {
       v.first_broken_seq = seq;
       v.problem = std::move(why);
-      return v;
+      broken = true;
     };
-    if (seq != expected_seq) return broken("sequence gap: expected row " + std::to_string(expected_seq));
-    if (stored_prev != prev) return broken("prev_hash does not match the previous row's hash");
-    if (row_hash(prev, seq, e) != stored_hash) return broken("row content does not match its hash");
+    if (seq != expected_seq) return fail("sequence gap: expected row " + std::to_string(expected_seq));
+    if (stored_prev != prev) return fail("prev_hash does not match the previous row's hash");
+    if (row_hash(prev, seq, e) != stored_hash) return fail("row content does not match its hash");
     prev = stored_hash;
     ++expected_seq;
-  }
+  }));
   return v;
+}
+
+Result<std::vector<AuditRow>> audit_rows(Database& db, const std::string& action) {
+  auto q = db.prepare("SELECT seq, at_utc, actor, action, subject, details_json FROM audit_log WHERE action = ?1 ORDER BY seq");
+  HERITAGE_TRY(q);
+  q->bind(1, action);
+  std::vector<AuditRow> out;
+  HERITAGE_TRY(for_each_row(*q, [&](Statement& r) {
+    out.push_back({r.column_int(0), {r.column_text(1), r.column_text(2), r.column_text(3), r.column_text(4), r.column_text(5)}});
+  }));
+  return out;
 }
 
 }  // namespace heritage::study::store

@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "study/store/database.hpp"
 
@@ -34,6 +35,14 @@ struct AuditVerification {
 };
 
 Result<AuditVerification> verify_audit(Database& db);
+
+// The stored rows of one action, in chain order (for the checks that match
+// a table's rows against their audit rows).
+struct AuditRow {
+  std::int64_t seq = 0;
+  AuditEntry entry;
+};
+Result<std::vector<AuditRow>> audit_rows(Database& db, const std::string& action);
 
 // Lowercase hex SHA-256 of bytes (OpenSSL).
 std::string sha256_hex(std::string_view bytes);

@@ -50,16 +50,7 @@ Result<bool> Statement::step() {
 }
 
 Status Statement::run() {
-  for (;;) {
-    auto r = step();
-    if (!r.ok()) {
-      reset();
-      return r.error();
-    }
-    if (!*r) break;
-  }
-  reset();
-  return {};
+  return for_each_row(*this, [](Statement&) {});
 }
 
 void Statement::reset() {
@@ -203,13 +194,11 @@ Status Database::check_integrity() {
   auto stmt = prepare("PRAGMA integrity_check");
   HERITAGE_TRY(stmt);
   std::string problems;
-  for (;;) {
-    auto row = stmt->step();
-    if (!row.ok()) return common::bad_input(path_, "", "integrity check could not run: " + row.error().reason);
-    if (!*row) break;
-    const std::string line = stmt->column_text(0);
+  auto walked = for_each_row(*stmt, [&](Statement& r) {
+    const std::string line = r.column_text(0);
     if (line != "ok") problems += (problems.empty() ? "" : "; ") + line;
-  }
+  });
+  if (!walked.ok()) return common::bad_input(path_, "", "integrity check could not run: " + walked.error().reason);
   if (!problems.empty()) return common::bad_input(path_, "", "integrity check failed: " + problems);
   return {};
 }

@@ -23,6 +23,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <unordered_map>
 #include <vector>
 
@@ -173,5 +174,39 @@ class Transaction {
 
 // The SQLite error of the last call on db, as an Error naming the file.
 common::Error sqlite_error(sqlite3* db, const std::string& file, std::string_view what);
+
+// The one row loop: steps `stmt` to its end, calling fn(stmt) on each row
+// (fn returns void, or a Status whose error stops the walk and is returned),
+// then resets the statement so it can be bound and run again.
+template <typename Fn>
+Status for_each_row(Statement& stmt, Fn&& fn) {
+  for (;;) {
+    auto row = stmt.step();
+    if (!row.ok() || !*row) {
+      stmt.reset();
+      if (!row.ok()) return row.error();
+      return {};
+    }
+    if constexpr (std::is_void_v<std::invoke_result_t<Fn&, Statement&>>) {
+      fn(stmt);
+    } else {
+      Status s = fn(stmt);
+      if (!s.ok()) {
+        stmt.reset();
+        return s;
+      }
+    }
+  }
+}
+
+// A query of at most one row: steps once, calls fn(stmt) when there is a row,
+// resets the statement, and returns whether there was one.
+template <typename Fn>
+Result<bool> read_one_row(Statement& stmt, Fn&& fn) {
+  auto row = stmt.step();
+  if (row.ok() && *row) fn(stmt);
+  stmt.reset();
+  return row;
+}
 
 }  // namespace heritage::study::store

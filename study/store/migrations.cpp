@@ -19,17 +19,24 @@ std::vector<Migration> known_migrations() {
 
 int latest_schema_version() { return static_cast<int>(known_migrations().size()); }
 
+Result<bool> has_table(Database& db, const std::string& name) {
+  auto q = db.prepare("SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = ?1");
+  HERITAGE_TRY(q);
+  q->bind(1, name);
+  std::int64_t n = 0;
+  HERITAGE_TRY(read_one_row(*q, [&](Statement& r) { n = r.column_int(0); }));
+  return n > 0;
+}
+
 Result<int> schema_version(Database& db) {
-  auto has = db.prepare("SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = 'schema_version'");
+  auto has = has_table(db, "schema_version");
   HERITAGE_TRY(has);
-  auto row = has->step();
-  HERITAGE_TRY(row);
-  if (has->column_int(0) == 0) return 0;
+  if (!*has) return 0;
   auto q = db.prepare("SELECT coalesce(max(version), 0) FROM schema_version");
   HERITAGE_TRY(q);
-  auto r = q->step();
-  HERITAGE_TRY(r);
-  return static_cast<int>(q->column_int(0));
+  int version = 0;
+  HERITAGE_TRY(read_one_row(*q, [&](Statement& r) { version = static_cast<int>(r.column_int(0)); }));
+  return version;
 }
 
 Status migrate(Database& db, int target, std::vector<Migration> migrations) {

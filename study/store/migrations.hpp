@@ -32,6 +32,10 @@ int latest_schema_version();
 // The database's current version (0 for a fresh file).
 Result<int> schema_version(Database& db);
 
+// Whether the schema has a table of that name (an older study opened
+// read-only lacks the later migrations' tables).
+Result<bool> has_table(Database& db, const std::string& name);
+
 // Brings db up to `target` (default: the latest known). Refuses a newer
 // database with a bad-input error naming its version.
 Status migrate(Database& db, int target = -1, std::vector<Migration> migrations = known_migrations());

@@ -6,6 +6,8 @@
 
 #include "study/store/audit.hpp"
 #include "study/store/migrations.hpp"
+#include "study/store/protocol_snapshot.hpp"
+#include "study/store/study_record.hpp"
 
 namespace heritage::study::store {
 
@@ -14,20 +16,9 @@ namespace {
 common::Status write_rows(Database& db, const Protocol& protocol, const CreateOptions& options) {
   auto tx = Transaction::begin(db);
   HERITAGE_TRY(tx);
-  auto study = db.prepare(
-      "INSERT INTO study (id, protocol_id, title, seed, created_utc, tool_version) VALUES (1, ?1, ?2, ?3, ?4, ?5)");
-  HERITAGE_TRY(study);
-  study->bind(1, protocol.id)
-      .bind(2, protocol.title)
-      .bind(3, static_cast<std::int64_t>(protocol.seed))
-      .bind(4, options.at_utc)
-      .bind(5, kToolVersion);
-  HERITAGE_TRY(study->run());
+  HERITAGE_TRY(insert_study(db, {protocol.id, protocol.title, protocol.seed, options.at_utc, kToolVersion}));
   const std::string digest = sha256_hex(protocol.source_text);
-  auto snap = db.prepare("INSERT INTO protocol_snapshot (sha256, source_path, json, loaded_utc) VALUES (?1, ?2, ?3, ?4)");
-  HERITAGE_TRY(snap);
-  snap->bind(1, digest).bind(2, protocol.source_path.string()).bind(3, protocol.source_text).bind(4, options.at_utc);
-  HERITAGE_TRY(snap->run());
+  HERITAGE_TRY(insert_protocol_snapshot(db, {digest, protocol.source_path.string(), protocol.source_text, options.at_utc}));
   if (options.populate) HERITAGE_TRY(options.populate(db, protocol));
   nlohmann::json details = {{"protocol_id", protocol.id}, {"protocol_sha256", digest}, {"seed", protocol.seed},
                             {"target_n", protocol.target_n}, {"tool_version", kToolVersion}};
@@ -84,15 +75,6 @@ common::Result<Database> open_study(const std::filesystem::path& path, bool read
   if (*version == 0) return common::bad_input(path.string(), "", "is not a Heritage study database (no schema_version)");
   if (*version > latest_schema_version() || !read_only) HERITAGE_TRY(migrate(*db));
   return db;
-}
-
-common::Result<std::string> protocol_snapshot(Database& db) {
-  auto q = db.prepare("SELECT json FROM protocol_snapshot ORDER BY id LIMIT 1");
-  HERITAGE_TRY(q);
-  auto row = q->step();
-  HERITAGE_TRY(row);
-  if (!*row) return common::bad_input(db.path(), "protocol_snapshot", "has no protocol snapshot");
-  return q->column_text(0);
 }
 
 }  // namespace heritage::study::store

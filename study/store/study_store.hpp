@@ -30,7 +30,6 @@ common::Status create_study(const std::filesystem::path& path, const Protocol& p
 // integrity, migrates an older schema and refuses a newer one.
 common::Result<Database> open_study(const std::filesystem::path& path, bool read_only = false);
 
-// The protocol snapshot stored at creation (the exact JSON text).
-common::Result<std::string> protocol_snapshot(Database& db);
+// The protocol snapshot stored at creation: store/protocol_snapshot.hpp.
 
 }  // namespace heritage::study::store

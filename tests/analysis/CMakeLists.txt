@@ -10,7 +10,6 @@ heritage_add_test_suite(heritage_analysis_tests
     power_test.cpp
     consistency_test.cpp
     report_test.cpp
-    study_dataset_test.cpp
     cli_test.cpp
     r_crosscheck_test.cpp
   LIBS heritage_analysis)

@@ -8,6 +8,7 @@
 #include "study/store/audit.hpp"
 #include "study/store/database.hpp"
 #include "study/store/migrations.hpp"
+#include "study/store/protocol_snapshot.hpp"
 #include "study/store/study_store.hpp"
 #include "tests/support/fixture.hpp"
 
@@ -211,7 +212,7 @@ TEST_F(StoreTest, CreateStudyWritesSnapshotAndAudit) {
   EXPECT_EQ(st.st_mode & 0777, 0600u);
   auto db = open_study(path);
   ASSERT_TRUE(db.ok()) << db.error().message();
-  EXPECT_EQ(*protocol_snapshot(*db), p.source_text);
+  EXPECT_EQ(read_protocol_snapshot(*db)->json, p.source_text);
   EXPECT_EQ(count(*db, "study"), 1);
   auto v = verify_audit(*db);
   ASSERT_TRUE(v.ok());

@@ -5,7 +5,7 @@
 // questionnaires are not asked, a resume does not run it again, `study
 // verify` checks the row against its audit row, and the export and the
 // analysis leave the task's cell missing (never zero).
-#include "analysis/study_dataset.hpp"
+#include "study/dataset/study_dataset.hpp"
 #include "study/export/export.hpp"
 #include "study/session/record_check.hpp"
 #include "study/session/session.hpp"
@@ -200,7 +200,7 @@ TEST_F(TaskAbortTest, ExportAndAnalysisLeaveTheAbortedCellMissing) {
   }
   EXPECT_EQ(aborted_rows, 1) << csv;
 
-  auto study = analysis::load_study_data(db_path_);
+  auto study = load_study_data(db_path_);
   ASSERT_TRUE(study.ok()) << study.error().message();
   const std::string aborted_level = aborter.condition().tasks[0].within_level;
   int aborter_cells = 0;

@@ -1,37 +1,41 @@
-// Datasets from a study database built here with the real schema
-// (data_schema/sqlite/001_initial.sql).
+// Datasets from a study database built here with the real schema (the
+// store's migrations) and rows written behind the store's back, so each
+// test controls every value.
 #include <gtest/gtest.h>
 
-#include <sqlite3.h>
-
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "analysis/mixed_anova.hpp"
-#include "analysis/study_dataset.hpp"
+#include "study/dataset/study_dataset.hpp"
+#include "study/store/migrations.hpp"
 #include "tests/support/fixture.hpp"
 
-namespace heritage::analysis {
+namespace heritage::study {
 namespace {
+
+using analysis::mixed_anova;
+using analysis::SsType;
 
 class StudyDatasetTestBase : public testing::HeritageTest {
  protected:
-  void exec(sqlite3* db, const std::string& sql) {
-    char* err = nullptr;
-    ASSERT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &err), SQLITE_OK) << (err ? err : "") << "\n" << sql;
+  void exec(store::Database& db, const std::string& sql) {
+    auto s = db.exec(sql);
+    ASSERT_TRUE(s.ok()) << s.error().message() << "\n" << sql;
+  }
+  void exec(const std::filesystem::path& path, const std::string& sql) {
+    auto db = store::Database::open(path, store::OpenOptions{});
+    ASSERT_TRUE(db.ok()) << db.error().message();
+    exec(*db, sql);
   }
 
   // n participants per arm, both materials; `complete` = false leaves the
   // trials running (not completed).
   std::filesystem::path make_db(int per_arm, bool complete) {
     const auto path = scratch() / "study.db";
-    sqlite3* db = nullptr;
-    EXPECT_EQ(sqlite3_open(path.string().c_str(), &db), SQLITE_OK);
-    std::ifstream schema(testing::source_dir() / "data_schema" / "sqlite" / "001_initial.sql");
-    std::stringstream ss;
-    ss << schema.rdbuf();
-    exec(db, ss.str());
+    auto opened = store::Database::open(path, store::OpenOptions{.create = true});
+    EXPECT_TRUE(opened.ok()) << opened.error().message();
+    store::Database& db = *opened;
+    EXPECT_TRUE(store::migrate(db).ok());
     exec(db, "BEGIN");
     exec(db, R"(INSERT INTO protocol_snapshot VALUES (1, 'x', 'p.json', '{"id": "paper-replication", "design": {"between": [{"name": "mode", "levels": ["visual_only", "multimodal"]}], "within": [{"name": "material", "levels": ["ceramic", "embroidery"]}]}}', 't'))");
     int trial = 0;
@@ -59,7 +63,6 @@ class StudyDatasetTestBase : public testing::HeritageTest {
       exec(db, "INSERT INTO trial_metric VALUES (" + std::to_string(trial) + ", 'tct_s', 9999, 's')");
     }
     exec(db, "COMMIT");
-    sqlite3_close(db);
     return path;
   }
 };
@@ -100,13 +103,10 @@ TEST_F(StudyDatasetTest, CorrectedMetricsEnterWithTheirLatestValue) {
   auto before = load_study_data(path);
   ASSERT_TRUE(before.ok());
   EXPECT_EQ(before->corrected_values, 0);
-  sqlite3* db = nullptr;
-  ASSERT_EQ(sqlite3_open(path.string().c_str(), &db), SQLITE_OK);
-  exec(db, "INSERT INTO correction VALUES (1, 'trial_metric', 'P1/ceramic/0', 'tct_s', '45', '50.25', 'typo', 't')");
-  exec(db, "INSERT INTO correction VALUES (2, 'trial_metric', 'P1/ceramic/0', 'tct_s', '50.25', '0.1', 'video', 't')");
-  // A correction of another column or table must not leak into tct_s.
-  exec(db, "INSERT INTO correction VALUES (3, 'participant', 'P1', 'age_years', '25', '26', 'id card', 't')");
-  sqlite3_close(db);
+  exec(path, "INSERT INTO correction VALUES (1, 'trial_metric', 'P1/ceramic/0', 'tct_s', '45', '50.25', 'typo', 't');"
+             "INSERT INTO correction VALUES (2, 'trial_metric', 'P1/ceramic/0', 'tct_s', '50.25', '0.1', 'video', 't');"
+             // A correction of another column or table must not leak into tct_s.
+             "INSERT INTO correction VALUES (3, 'participant', 'P1', 'age_years', '25', '26', 'id card', 't')");
   auto after = load_study_data(path);
   ASSERT_TRUE(after.ok()) << after.error().message();
   EXPECT_EQ(after->corrected_values, 1);
@@ -126,10 +126,7 @@ TEST_F(StudyDatasetTest, CorrectedMetricsEnterWithTheirLatestValue) {
 
 TEST_F(StudyDatasetTest, ACorrectionThatIsNotANumberIsBadInput) {
   const auto path = make_db(2, true);
-  sqlite3* db = nullptr;
-  ASSERT_EQ(sqlite3_open(path.string().c_str(), &db), SQLITE_OK);
-  exec(db, "INSERT INTO correction VALUES (1, 'trial_metric', 'P2/embroidery/0', 'tct_s', '88', '7x', 'bad', 't')");
-  sqlite3_close(db);
+  exec(path, "INSERT INTO correction VALUES (1, 'trial_metric', 'P2/embroidery/0', 'tct_s', '88', '7x', 'bad', 't')");
   auto data = load_study_data(path);
   ASSERT_FALSE(data.ok());
   EXPECT_EQ(data.error().exit_code(), 2);
@@ -158,9 +155,9 @@ TEST_F(StudyDatasetTest, MissingDatabaseIsAFailure) {
 }
 
 }  // namespace
-}  // namespace heritage::analysis
+}  // namespace heritage::study
 
-namespace heritage::analysis {
+namespace heritage::study {
 namespace {
 
 class AnalyzeCliTest : public StudyDatasetTestBase {};
@@ -188,4 +185,4 @@ TEST_F(AnalyzeCliTest, AnalyzeWithoutCompletedTrialsSaysSoAndExitsOne) {
 }
 
 }  // namespace
-}  // namespace heritage::analysis
+}  // namespace heritage::study

@@ -1,12 +1,15 @@
-// Long-format datasets from a Heritage study database (data_schema/sqlite):
-// one row per participant x within level x metric, from completed,
-// non-practice trials (replicate trials averaged), joined to the allocation's
-// arm, and the design that the study's protocol snapshot declares (between
-// factor from design.between[0], within factor from design.within[0]). A
-// metric that `heritage study correct` corrected enters with its latest
-// corrected value (the correction table appends; the original stays stored),
-// exactly as the exports show it. Opens the database read-only and never
-// writes to it.
+// Long-format datasets from a Heritage study database, for the analysis
+// module: one row per participant x within level x metric, from completed,
+// non-practice trials (replicate trials averaged), joined to the
+// allocation's arm, and the design that the study's protocol snapshot
+// declares (between factor from design.between[0], within factor from
+// design.within[0]). Metric values are the store's effective values
+// (store/effective_values.hpp): a metric that `heritage study correct`
+// corrected enters with its latest corrected value, exactly as the exports
+// show it. Opens the database read-only and never writes to it.
+//
+// This is the study side of the study -> analysis edge: it builds the
+// neutral analysis::Dataset, so analysis/ never sees the study database.
 #pragma once
 
 #include <filesystem>
@@ -17,7 +20,7 @@
 #include "analysis/dataset.hpp"
 #include "common/result.hpp"
 
-namespace heritage::analysis {
+namespace heritage::study {
 
 struct StudyDesign {
   std::string protocol_id;
@@ -51,9 +54,6 @@ common::Result<StudyData> load_study_data(const std::filesystem::path& db);
 
 // The dataset of one metric: dv = metric, subject = participant, between and
 // within as the design declares. Bad input when the metric is not present.
-common::Result<Dataset> study_dataset(const StudyData& data, const std::string& metric);
+common::Result<analysis::Dataset> study_dataset(const StudyData& data, const std::string& metric);
 
-// Parses a protocol's "design" object. Bad input names the JSON pointer.
-common::Result<StudyDesign> design_from_protocol(const std::string& protocol_json, const std::string& file);
-
-}  // namespace heritage::analysis
+}  // namespace heritage::study
