@@ -21,6 +21,7 @@
 #include "study/store/migrations.hpp"
 #include "study/store/protocol_snapshot.hpp"
 #include "study/store/study_store.hpp"
+#include "study/store/trials.hpp"
 #ifdef HERITAGE_HAVE_ANALYSIS
 #include "analysis/r_script.hpp"
 #endif

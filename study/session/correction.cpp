@@ -50,7 +50,7 @@ std::optional<int> parse_int(const std::string& text) {
   return v;
 }
 
-Result<std::int64_t> session_of(Database& db, const std::string& code) {
+Result<std::int64_t> session_id_of(Database& db, const std::string& code) {
   auto session = store::session_of(db, code);
   HERITAGE_TRY(session);
   if (!*session) return bad_input(db.path(), "--row", "no enrolled participant has the code '" + code + "'");
@@ -73,7 +73,7 @@ Result<Row> resolve_row(Database& db, const std::string& table, const std::strin
     const auto parts = store::split_row_key(key, 3);
     const auto index = parts ? parse_int((*parts)[2]) : std::nullopt;
     if (!parts || !index) return bad_input(file, "--row", "a trial_metric row is CODE/TASK/TRIAL_INDEX, not '" + key + "'");
-    auto session = session_of(db, (*parts)[0]);
+    auto session = session_id_of(db, (*parts)[0]);
     HERITAGE_TRY(session);
     auto t = store::find_completed_trial(db, *session, (*parts)[1], *index);
     HERITAGE_TRY(t);
@@ -96,7 +96,7 @@ Result<Row> resolve_row(Database& db, const std::string& table, const std::strin
     row.instrument = (*parts)[2];
     if (row.instrument != kTlxInstrument && row.instrument != kRealismInstrument)
       return bad_input(file, "--row", "instrument '" + row.instrument + "' is not nasa_tlx or realism_likert7");
-    auto session = session_of(db, (*parts)[0]);
+    auto session = session_id_of(db, (*parts)[0]);
     HERITAGE_TRY(session);
     row.locator["session_id"] = *session;
     auto items = store::questionnaire_items(db, *session);

@@ -42,7 +42,7 @@ struct SessionRow {
   int step_index = 0;
 };
 
-Result<SessionRow> read_session(Database& db, std::int64_t session_id) {
+Result<SessionRow> load_session_row(Database& db, std::int64_t session_id) {
   auto row = store::read_session(db, session_id);
   HERITAGE_TRY(row);
   if (!*row) return failure(db.path(), "session", "session " + std::to_string(session_id) + " does not exist");
@@ -62,7 +62,7 @@ Status terminate_session(Database& db, std::int64_t session_id, std::int64_t par
   HERITAGE_TRY(check_reason(reason));
   auto tx = store::Transaction::begin(db);
   HERITAGE_TRY(tx);
-  auto row = read_session(db, session_id);
+  auto row = load_session_row(db, session_id);
   HERITAGE_TRY(row);
   if (row->state == SessionState::withdrawn)
     return bad_input("--participant", "", "participant '" + code + "' is already withdrawn");
@@ -151,7 +151,7 @@ Result<Session> Session::enroll(Database& db, const Protocol& protocol, const En
 }
 
 Status Session::reload() {
-  auto row = read_session(*db_, session_id_);
+  auto row = load_session_row(*db_, session_id_);
   HERITAGE_TRY(row);
   state_ = row->state;
   step_index_ = row->step_index;
