@@ -20,6 +20,22 @@ std::string fmt(double x) {
 }
 }  // namespace
 
+std::optional<KeySpelling> seed_unit_key(const std::string& si_key) {
+  // Longest suffix first: "_Ns_per_m" before "_N_per_m" before "_m".
+  static const struct {
+    const char* si;
+    const char* seed;
+    double to_si;
+  } kUnits[] = {{"_Ns_per_m", "_Ns_per_mm", 1e3}, {"_N_per_m", "_N_per_mm", 1e3}, {"_m_per_s", "_mm_per_s", 1e-3},
+                {"_m", "_mm", 1e-3}};
+  for (const auto& u : kUnits) {
+    const std::string suffix = u.si;
+    if (si_key.size() > suffix.size() && si_key.compare(si_key.size() - suffix.size(), suffix.size(), suffix) == 0)
+      return KeySpelling{si_key.substr(0, si_key.size() - suffix.size()) + u.seed, u.to_si};
+  }
+  return std::nullopt;
+}
+
 std::string JsonObject::escape(const std::string& key) {
   std::string out;
   for (char c : key) {
@@ -108,7 +124,7 @@ Result<double> JsonObject::positive(const std::string& key, double max, std::opt
 Result<JsonObject> JsonObject::object(const std::string& key) {
   auto v = get(key, true);
   HERITAGE_TRY(v);
-  JsonObject child(**v, file_, pointer_to(key));
+  JsonObject child(**v, file_, pointer_to(key), aliases_);
   HERITAGE_TRY(child.expect_object());
   return child;
 }
@@ -123,7 +139,7 @@ Result<const nlohmann::json*> JsonObject::array(const std::string& key, size_t m
 }
 
 JsonObject JsonObject::element(const std::string& array_key, size_t index) const {
-  return JsonObject(value_.at(array_key).at(index), file_, pointer_to(array_key) + "/" + std::to_string(index));
+  return JsonObject(value_.at(array_key).at(index), file_, pointer_to(array_key) + "/" + std::to_string(index), aliases_);
 }
 
 Result<std::vector<std::string>> JsonObject::string_array(const std::string& key, size_t min_size, bool unique) {
@@ -141,6 +157,69 @@ Result<std::vector<std::string>> JsonObject::string_array(const std::string& key
     out.push_back(std::move(s));
   }
   return out;
+}
+
+Result<const KeySpelling*> JsonObject::spelling(const std::string& si_key, std::initializer_list<KeySpelling> synonyms,
+                                                KeySpelling& storage) {
+  std::vector<KeySpelling> all{KeySpelling{si_key, 1.0}};
+  if (auto seed = seed_unit_key(si_key)) all.push_back(*seed);
+  all.insert(all.end(), synonyms.begin(), synonyms.end());
+  const KeySpelling* used = nullptr;
+  for (const KeySpelling& s : all) {
+    seen_.insert(s.key);
+    if (!has(s.key)) continue;
+    if (used) return error_at(s.key, "conflicts with " + used->key + "; give the quantity once");
+    storage = s;
+    used = &storage;
+  }
+  if (used && aliases_ && used->key != si_key) (*aliases_)[pointer_to(si_key)] = pointer_to(used->key);
+  return used;
+}
+
+Status JsonObject::quantity(const std::string& si_key, double& out, std::initializer_list<KeySpelling> synonyms) {
+  KeySpelling storage;
+  auto used = spelling(si_key, synonyms, storage);
+  HERITAGE_TRY(used);
+  if (!*used) return {};
+  auto x = number((*used)->key, -HUGE_VAL, HUGE_VAL);
+  HERITAGE_TRY(x);
+  out = *x * (*used)->to_si;
+  return {};
+}
+
+Status JsonObject::quantity_array(const std::string& si_key, double* out, size_t n) {
+  KeySpelling storage;
+  auto used = spelling(si_key, {}, storage);
+  HERITAGE_TRY(used);
+  if (!*used) return {};
+  const std::string& key = (*used)->key;
+  const nlohmann::json& v = value_.at(key);
+  if (!v.is_array() || v.size() != n) return error_at(key, "must be an array of " + std::to_string(n) + " numbers");
+  for (size_t i = 0; i < n; ++i) {
+    const std::string where = pointer_to(key) + "/" + std::to_string(i);
+    if (!v[i].is_number()) return bad_input(file_, where, "must be a number, not " + type_name(v[i]));
+    const double x = v[i].get<double>();
+    if (!std::isfinite(x)) return bad_input(file_, where, "must be finite");
+    out[i] = x * (*used)->to_si;
+  }
+  return {};
+}
+
+bool JsonObject::has_quantity(const std::string& si_key, std::initializer_list<KeySpelling> synonyms) const {
+  if (has(si_key)) return true;
+  if (auto seed = seed_unit_key(si_key); seed && has(seed->key)) return true;
+  for (const KeySpelling& s : synonyms)
+    if (has(s.key)) return true;
+  return false;
+}
+
+std::string JsonObject::used_pointer(const std::string& si_key) const {
+  const std::string p = pointer_to(si_key);
+  if (aliases_) {
+    const auto it = aliases_->find(p);
+    if (it != aliases_->end()) return it->second;
+  }
+  return p;
 }
 
 Status JsonObject::no_unknown_keys() const {

@@ -2,13 +2,24 @@
 // error names the file and the JSON pointer of the bad field
 // ("protocols/x.json:/design/target_n: must be an integer >= 1").
 // A JsonObject refuses keys it was not asked about, so a misspelt key is an
-// error rather than a silently ignored default. Used by the protocol loader;
-// suitable for any JSON input file.
+// error rather than a silently ignored default. Used by the protocol, scene
+// and population readers.
+//
+// Physical quantities: quantity() reads a number under its SI key
+// ("stiffness_N_per_m") or under the seed's unit spelling of it
+// ("stiffness_N_per_mm"), converting to SI here and nowhere else; the
+// spellings are derived from the SI key's unit suffix (seed_unit_key()).
+// When a reader is given a KeyAliases map, it records which key the file
+// used for each SI pointer, so that later range checks name the key the
+// user wrote.
 #pragma once
 
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstddef>
+#include <initializer_list>
+#include <map>
 #include <optional>
 #include <set>
 #include <string>
@@ -18,11 +29,25 @@
 
 namespace heritage::common {
 
+using KeyAliases = std::map<std::string, std::string>;  // SI JSON pointer -> pointer the file used
+
+// A key under which a quantity may also be given, and the factor to SI.
+struct KeySpelling {
+  std::string key;
+  double to_si = 1.0;
+};
+
+// The seed-unit spelling of an SI key and its factor to SI: "_m" -> "_mm"
+// (1e-3), "_m_per_s" -> "_mm_per_s" (1e-3), "_N_per_m" -> "_N_per_mm" (1e3),
+// "_Ns_per_m" -> "_Ns_per_mm" (1e3). Nullopt for keys without such a unit.
+std::optional<KeySpelling> seed_unit_key(const std::string& si_key);
+
 class JsonObject {
  public:
   // `value` must outlive the reader. `pointer` is value's JSON pointer ("" for the root).
-  JsonObject(const nlohmann::json& value, std::string file, std::string pointer)
-      : value_(value), file_(std::move(file)), pointer_(std::move(pointer)) {}
+  // `aliases`, if given, must outlive the reader; child readers share it.
+  JsonObject(const nlohmann::json& value, std::string file, std::string pointer, KeyAliases* aliases = nullptr)
+      : value_(value), file_(std::move(file)), pointer_(std::move(pointer)), aliases_(aliases) {}
 
   // Non-object input is an error at this object's pointer.
   Status expect_object() const;
@@ -50,6 +75,21 @@ class JsonObject {
   JsonObject element(const std::string& array_key, size_t index) const;
   Result<std::vector<std::string>> string_array(const std::string& key, size_t min_size = 1, bool unique = true);
 
+  // A finite number under si_key, its seed-unit spelling, or one of
+  // `synonyms` (older names of the same quantity, each with its factor to
+  // SI), converted to SI into `out`; at most one of them. Absent: `out`
+  // keeps its value. Ranges are the caller's validation's business.
+  Status quantity(const std::string& si_key, double& out, std::initializer_list<KeySpelling> synonyms = {});
+  // The same for an array of exactly `n` numbers (a position, a colour).
+  Status quantity_array(const std::string& si_key, double* out, size_t n);
+  // Whether any spelling of the quantity is present.
+  bool has_quantity(const std::string& si_key, std::initializer_list<KeySpelling> synonyms = {}) const;
+  // The pointer of the key the file used for si_key (si_key's own if none was read).
+  std::string used_pointer(const std::string& si_key) const;
+  // Marks a key as known without reading it ("$schema").
+  void ignore(const std::string& key) { seen_.insert(key); }
+  const nlohmann::json& value() const { return value_; }
+
   // Fails on any key that no accessor above has asked for.
   Status no_unknown_keys() const;
 
@@ -61,9 +101,13 @@ class JsonObject {
 
  private:
   Result<const nlohmann::json*> get(const std::string& key, bool required);
+  // Which spelling of si_key the object holds (nullptr: none), and its factor.
+  Result<const KeySpelling*> spelling(const std::string& si_key, std::initializer_list<KeySpelling> synonyms,
+                                      KeySpelling& storage);
   const nlohmann::json& value_;
   std::string file_;
   std::string pointer_;
+  KeyAliases* aliases_;
   std::set<std::string> seen_;
 };
 

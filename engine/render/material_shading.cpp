@@ -6,11 +6,9 @@
 namespace heritage::render {
 
 ShadingModel model_of(const MaterialShading& shading) {
-  switch (shading.index()) {
-    case 0: return ShadingModel::cook_torrance;
-    case 1: return ShadingModel::kajiya_kay;
-    default: return ShadingModel::blinn_phong;
-  }
+  if (std::holds_alternative<brdf::CookTorrance>(shading)) return ShadingModel::cook_torrance;
+  if (std::holds_alternative<brdf::KajiyaKay>(shading)) return ShadingModel::kajiya_kay;
+  return ShadingModel::blinn_phong;
 }
 
 namespace {

@@ -10,25 +10,6 @@ extern const std::pair<std::string_view, std::string_view> kEmbeddedShaders[];
 extern const std::size_t kEmbeddedShaderCount;
 }  // namespace detail
 
-const char* to_string(ShadingModel model) {
-  switch (model) {
-    case ShadingModel::cook_torrance: return "cook_torrance";
-    case ShadingModel::kajiya_kay: return "kajiya_kay";
-    case ShadingModel::blinn_phong: return "blinn_phong";
-  }
-  return "unknown";
-}
-
-bool parse_shading_model(std::string_view text, ShadingModel& out) {
-  for (ShadingModel m : {ShadingModel::cook_torrance, ShadingModel::kajiya_kay, ShadingModel::blinn_phong}) {
-    if (text == to_string(m)) {
-      out = m;
-      return true;
-    }
-  }
-  return false;
-}
-
 std::string variant_defines(ShaderVariant v) {
   CHECK(is_valid(v));
   std::string out;

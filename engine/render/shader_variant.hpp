@@ -9,13 +9,14 @@
 #include <string>
 #include <string_view>
 
+#include "engine/scene/shading_model.hpp"
+
 namespace heritage::render {
 
-enum class ShadingModel : std::uint8_t { cook_torrance, kajiya_kay, blinn_phong };
-
-const char* to_string(ShadingModel model);
-// "cook_torrance" etc. (the scene files' and --shader's spelling); false if unknown.
-bool parse_shading_model(std::string_view text, ShadingModel& out);
+// The project's one shading-model enum (engine/scene/shading_model.hpp).
+using engine::ShadingModel;
+using engine::parse_shading_model;
+using engine::to_string;
 
 struct ShaderVariant {
   using Key = std::uint16_t;

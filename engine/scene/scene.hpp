@@ -1,7 +1,8 @@
 // The scene description: the objects (vase on a turntable, embroidery hoop and
 // fabric, the tool), their materials and shading, the tasks, and the effects
-// the scene calls for. A Scene is a plain struct: the JSON loader fills it,
-// protocol overrides may then set any field from code, and validate_scene()
+// the scene calls for. A Scene is a plain struct: the JSON loader fills it
+// (common::JsonObject, as every input file of the project), a protocol may
+// then assign its physics (physics_params.hpp) and task fields, and validate_scene()
 // checks it again before engine::Model::build() turns it into the immutable
 // model. All quantities are SI (metres, newtons, seconds); the file format
 // accepts the seed's mm and N/mm only where the key names the unit.
@@ -21,6 +22,8 @@
 
 #include "common/result.hpp"
 #include "engine/scene/effects.hpp"
+#include "engine/scene/physics_params.hpp"
+#include "engine/scene/shading_model.hpp"
 
 namespace heritage::engine {
 
@@ -52,8 +55,12 @@ struct BlinnPhongShading {
 
 using Shading = std::variant<CookTorranceShading, KajiyaKayShading, BlinnPhongShading>;
 
-// The shading effect a Shading alternative needs.
+// The model of a Shading alternative, and the shading effect it needs.
+ShadingModel shading_model(const Shading& shading);
 Effect shading_effect(const Shading& shading);
+// A shading of `model` that keeps the colour of `current` (a protocol's
+// shader override; the other parameters take the model's defaults).
+Shading reshade(const Shading& current, ShadingModel model);
 
 enum class MaterialKind { rigid, soft };
 
@@ -64,15 +71,6 @@ struct Material {
 };
 
 // ---- Objects ---------------------------------------------------------------
-
-// Eq. (3) parameters of the vase's penalty/proxy contact.
-struct ContactParams {
-  double stiffness_N_per_m = 800.0;   // k_c; the seed's 0.8 N/mm
-  double damping_Ns_per_m = 1.0;      // b_c, on the penetration rate (passive for k T / 2 < b)
-  double friction_coefficient = 0.0;  // Coulomb mu against the turning surface; 0 = frictionless
-  double friction_velocity_m_per_s = 0.005;  // [m/s] below this slip speed friction is viscous (no chatter)
-  double ramp_time_s = 0.5;           // [s] force ramp when the tool starts inside the vase
-};
 
 // One control point of the vase's meridian profile: radius at a height above the base.
 struct ProfilePoint {
@@ -91,24 +89,6 @@ struct VaseSpec {
   int profile_samples = 64;            // segments of the sampled contact profile (accuracy knob)
   double angular_velocity_rad_per_s = 1.5;  // [rad/s] turntable speed about the axis; > 0 turns +x toward +z
   ContactParams contact;
-};
-
-// Eqs. (4)-(6): the three-phase needle puncture of the fabric.
-struct PunctureParams {
-  double alpha_N_per_m_pow_beta = 7303.0;  // alpha of Eq. (4), F1 = alpha x^beta with x in metres
-  double beta = 1.5;                       // Eq. (4) exponent (the seed: ~1.5)
-  double yield_force_N = 1.2;              // F_yield; Gurarda & Meric 2005: 1.0-1.4 N peak (FACTS.md)
-  double drop_force_N = 0.9;               // Delta F of Eq. (5): the pop
-  double drop_time_s = 0.005;              // [s] the pop is shaped over this time (impulse limit)
-  double friction_coefficient = 0.3;       // mu of Eq. (6)
-  double grip_normal_force_N = 1.0;        // F_normal of Eq. (6): the weave's grip on the shaft
-  double grip_stiffness_N_per_m = 2000.0;  // axial stiffness of the stick-slip friction proxy
-  double lateral_stiffness_N_per_m = 300.0;  // the hole holds the shaft laterally
-  double lateral_damping_Ns_per_m = 0.5;
-  double lateral_max_force_N = 1.5;        // the weave gives way beyond this
-  double hole_radius_m = 0.0005;           // re-entry within this radius of a hole needs no yield
-  double exit_hysteresis_m = 0.0002;       // the tip must rise this far above the fabric to exit
-  int max_holes = 256;                     // fixed capacity of the hole list (overflow counted)
 };
 
 // The fabric's local displacement field: a membrane on a square grid over the hoop.
@@ -169,6 +149,9 @@ struct EmbroideryTaskSpec {
   double time_limit_s = 180.0;
 };
 
+// Which task a scene holds: the task a protocol's task runs.
+enum class TaskKind { glazing, embroidery };
+
 // ---- The scene -----------------------------------------------------------------
 
 struct Scene {
@@ -184,6 +167,10 @@ struct Scene {
   int event_capacity = 256;    // fixed capacity of the per-tick event buffer
 
   const Material* find_material(std::string_view material_name) const;
+  // The scene's one task; nullopt when it holds none or both (combined test scenes).
+  std::optional<TaskKind> task_kind() const;
+  // The material a task shows: the vase's for glazing, the fabric's for embroidery.
+  const Material* task_material(TaskKind kind) const;
 };
 
 // Checks every field and the cross-references (an effect without its object or

@@ -1,8 +1,8 @@
-// Scene JSON: parsing into the Scene struct, and the canonical writer.
+// Scene JSON: parsing into the Scene struct (common::JsonObject, as every
+// input file of the project), and the canonical writer.
 #include <cmath>
 #include <fstream>
 #include <initializer_list>
-#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -19,395 +19,275 @@ namespace heritage::engine {
 namespace {
 
 using json = nlohmann::json;
+using common::JsonObject;
 using common::Status;
 
-// RFC 6901 token escaping, shared with every JSON reader of the project.
-std::string escape_pointer_token(std::string_view key) { return common::JsonObject::escape(std::string(key)); }
+constexpr long long kIntMax = 1000000000LL;  // integers are range-checked by validate_scene
 
-struct Alt {
-  const char* key;
-  double scale;  // multiply the file's number by this to get SI
-};
-
-struct Ctx {
-  std::string file;
-  KeyAliases aliases;
-  common::Error err(const std::string& ptr, std::string reason) const {
-    return common::bad_input(file, ptr, std::move(reason));
-  }
-};
-
-// Reads one JSON object's fields, remembering which keys were consumed so that
-// finish() can name any unknown (misspelt) field.
-class Obj {
- public:
-  Obj(Ctx& ctx, const json& j, std::string ptr) : ctx_(ctx), j_(j), ptr_(std::move(ptr)) {}
-
-  Status require_object() const {
-    if (!j_.is_object()) return ctx_.err(ptr_.empty() ? "/" : ptr_, "must be a JSON object");
-    return {};
-  }
-  std::string at(std::string_view key) const { return ptr_ + "/" + escape_pointer_token(key); }
-  bool has(const char* key) const { return j_.contains(key); }
-  const json& operator[](const char* key) { seen_.emplace_back(key); return j_.at(key); }
-
-  // A number under its SI key or one alternative unit key (not both).
-  Status number(const char* si_key, double& out, std::initializer_list<Alt> alts = {}) {
-    const char* used = nullptr;
-    double scale = 1.0;
-    if (j_.contains(si_key)) used = si_key;
-    for (const Alt& a : alts) {
-      if (!j_.contains(a.key)) continue;
-      if (used) return ctx_.err(at(a.key), std::string("conflicts with ") + used + "; give the quantity once");
-      used = a.key;
-      scale = a.scale;
-    }
-    if (!used) return {};
-    seen_.emplace_back(used);
-    const json& v = j_.at(used);
-    if (!v.is_number()) return ctx_.err(at(used), "must be a number");
-    const double x = v.get<double>();
-    if (!std::isfinite(x)) return ctx_.err(at(used), "must be a finite number");
-    out = x * scale;
-    if (used != si_key) ctx_.aliases[at(si_key)] = at(used);
-    return {};
-  }
-
-  Status integer(const char* key, int& out) {
-    if (!j_.contains(key)) return {};
-    seen_.emplace_back(key);
-    const json& v = j_.at(key);
-    if (!v.is_number_integer()) return ctx_.err(at(key), "must be an integer");
-    const auto x = v.get<long long>();
-    if (x < -1000000000LL || x > 1000000000LL) return ctx_.err(at(key), "is out of range");
-    out = static_cast<int>(x);
-    return {};
-  }
-
-  Status string(const char* key, std::string& out, bool required = false) {
-    if (!j_.contains(key)) {
-      if (required) return ctx_.err(at(key), "is required");
-      return {};
-    }
-    seen_.emplace_back(key);
-    const json& v = j_.at(key);
-    if (!v.is_string()) return ctx_.err(at(key), "must be a string");
-    out = v.get<std::string>();
-    return {};
-  }
-
-  template <int N>
-  Status vector(const char* si_key, glm::vec<N, double>& out, std::initializer_list<Alt> alts = {}) {
-    const char* used = nullptr;
-    double scale = 1.0;
-    if (j_.contains(si_key)) used = si_key;
-    for (const Alt& a : alts) {
-      if (!j_.contains(a.key)) continue;
-      if (used) return ctx_.err(at(a.key), std::string("conflicts with ") + used + "; give the quantity once");
-      used = a.key;
-      scale = a.scale;
-    }
-    if (!used) return {};
-    seen_.emplace_back(used);
-    const json& v = j_.at(used);
-    if (!v.is_array() || v.size() != static_cast<std::size_t>(N))
-      return ctx_.err(at(used), "must be an array of " + std::to_string(N) + " numbers");
-    for (int i = 0; i < N; ++i) {
-      const json& e = v[static_cast<std::size_t>(i)];
-      const std::string p = at(used) + "/" + std::to_string(i);
-      if (!e.is_number()) return ctx_.err(p, "must be a number");
-      const double x = e.get<double>();
-      if (!std::isfinite(x)) return ctx_.err(p, "must be a finite number");
-      out[i] = x * scale;
-    }
-    if (used != si_key) ctx_.aliases[at(si_key)] = at(used);
-    return {};
-  }
-
-  Status finish() const {
-    if (!j_.is_object()) return {};
-    for (auto it = j_.begin(); it != j_.end(); ++it) {
-      bool known = false;
-      for (const auto& s : seen_)
-        if (s == it.key()) known = true;
-      if (!known) return ctx_.err(at(it.key()), "unknown field");
-    }
-    return {};
-  }
-  void ignore(const char* key) { seen_.emplace_back(key); }
-  const std::string& ptr() const { return ptr_; }
-
- private:
-  Ctx& ctx_;
-  const json& j_;
-  std::string ptr_;
-  std::vector<std::string> seen_;
-};
-
-#define MM(key) Alt{key, 1e-3}
-
-Status parse_shading(Ctx& ctx, const json& j, const std::string& ptr, Shading& out) {
-  Obj o(ctx, j, ptr);
-  HERITAGE_TRY(o.require_object());
-  std::string model;
-  HERITAGE_TRY(o.string("model", model, true));
-  if (model == "cook_torrance") {
-    CookTorranceShading s;
-    HERITAGE_TRY(o.vector<3>("base_color_linear", s.base_color_linear));
-    HERITAGE_TRY(o.number("roughness", s.roughness));
-    HERITAGE_TRY(o.number("f0", s.f0));
-    HERITAGE_TRY(o.number("metallic", s.metallic));
-    out = s;
-  } else if (model == "kajiya_kay") {
-    KajiyaKayShading s;
-    HERITAGE_TRY(o.vector<3>("thread_color_linear", s.thread_color_linear));
-    HERITAGE_TRY(o.number("ambient", s.ambient));
-    HERITAGE_TRY(o.number("diffuse", s.diffuse));
-    HERITAGE_TRY(o.number("specular", s.specular));
-    HERITAGE_TRY(o.number("exponent", s.exponent));
-    out = s;
-  } else if (model == "blinn_phong") {
-    BlinnPhongShading s;
-    HERITAGE_TRY(o.vector<3>("diffuse_color_linear", s.diffuse_color_linear));
-    HERITAGE_TRY(o.number("specular", s.specular));
-    HERITAGE_TRY(o.number("shininess", s.shininess));
-    out = s;
-  } else {
-    return ctx.err(o.at("model"), "unknown shading model \"" + model +
-                                      "\" (expected cook_torrance, kajiya_kay or blinn_phong)");
-  }
-  return o.finish();
+Status read_int(JsonObject& o, const char* key, int& out) {
+  auto x = o.integer(key, -kIntMax, kIntMax, out);
+  HERITAGE_TRY(x);
+  out = static_cast<int>(*x);
+  return {};
 }
 
-Status parse_materials(Ctx& ctx, const json& j, Scene& scene) {
-  if (!j.is_object()) return ctx.err("/materials", "must be an object of named materials");
-  for (auto it = j.begin(); it != j.end(); ++it) {
-    const std::string ptr = "/materials/" + escape_pointer_token(it.key());
-    Obj o(ctx, it.value(), ptr);
-    HERITAGE_TRY(o.require_object());
+Status read_string(JsonObject& o, const char* key, std::string& out, bool required = false) {
+  auto x = required ? o.string(key) : o.string(key, out);
+  HERITAGE_TRY(x);
+  out = *x;
+  return {};
+}
+
+Status read_vec3(JsonObject& o, const char* si_key, glm::dvec3& out) { return o.quantity_array(si_key, &out.x, 3); }
+
+// Plain quantities under their SI keys (or seed-unit spellings), in order.
+struct Field {
+  const char* si_key;
+  double* value;
+};
+Status read_fields(JsonObject& o, std::initializer_list<Field> fields) {
+  for (const Field& f : fields) HERITAGE_TRY(o.quantity(f.si_key, *f.value));
+  return {};
+}
+
+// Reads the object under `key` with read(JsonObject&), if the key is present.
+template <typename Read>
+Status optional_object(JsonObject& o, const char* key, Read&& read) {
+  if (!o.has(key)) return {};
+  auto child = o.object(key);
+  HERITAGE_TRY(child);
+  return read(*child);
+}
+
+Status parse_shading(JsonObject& o, Shading& out) {
+  std::vector<std::string> models;
+  for (ShadingModel m : all_shading_models) models.emplace_back(to_string(m));
+  auto name = o.enumeration("model", models);
+  HERITAGE_TRY(name);
+  switch (*shading_model_named(*name)) {
+    case ShadingModel::cook_torrance: {
+      CookTorranceShading s;
+      HERITAGE_TRY(read_vec3(o, "base_color_linear", s.base_color_linear));
+      HERITAGE_TRY(read_fields(o, {{"roughness", &s.roughness}, {"f0", &s.f0}, {"metallic", &s.metallic}}));
+      out = s;
+      break;
+    }
+    case ShadingModel::kajiya_kay: {
+      KajiyaKayShading s;
+      HERITAGE_TRY(read_vec3(o, "thread_color_linear", s.thread_color_linear));
+      HERITAGE_TRY(read_fields(o, {{"ambient", &s.ambient}, {"diffuse", &s.diffuse}, {"specular", &s.specular},
+                                   {"exponent", &s.exponent}}));
+      out = s;
+      break;
+    }
+    case ShadingModel::blinn_phong: {
+      BlinnPhongShading s;
+      HERITAGE_TRY(read_vec3(o, "diffuse_color_linear", s.diffuse_color_linear));
+      HERITAGE_TRY(read_fields(o, {{"specular", &s.specular}, {"shininess", &s.shininess}}));
+      out = s;
+      break;
+    }
+  }
+  return o.no_unknown_keys();
+}
+
+Status parse_materials(JsonObject& materials, common::KeyAliases* aliases, Scene& scene) {
+  for (const auto& [name, value] : materials.value().items()) {
+    JsonObject o(value, materials.file(), materials.pointer_to(name), aliases);
+    HERITAGE_TRY(o.expect_object());
     Material m;
-    m.name = it.key();
-    std::string kind;
-    HERITAGE_TRY(o.string("kind", kind, true));
-    if (kind == "rigid") m.kind = MaterialKind::rigid;
-    else if (kind == "soft") m.kind = MaterialKind::soft;
-    else return ctx.err(o.at("kind"), "must be \"rigid\" or \"soft\"");
-    if (!o.has("shading")) return ctx.err(o.at("shading"), "is required");
-    HERITAGE_TRY(parse_shading(ctx, o["shading"], o.at("shading"), m.shading));
-    std::string description;
-    HERITAGE_TRY(o.string("description", description));
-    HERITAGE_TRY(o.finish());
+    m.name = name;
+    auto kind = o.enumeration("kind", {"rigid", "soft"});
+    HERITAGE_TRY(kind);
+    m.kind = *kind == "rigid" ? MaterialKind::rigid : MaterialKind::soft;
+    auto shading = o.object("shading");
+    HERITAGE_TRY(shading);
+    HERITAGE_TRY(parse_shading(*shading, m.shading));
+    HERITAGE_TRY(o.string("description", std::string()));
+    HERITAGE_TRY(o.no_unknown_keys());
     scene.materials.push_back(std::move(m));
   }
   return {};
 }
 
-Status parse_contact(Ctx& ctx, const json& j, const std::string& ptr, ContactParams& c) {
-  Obj o(ctx, j, ptr);
-  HERITAGE_TRY(o.require_object());
-  HERITAGE_TRY(o.number("stiffness_N_per_m", c.stiffness_N_per_m, {Alt{"stiffness_N_per_mm", 1e3}}));
-  HERITAGE_TRY(o.number("damping_Ns_per_m", c.damping_Ns_per_m, {Alt{"damping_Ns_per_mm", 1e3}}));
-  HERITAGE_TRY(o.number("friction_coefficient", c.friction_coefficient));
-  HERITAGE_TRY(o.number("friction_velocity_m_per_s", c.friction_velocity_m_per_s, {MM("friction_velocity_mm_per_s")}));
-  HERITAGE_TRY(o.number("ramp_time_s", c.ramp_time_s));
-  return o.finish();
-}
-
-Status parse_vase(Ctx& ctx, const json& j, const std::string& ptr, VaseSpec& v) {
-  Obj o(ctx, j, ptr);
-  HERITAGE_TRY(o.require_object());
-  HERITAGE_TRY(o.string("material", v.material, true));
-  HERITAGE_TRY(o.vector<3>("base_center_m", v.base_center_m, {MM("base_center_mm")}));
-  const char* profile_key = o.has("profile_m") ? "profile_m" : o.has("profile_mm") ? "profile_mm" : nullptr;
-  if (!profile_key) return ctx.err(o.at("profile_m"), "is required (an array of [radius, height] pairs)");
-  if (o.has("profile_m") && o.has("profile_mm")) return ctx.err(o.at("profile_mm"), "conflicts with profile_m");
-  const double scale = profile_key == std::string("profile_mm") ? 1e-3 : 1.0;
-  const json& p = o[profile_key];
-  const std::string pptr = o.at(profile_key);
-  if (!p.is_array()) return ctx.err(pptr, "must be an array of [radius, height] pairs");
+// The meridian profile: [radius, height] pairs under profile_m or profile_mm.
+Status parse_profile(JsonObject& o, common::KeyAliases* aliases, VaseSpec& v) {
+  const auto seed = common::seed_unit_key("profile_m");
+  if (o.has("profile_m") && o.has(seed->key)) return o.error_at(seed->key, "conflicts with profile_m");
+  const bool si = !o.has(seed->key);
+  const std::string key = si ? "profile_m" : seed->key;
+  const double scale = si ? 1.0 : seed->to_si;
+  if (!o.has(key)) return o.error_at("profile_m", "is required (an array of [radius, height] pairs)");
+  o.ignore("profile_m");
+  auto points = o.array(key);
+  HERITAGE_TRY(points);
   v.profile.clear();
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const std::string eptr = pptr + "/" + std::to_string(i);
-    if (!p[i].is_array() || p[i].size() != 2 || !p[i][0].is_number() || !p[i][1].is_number())
-      return ctx.err(eptr, "must be a [radius, height] pair of numbers");
-    const double r = p[i][0].get<double>(), h = p[i][1].get<double>();
-    if (!std::isfinite(r) || !std::isfinite(h)) return ctx.err(eptr, "must be finite numbers");
+  for (std::size_t i = 0; i < (*points)->size(); ++i) {
+    const json& q = (**points)[i];
+    const std::string where = o.pointer_to(key) + "/" + std::to_string(i);
+    if (!q.is_array() || q.size() != 2 || !q[0].is_number() || !q[1].is_number())
+      return common::bad_input(o.file(), where, "must be a [radius, height] pair of numbers");
+    const double r = q[0].get<double>(), h = q[1].get<double>();
+    if (!std::isfinite(r) || !std::isfinite(h)) return common::bad_input(o.file(), where, "must be finite numbers");
     v.profile.push_back(ProfilePoint{r * scale, h * scale});
   }
-  if (profile_key != std::string("profile_m")) ctx.aliases[o.at("profile_m")] = pptr;
-  std::string interp;
-  HERITAGE_TRY(o.string("interpolation", interp));
-  if (!interp.empty()) {
-    if (interp == "linear") v.interpolation = ProfileInterpolation::linear;
-    else if (interp == "smooth") v.interpolation = ProfileInterpolation::smooth;
-    else return ctx.err(o.at("interpolation"), "must be \"linear\" or \"smooth\"");
-  }
-  HERITAGE_TRY(o.integer("profile_samples", v.profile_samples));
-  HERITAGE_TRY(o.number("angular_velocity_rad_per_s", v.angular_velocity_rad_per_s));
-  if (o.has("contact")) HERITAGE_TRY(parse_contact(ctx, o["contact"], o.at("contact"), v.contact));
-  return o.finish();
+  if (!si && aliases) (*aliases)[o.pointer_to("profile_m")] = o.pointer_to(key);
+  return {};
 }
 
-Status parse_hoop(Ctx& ctx, const json& j, const std::string& ptr, HoopSpec& h) {
-  Obj o(ctx, j, ptr);
-  HERITAGE_TRY(o.require_object());
-  HERITAGE_TRY(o.string("fabric_material", h.fabric_material, true));
-  HERITAGE_TRY(o.string("ring_material", h.ring_material));
-  HERITAGE_TRY(o.vector<3>("center_m", h.center_m, {MM("center_mm")}));
-  HERITAGE_TRY(o.number("radius_m", h.radius_m, {MM("radius_mm")}));
-  HERITAGE_TRY(o.number("thread_direction_rad", h.thread_direction_rad));
-  if (o.has("fabric")) {
-    Obj f(ctx, o["fabric"], o.at("fabric"));
-    HERITAGE_TRY(f.require_object());
-    HERITAGE_TRY(f.integer("grid_nodes", h.fabric.grid_nodes));
-    HERITAGE_TRY(f.number("tension_N_per_m", h.fabric.tension_N_per_m, {Alt{"tension_N_per_mm", 1e3}}));
-    HERITAGE_TRY(f.number("damping_Ns_per_m3", h.fabric.damping_Ns_per_m3));
-    HERITAGE_TRY(f.integer("solver_sweeps", h.fabric.solver_sweeps));
-    HERITAGE_TRY(f.finish());
-  }
-  if (o.has("puncture")) {
-    PunctureParams& p = h.puncture;
-    Obj u(ctx, o["puncture"], o.at("puncture"));
-    HERITAGE_TRY(u.require_object());
-    HERITAGE_TRY(u.number("beta", p.beta));
-    // alpha's unit depends on beta: N/mm^beta = 1000^beta N/m^beta.
-    if (u.has("alpha_N_per_m_pow_beta") && u.has("alpha_N_per_mm_pow_beta"))
-      return ctx.err(u.at("alpha_N_per_mm_pow_beta"), "conflicts with alpha_N_per_m_pow_beta; give the quantity once");
-    HERITAGE_TRY(u.number("alpha_N_per_m_pow_beta", p.alpha_N_per_m_pow_beta,
-                          {Alt{"alpha_N_per_mm_pow_beta", std::pow(1e3, p.beta)}}));
-    HERITAGE_TRY(u.number("yield_force_N", p.yield_force_N));
-    HERITAGE_TRY(u.number("drop_force_N", p.drop_force_N));
-    HERITAGE_TRY(u.number("drop_time_s", p.drop_time_s));
-    HERITAGE_TRY(u.number("friction_coefficient", p.friction_coefficient));
-    HERITAGE_TRY(u.number("grip_normal_force_N", p.grip_normal_force_N));
-    HERITAGE_TRY(u.number("grip_stiffness_N_per_m", p.grip_stiffness_N_per_m, {Alt{"grip_stiffness_N_per_mm", 1e3}}));
-    HERITAGE_TRY(u.number("lateral_stiffness_N_per_m", p.lateral_stiffness_N_per_m,
-                          {Alt{"lateral_stiffness_N_per_mm", 1e3}}));
-    HERITAGE_TRY(u.number("lateral_damping_Ns_per_m", p.lateral_damping_Ns_per_m));
-    HERITAGE_TRY(u.number("lateral_max_force_N", p.lateral_max_force_N));
-    HERITAGE_TRY(u.number("hole_radius_m", p.hole_radius_m, {MM("hole_radius_mm")}));
-    HERITAGE_TRY(u.number("exit_hysteresis_m", p.exit_hysteresis_m, {MM("exit_hysteresis_mm")}));
-    HERITAGE_TRY(u.integer("max_holes", p.max_holes));
-    HERITAGE_TRY(u.finish());
-  }
-  return o.finish();
+Status parse_vase(JsonObject& o, common::KeyAliases* aliases, VaseSpec& v) {
+  HERITAGE_TRY(read_string(o, "material", v.material, true));
+  HERITAGE_TRY(read_vec3(o, "base_center_m", v.base_center_m));
+  HERITAGE_TRY(parse_profile(o, aliases, v));
+  auto interpolation = o.enumeration("interpolation", {"linear", "smooth"},
+                                     std::string(v.interpolation == ProfileInterpolation::linear ? "linear" : "smooth"));
+  HERITAGE_TRY(interpolation);
+  v.interpolation = *interpolation == "linear" ? ProfileInterpolation::linear : ProfileInterpolation::smooth;
+  HERITAGE_TRY(read_int(o, "profile_samples", v.profile_samples));
+  HERITAGE_TRY(o.quantity("angular_velocity_rad_per_s", v.angular_velocity_rad_per_s));
+  HERITAGE_TRY(optional_object(o, "contact", [&](JsonObject& c) { return read_contact(c, v.contact); }));
+  return o.no_unknown_keys();
 }
 
-Status parse_tool(Ctx& ctx, const json& j, const std::string& ptr, ToolSpec& t) {
-  Obj o(ctx, j, ptr);
-  HERITAGE_TRY(o.require_object());
-  std::string kind;
-  HERITAGE_TRY(o.string("kind", kind));
-  if (!kind.empty()) {
-    if (kind == "brush") t.kind = ToolKind::brush;
-    else if (kind == "needle") t.kind = ToolKind::needle;
-    else return ctx.err(o.at("kind"), "must be \"brush\" or \"needle\"");
-  }
-  HERITAGE_TRY(o.number("tip_radius_m", t.tip_radius_m, {MM("tip_radius_mm")}));
-  HERITAGE_TRY(o.number("length_m", t.length_m, {MM("length_mm")}));
-  HERITAGE_TRY(o.number("max_force_N", t.max_force_N));
-  return o.finish();
+Status parse_hoop(JsonObject& o, HoopSpec& h) {
+  HERITAGE_TRY(read_string(o, "fabric_material", h.fabric_material, true));
+  HERITAGE_TRY(read_string(o, "ring_material", h.ring_material));
+  HERITAGE_TRY(read_vec3(o, "center_m", h.center_m));
+  HERITAGE_TRY(read_fields(o, {{"radius_m", &h.radius_m}, {"thread_direction_rad", &h.thread_direction_rad}}));
+  HERITAGE_TRY(optional_object(o, "fabric", [&](JsonObject& f) -> Status {
+    HERITAGE_TRY(read_int(f, "grid_nodes", h.fabric.grid_nodes));
+    HERITAGE_TRY(read_fields(f, {{"tension_N_per_m", &h.fabric.tension_N_per_m},
+                                 {"damping_Ns_per_m3", &h.fabric.damping_Ns_per_m3}}));
+    HERITAGE_TRY(read_int(f, "solver_sweeps", h.fabric.solver_sweeps));
+    return f.no_unknown_keys();
+  }));
+  HERITAGE_TRY(optional_object(o, "puncture", [&](JsonObject& u) { return read_puncture(u, h.puncture); }));
+  return o.no_unknown_keys();
 }
 
-Status parse_glazing(Ctx& ctx, const json& j, const std::string& ptr, GlazingTaskSpec& g) {
-  Obj o(ctx, j, ptr);
-  HERITAGE_TRY(o.require_object());
-  HERITAGE_TRY(o.string("glaze_material", g.glaze_material, true));
-  HERITAGE_TRY(o.integer("map_width", g.map_width));
-  HERITAGE_TRY(o.integer("map_height", g.map_height));
-  HERITAGE_TRY(o.number("target_band_begin", g.target_band_begin));
-  HERITAGE_TRY(o.number("target_band_end", g.target_band_end));
-  HERITAGE_TRY(o.number("target_distance_m", g.target_distance_m, {MM("target_distance_mm")}));
-  HERITAGE_TRY(o.number("distance_sigma_m", g.distance_sigma_m, {MM("distance_sigma_mm")}));
-  HERITAGE_TRY(o.number("deposition_rate_m_per_s", g.deposition_rate_m_per_s, {MM("deposition_rate_mm_per_s")}));
-  HERITAGE_TRY(o.number("target_thickness_m", g.target_thickness_m, {MM("target_thickness_mm")}));
-  HERITAGE_TRY(o.number("coverage_threshold_fraction", g.coverage_threshold_fraction));
-  HERITAGE_TRY(o.number("completion_coverage_fraction", g.completion_coverage_fraction));
-  HERITAGE_TRY(o.number("uniformity_tolerance_fraction", g.uniformity_tolerance_fraction));
-  HERITAGE_TRY(o.number("time_limit_s", g.time_limit_s));
-  return o.finish();
+Status parse_tool(JsonObject& o, ToolSpec& t) {
+  auto kind = o.enumeration("kind", {"brush", "needle"}, std::string(t.kind == ToolKind::brush ? "brush" : "needle"));
+  HERITAGE_TRY(kind);
+  t.kind = *kind == "brush" ? ToolKind::brush : ToolKind::needle;
+  HERITAGE_TRY(read_fields(
+      o, {{"tip_radius_m", &t.tip_radius_m}, {"length_m", &t.length_m}, {"max_force_N", &t.max_force_N}}));
+  return o.no_unknown_keys();
 }
 
-Status parse_embroidery(Ctx& ctx, const json& j, const std::string& ptr, EmbroideryTaskSpec& e) {
-  Obj o(ctx, j, ptr);
-  HERITAGE_TRY(o.require_object());
-  HERITAGE_TRY(o.integer("stitch_count", e.stitch_count));
-  HERITAGE_TRY(o.number("spacing_m", e.spacing_m, {MM("spacing_mm")}));
-  HERITAGE_TRY(o.number("line_separation_m", e.line_separation_m, {MM("line_separation_mm")}));
-  HERITAGE_TRY(o.vector<2>("center_offset_m", e.center_offset_m, {MM("center_offset_mm")}));
-  HERITAGE_TRY(o.number("direction_rad", e.direction_rad));
-  HERITAGE_TRY(o.number("tolerance_m", e.tolerance_m, {MM("tolerance_mm")}));
-  HERITAGE_TRY(o.number("time_limit_s", e.time_limit_s));
-  return o.finish();
+Status parse_glazing(JsonObject& o, GlazingTaskSpec& g) {
+  HERITAGE_TRY(read_string(o, "glaze_material", g.glaze_material, true));
+  HERITAGE_TRY(read_int(o, "map_width", g.map_width));
+  HERITAGE_TRY(read_int(o, "map_height", g.map_height));
+  HERITAGE_TRY(read_fields(o, {{"target_band_begin", &g.target_band_begin},
+                               {"target_band_end", &g.target_band_end},
+                               {"target_distance_m", &g.target_distance_m},
+                               {"distance_sigma_m", &g.distance_sigma_m},
+                               {"deposition_rate_m_per_s", &g.deposition_rate_m_per_s},
+                               {"target_thickness_m", &g.target_thickness_m},
+                               {"coverage_threshold_fraction", &g.coverage_threshold_fraction},
+                               {"completion_coverage_fraction", &g.completion_coverage_fraction},
+                               {"uniformity_tolerance_fraction", &g.uniformity_tolerance_fraction},
+                               {"time_limit_s", &g.time_limit_s}}));
+  return o.no_unknown_keys();
 }
 
-Status parse_document(Ctx& ctx, const json& doc, Scene& scene) {
-  Obj top(ctx, doc, "");
-  HERITAGE_TRY(top.require_object());
-  top.ignore("$schema");
-  HERITAGE_TRY(top.string("name", scene.name, true));
-  std::string description;
-  HERITAGE_TRY(top.string("description", description));
-  if (!top.has("effects")) return ctx.err("/effects", "is required (the effects the scene needs)");
-  const json& effects = top["effects"];
-  if (!effects.is_array()) return ctx.err("/effects", "must be an array of effect names");
-  for (std::size_t i = 0; i < effects.size(); ++i) {
-    const std::string p = "/effects/" + std::to_string(i);
-    if (!effects[i].is_string()) return ctx.err(p, "must be a string");
-    const auto name = effects[i].get<std::string>();
-    const auto e = parse_effect(name);
-    if (!e) {
+Status parse_embroidery(JsonObject& o, EmbroideryTaskSpec& e) {
+  HERITAGE_TRY(read_int(o, "stitch_count", e.stitch_count));
+  HERITAGE_TRY(read_fields(o, {{"spacing_m", &e.spacing_m}, {"line_separation_m", &e.line_separation_m}}));
+  HERITAGE_TRY(o.quantity_array("center_offset_m", &e.center_offset_m.x, 2));
+  HERITAGE_TRY(read_fields(
+      o, {{"direction_rad", &e.direction_rad}, {"tolerance_m", &e.tolerance_m}, {"time_limit_s", &e.time_limit_s}}));
+  return o.no_unknown_keys();
+}
+
+Status parse_effects(JsonObject& top, Scene& scene) {
+  if (!top.has("effects")) return top.error_at("effects", "is required (the effects the scene needs)");
+  auto effects = top.array("effects");
+  HERITAGE_TRY(effects);
+  for (std::size_t i = 0; i < (*effects)->size(); ++i) {
+    const json& e = (**effects)[i];
+    const std::string where = top.pointer_to("effects") + "/" + std::to_string(i);
+    if (!e.is_string()) return common::bad_input(top.file(), where, "must be a string");
+    const auto name = e.get<std::string>();
+    const auto effect = parse_effect(name);
+    if (!effect) {
       std::string known;
       for (Effect k : all_effects) known += (known.empty() ? "" : ", ") + std::string(effect_name(k));
-      return ctx.err(p, "unknown effect \"" + name + "\" (known: " + known + ")");
+      return common::bad_input(top.file(), where, "unknown effect \"" + name + "\" (known: " + known + ")");
     }
-    if (scene.effects.has(*e)) return ctx.err(p, "effect \"" + name + "\" is named twice");
-    scene.effects = scene.effects.with(*e);
+    if (scene.effects.has(*effect))
+      return common::bad_input(top.file(), where, "effect \"" + name + "\" is named twice");
+    scene.effects = scene.effects.with(*effect);
   }
-  if (!top.has("materials")) return ctx.err("/materials", "is required");
-  HERITAGE_TRY(parse_materials(ctx, top["materials"], scene));
-  if (!top.has("objects")) return ctx.err("/objects", "is required");
-  {
-    Obj objects(ctx, top["objects"], "/objects");
-    HERITAGE_TRY(objects.require_object());
-    if (objects.has("vase")) {
-      scene.vase.emplace();
-      HERITAGE_TRY(parse_vase(ctx, objects["vase"], "/objects/vase", *scene.vase));
-    }
-    if (objects.has("hoop")) {
-      scene.hoop.emplace();
-      HERITAGE_TRY(parse_hoop(ctx, objects["hoop"], "/objects/hoop", *scene.hoop));
-    }
-    if (objects.has("tool")) HERITAGE_TRY(parse_tool(ctx, objects["tool"], "/objects/tool", scene.tool));
-    HERITAGE_TRY(objects.finish());
-  }
-  if (top.has("tasks")) {
-    Obj tasks(ctx, top["tasks"], "/tasks");
-    HERITAGE_TRY(tasks.require_object());
-    if (tasks.has("glazing")) {
-      scene.glazing.emplace();
-      HERITAGE_TRY(parse_glazing(ctx, tasks["glazing"], "/tasks/glazing", *scene.glazing));
-    }
-    if (tasks.has("embroidery")) {
-      scene.embroidery.emplace();
-      HERITAGE_TRY(parse_embroidery(ctx, tasks["embroidery"], "/tasks/embroidery", *scene.embroidery));
-    }
-    HERITAGE_TRY(tasks.finish());
-  }
-  HERITAGE_TRY(top.integer("event_capacity", scene.event_capacity));
-  return top.finish();
+  return {};
+}
+
+Status parse_document(JsonObject& top, common::KeyAliases* aliases, Scene& scene) {
+  HERITAGE_TRY(top.expect_object());
+  top.ignore("$schema");
+  HERITAGE_TRY(read_string(top, "name", scene.name, true));
+  HERITAGE_TRY(top.string("description", std::string()));
+  HERITAGE_TRY(parse_effects(top, scene));
+  auto materials = top.object("materials");
+  HERITAGE_TRY(materials);
+  HERITAGE_TRY(parse_materials(*materials, aliases, scene));
+  auto objects = top.object("objects");
+  HERITAGE_TRY(objects);
+  HERITAGE_TRY(optional_object(*objects, "vase", [&](JsonObject& o) { return parse_vase(o, aliases, scene.vase.emplace()); }));
+  HERITAGE_TRY(optional_object(*objects, "hoop", [&](JsonObject& o) { return parse_hoop(o, scene.hoop.emplace()); }));
+  HERITAGE_TRY(optional_object(*objects, "tool", [&](JsonObject& o) { return parse_tool(o, scene.tool); }));
+  HERITAGE_TRY(objects->no_unknown_keys());
+  HERITAGE_TRY(optional_object(top, "tasks", [&](JsonObject& tasks) -> Status {
+    HERITAGE_TRY(optional_object(tasks, "glazing", [&](JsonObject& o) { return parse_glazing(o, scene.glazing.emplace()); }));
+    HERITAGE_TRY(optional_object(tasks, "embroidery",
+                                 [&](JsonObject& o) { return parse_embroidery(o, scene.embroidery.emplace()); }));
+    return tasks.no_unknown_keys();
+  }));
+  HERITAGE_TRY(read_int(top, "event_capacity", scene.event_capacity));
+  return top.no_unknown_keys();
 }
 
 json color(const glm::dvec3& c) { return json::array({c.x, c.y, c.z}); }
 
 }  // namespace
 
+
+Status read_contact(JsonObject& o, ContactParams& c) {
+  HERITAGE_TRY(read_fields(o, {{"stiffness_N_per_m", &c.stiffness_N_per_m},
+                               {"damping_Ns_per_m", &c.damping_Ns_per_m},
+                               {"friction_coefficient", &c.friction_coefficient},
+                               {"friction_velocity_m_per_s", &c.friction_velocity_m_per_s},
+                               {"ramp_time_s", &c.ramp_time_s}}));
+  return o.no_unknown_keys();
+}
+
+Status read_puncture(JsonObject& o, PunctureParams& p) {
+  HERITAGE_TRY(o.quantity("beta", p.beta));
+  // alpha's unit depends on beta: N/mm^beta = 1000^beta N/m^beta.
+  HERITAGE_TRY(o.quantity("alpha_N_per_m_pow_beta", p.alpha_N_per_m_pow_beta,
+                          {{"alpha_N_per_mm_pow_beta", std::pow(1e3, p.beta)}}));
+  HERITAGE_TRY(o.quantity("yield_force_N", p.yield_force_N));
+  HERITAGE_TRY(o.quantity("drop_force_N", p.drop_force_N, {{"pop_drop_N", 1.0}}));
+  HERITAGE_TRY(o.quantity("drop_time_s", p.drop_time_s, {{"pop_duration_s", 1.0}}));
+  HERITAGE_TRY(o.quantity("friction_coefficient", p.friction_coefficient));
+  HERITAGE_TRY(o.quantity("grip_normal_force_N", p.grip_normal_force_N, {{"shaft_normal_force_N", 1.0}}));
+  HERITAGE_TRY(read_fields(o, {{"grip_stiffness_N_per_m", &p.grip_stiffness_N_per_m},
+                               {"lateral_stiffness_N_per_m", &p.lateral_stiffness_N_per_m},
+                               {"lateral_damping_Ns_per_m", &p.lateral_damping_Ns_per_m},
+                               {"lateral_max_force_N", &p.lateral_max_force_N},
+                               {"hole_radius_m", &p.hole_radius_m},
+                               {"exit_hysteresis_m", &p.exit_hysteresis_m}}));
+  HERITAGE_TRY(read_int(o, "max_holes", p.max_holes));
+  return o.no_unknown_keys();
+}
+
 common::Result<Scene> parse_scene(const nlohmann::json& document, const std::string& file) {
-  Ctx ctx{file, {}};
+  common::KeyAliases aliases;
   Scene scene;
   scene.source_file = file;
-  HERITAGE_TRY(parse_document(ctx, document, scene));
-  HERITAGE_TRY(validate_scene(scene, &ctx.aliases));
+  JsonObject top(document, file, "", &aliases);
+  HERITAGE_TRY(parse_document(top, &aliases, scene));
+  HERITAGE_TRY(validate_scene(scene, &aliases));
   return scene;
 }
 
@@ -457,14 +337,14 @@ nlohmann::json scene_to_json(const Scene& s) {
     jm["kind"] = m.kind == MaterialKind::rigid ? "rigid" : "soft";
     json sh;
     if (const auto* c = std::get_if<CookTorranceShading>(&m.shading)) {
-      sh = {{"model", "cook_torrance"}, {"base_color_linear", color(c->base_color_linear)},
+      sh = {{"model", to_string(ShadingModel::cook_torrance)}, {"base_color_linear", color(c->base_color_linear)},
             {"roughness", c->roughness}, {"f0", c->f0}, {"metallic", c->metallic}};
     } else if (const auto* k = std::get_if<KajiyaKayShading>(&m.shading)) {
-      sh = {{"model", "kajiya_kay"}, {"thread_color_linear", color(k->thread_color_linear)},
+      sh = {{"model", to_string(ShadingModel::kajiya_kay)}, {"thread_color_linear", color(k->thread_color_linear)},
             {"ambient", k->ambient}, {"diffuse", k->diffuse}, {"specular", k->specular},
             {"exponent", k->exponent}};
     } else if (const auto* b = std::get_if<BlinnPhongShading>(&m.shading)) {
-      sh = {{"model", "blinn_phong"}, {"diffuse_color_linear", color(b->diffuse_color_linear)},
+      sh = {{"model", to_string(ShadingModel::blinn_phong)}, {"diffuse_color_linear", color(b->diffuse_color_linear)},
             {"specular", b->specular}, {"shininess", b->shininess}};
     }
     jm["shading"] = sh;

@@ -1,6 +1,8 @@
 // Scene validation: every number, and every cross-reference between effects,
 // objects, materials and tasks.
 #include <cmath>
+#include <type_traits>
+#include <variant>
 #include <set>
 #include <string>
 
@@ -11,18 +13,55 @@
 
 namespace heritage::engine {
 
-Effect shading_effect(const Shading& shading) {
-  switch (shading.index()) {
-    case 0: return Effect::shading_cook_torrance;
-    case 1: return Effect::shading_kajiya_kay;
-    default: return Effect::shading_blinn_phong;
+ShadingModel shading_model(const Shading& shading) {
+  if (std::holds_alternative<CookTorranceShading>(shading)) return ShadingModel::cook_torrance;
+  if (std::holds_alternative<KajiyaKayShading>(shading)) return ShadingModel::kajiya_kay;
+  return ShadingModel::blinn_phong;
+}
+
+Effect shading_effect(const Shading& shading) { return shading_effect(shading_model(shading)); }
+
+Shading reshade(const Shading& current, ShadingModel model) {
+  const glm::dvec3 color = std::visit(
+      [](const auto& s) -> glm::dvec3 {
+        using T = std::decay_t<decltype(s)>;
+        if constexpr (std::is_same_v<T, CookTorranceShading>) return s.base_color_linear;
+        else if constexpr (std::is_same_v<T, KajiyaKayShading>) return s.thread_color_linear;
+        else return s.diffuse_color_linear;
+      },
+      current);
+  switch (model) {
+    case ShadingModel::cook_torrance: {
+      CookTorranceShading s;
+      s.base_color_linear = color;
+      return s;
+    }
+    case ShadingModel::kajiya_kay: {
+      KajiyaKayShading s;
+      s.thread_color_linear = color;
+      return s;
+    }
+    case ShadingModel::blinn_phong: break;
   }
+  BlinnPhongShading s;
+  s.diffuse_color_linear = color;
+  return s;
 }
 
 const Material* Scene::find_material(std::string_view material_name) const {
   for (const Material& m : materials)
     if (m.name == material_name) return &m;
   return nullptr;
+}
+
+std::optional<TaskKind> Scene::task_kind() const {
+  if (glazing.has_value() == embroidery.has_value()) return std::nullopt;
+  return glazing ? TaskKind::glazing : TaskKind::embroidery;
+}
+
+const Material* Scene::task_material(TaskKind kind) const {
+  if (kind == TaskKind::embroidery) return hoop ? find_material(hoop->fabric_material) : nullptr;
+  return vase ? find_material(vase->material) : nullptr;
 }
 
 void sync_shading_effects(Scene& scene) {
@@ -39,7 +78,7 @@ std::string escape(std::string_view key) { return common::JsonObject::escape(std
 
 class Checker {
  public:
-  Checker(const Scene& scene, const KeyAliases* aliases) : file_(scene.source_file), aliases_(aliases) {}
+  Checker(std::string file, const KeyAliases* aliases) : file_(std::move(file)), aliases_(aliases) {}
 
   common::Error err(const std::string& ptr, const std::string& reason) const {
     std::string p = ptr;
@@ -95,6 +134,35 @@ class Checker {
   const KeyAliases* aliases_;
 };
 
+Status check_contact(const Checker& c, const std::string& p, const ContactParams& k) {
+  HERITAGE_TRY(c.positive(p + "/stiffness_N_per_m", k.stiffness_N_per_m));
+  HERITAGE_TRY(c.non_negative(p + "/damping_Ns_per_m", k.damping_Ns_per_m));
+  HERITAGE_TRY(c.non_negative(p + "/friction_coefficient", k.friction_coefficient));
+  HERITAGE_TRY(c.positive(p + "/friction_velocity_m_per_s", k.friction_velocity_m_per_s));
+  HERITAGE_TRY(c.positive(p + "/ramp_time_s", k.ramp_time_s));
+  return {};
+}
+
+Status check_puncture(const Checker& c, const std::string& u, const PunctureParams& q) {
+  HERITAGE_TRY(c.positive(u + "/alpha_N_per_m_pow_beta", q.alpha_N_per_m_pow_beta));
+  HERITAGE_TRY(c.in_range(u + "/beta", q.beta, 0.1, 10.0));
+  HERITAGE_TRY(c.positive(u + "/yield_force_N", q.yield_force_N));
+  HERITAGE_TRY(c.non_negative(u + "/drop_force_N", q.drop_force_N));
+  if (q.drop_force_N > q.yield_force_N)
+    return c.err(u + "/drop_force_N", "must not exceed yield_force_N (Eq. 5: F2 = F_yield - dF >= 0)");
+  HERITAGE_TRY(c.non_negative(u + "/drop_time_s", q.drop_time_s));
+  HERITAGE_TRY(c.non_negative(u + "/friction_coefficient", q.friction_coefficient));
+  HERITAGE_TRY(c.non_negative(u + "/grip_normal_force_N", q.grip_normal_force_N));
+  HERITAGE_TRY(c.positive(u + "/grip_stiffness_N_per_m", q.grip_stiffness_N_per_m));
+  HERITAGE_TRY(c.non_negative(u + "/lateral_stiffness_N_per_m", q.lateral_stiffness_N_per_m));
+  HERITAGE_TRY(c.non_negative(u + "/lateral_damping_Ns_per_m", q.lateral_damping_Ns_per_m));
+  HERITAGE_TRY(c.non_negative(u + "/lateral_max_force_N", q.lateral_max_force_N));
+  HERITAGE_TRY(c.non_negative(u + "/hole_radius_m", q.hole_radius_m));
+  HERITAGE_TRY(c.non_negative(u + "/exit_hysteresis_m", q.exit_hysteresis_m));
+  HERITAGE_TRY(c.int_range(u + "/max_holes", q.max_holes, 1, 1000000));
+  return {};
+}
+
 Status check_shading(const Checker& c, const std::string& p, const Shading& s) {
   if (const auto* ct = std::get_if<CookTorranceShading>(&s)) {
     HERITAGE_TRY(c.color(p + "/base_color_linear", ct->base_color_linear));
@@ -143,13 +211,7 @@ Status check_vase(const Checker& c, const Scene& s, const VaseSpec& v) {
   }
   HERITAGE_TRY(c.int_range(p + "/profile_samples", v.profile_samples, 2, 65536));
   HERITAGE_TRY(c.in_range(p + "/angular_velocity_rad_per_s", v.angular_velocity_rad_per_s, -100.0, 100.0));
-  const std::string cp = p + "/contact";
-  HERITAGE_TRY(c.positive(cp + "/stiffness_N_per_m", v.contact.stiffness_N_per_m));
-  HERITAGE_TRY(c.non_negative(cp + "/damping_Ns_per_m", v.contact.damping_Ns_per_m));
-  HERITAGE_TRY(c.non_negative(cp + "/friction_coefficient", v.contact.friction_coefficient));
-  HERITAGE_TRY(c.positive(cp + "/friction_velocity_m_per_s", v.contact.friction_velocity_m_per_s));
-  HERITAGE_TRY(c.positive(cp + "/ramp_time_s", v.contact.ramp_time_s));
-  return {};
+  return check_contact(c, p + "/contact", v.contact);
 }
 
 Status check_hoop(const Checker& c, const Scene& s, const HoopSpec& h) {
@@ -166,25 +228,7 @@ Status check_hoop(const Checker& c, const Scene& s, const HoopSpec& h) {
   HERITAGE_TRY(c.positive(f + "/tension_N_per_m", h.fabric.tension_N_per_m));
   HERITAGE_TRY(c.positive(f + "/damping_Ns_per_m3", h.fabric.damping_Ns_per_m3));
   HERITAGE_TRY(c.int_range(f + "/solver_sweeps", h.fabric.solver_sweeps, 1, 100));
-  const std::string u = p + "/puncture";
-  const PunctureParams& q = h.puncture;
-  HERITAGE_TRY(c.positive(u + "/alpha_N_per_m_pow_beta", q.alpha_N_per_m_pow_beta));
-  HERITAGE_TRY(c.in_range(u + "/beta", q.beta, 0.1, 10.0));
-  HERITAGE_TRY(c.positive(u + "/yield_force_N", q.yield_force_N));
-  HERITAGE_TRY(c.non_negative(u + "/drop_force_N", q.drop_force_N));
-  if (q.drop_force_N > q.yield_force_N)
-    return c.err(u + "/drop_force_N", "must not exceed yield_force_N (Eq. 5: F2 = F_yield - dF >= 0)");
-  HERITAGE_TRY(c.non_negative(u + "/drop_time_s", q.drop_time_s));
-  HERITAGE_TRY(c.non_negative(u + "/friction_coefficient", q.friction_coefficient));
-  HERITAGE_TRY(c.non_negative(u + "/grip_normal_force_N", q.grip_normal_force_N));
-  HERITAGE_TRY(c.positive(u + "/grip_stiffness_N_per_m", q.grip_stiffness_N_per_m));
-  HERITAGE_TRY(c.non_negative(u + "/lateral_stiffness_N_per_m", q.lateral_stiffness_N_per_m));
-  HERITAGE_TRY(c.non_negative(u + "/lateral_damping_Ns_per_m", q.lateral_damping_Ns_per_m));
-  HERITAGE_TRY(c.non_negative(u + "/lateral_max_force_N", q.lateral_max_force_N));
-  HERITAGE_TRY(c.non_negative(u + "/hole_radius_m", q.hole_radius_m));
-  HERITAGE_TRY(c.non_negative(u + "/exit_hysteresis_m", q.exit_hysteresis_m));
-  HERITAGE_TRY(c.int_range(u + "/max_holes", q.max_holes, 1, 1000000));
-  return {};
+  return check_puncture(c, p + "/puncture", h.puncture);
 }
 
 Status check_tool(const Checker& c, const ToolSpec& t) {
@@ -242,7 +286,7 @@ Status check_embroidery(const Checker& c, const Scene& s, const EmbroideryTaskSp
 }  // namespace
 
 Status validate_scene(const Scene& s, const KeyAliases* aliases) {
-  const Checker c(s, aliases);
+  const Checker c(s.source_file, aliases);
   if (s.name.empty()) return c.err("/name", "must not be empty");
   std::set<std::string> names;
   for (const Material& m : s.materials) {
@@ -286,5 +330,15 @@ Status validate_scene(const Scene& s, const KeyAliases* aliases) {
 }
 
 Status validate_scene(const Scene& scene) { return validate_scene(scene, nullptr); }
+
+Status validate_contact(const ContactParams& contact, const std::string& file, const std::string& pointer,
+                        const KeyAliases* aliases) {
+  return check_contact(Checker(file, aliases), pointer, contact);
+}
+
+Status validate_puncture(const PunctureParams& puncture, const std::string& file, const std::string& pointer,
+                         const KeyAliases* aliases) {
+  return check_puncture(Checker(file, aliases), pointer, puncture);
+}
 
 }  // namespace heritage::engine

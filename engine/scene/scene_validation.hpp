@@ -3,14 +3,14 @@
 // wrote, not its SI twin; KeyAliases maps one to the other.
 #pragma once
 
-#include <map>
 #include <string>
 
+#include "common/json_reader.hpp"
 #include "engine/scene/scene.hpp"
 
 namespace heritage::engine {
 
-using KeyAliases = std::map<std::string, std::string>;  // SI JSON pointer -> pointer the file used
+using KeyAliases = common::KeyAliases;  // SI JSON pointer -> pointer the file used
 
 common::Status validate_scene(const Scene& scene, const KeyAliases* aliases);
 

@@ -47,8 +47,13 @@ int answer_realism(const ResponseContext& ctx, const Traits& t, Rng& rng) {
   // anisotropic highlight that follows the threads for silk, Fresnel + GGX
   // for glaze. Blinn-Phong gives silk a plastic look (the seed's ablation).
   double base = 4.0;
-  if (ctx.material == "embroidery") base = ctx.shader == "kajiya_kay" ? 5.6 : ctx.shader == "blinn_phong" ? 3.2 : 4.0;
-  if (ctx.material == "ceramic") base = ctx.shader == "cook_torrance" ? 5.4 : 4.2;
+  using engine::ShadingModel;
+  switch (ctx.task) {
+    case engine::TaskKind::embroidery:
+      base = ctx.shader == ShadingModel::kajiya_kay ? 5.6 : ctx.shader == ShadingModel::blinn_phong ? 3.2 : 4.0;
+      break;
+    case engine::TaskKind::glazing: base = ctx.shader == ShadingModel::cook_torrance ? 5.4 : 4.2; break;
+  }
   if (ctx.haptics) base += 0.5;  // feeling the fabric give adds to the impression of silk or porcelain
   const double r = base + t.realism_bias + gauss(rng, 0.6);
   return static_cast<int>(std::clamp(std::round(r), 1.0, 7.0));

@@ -32,8 +32,8 @@ struct TlxAnswer {
 struct ResponseContext {
   Experience experience;
   bool haptics = false;
-  std::string material;  // "ceramic" | "embroidery"
-  std::string shader;    // "cook_torrance" | "kajiya_kay" | "blinn_phong"
+  engine::TaskKind task = engine::TaskKind::glazing;  // glazing the porcelain or embroidering the silk
+  engine::ShadingModel shader = engine::ShadingModel::cook_torrance;  // the task material's shading
   int targets = 1;       // stitches (or 1 for glazing), to normalise counts
 };
 

@@ -67,29 +67,18 @@ class ModelCache {
     HERITAGE_TRY(scene);
     auto model = engine::Model::build(*scene);
     HERITAGE_TRY(model);
-    shaders_[key] = shader_name(*scene, task.within_level);
+    // apply_protocol has checked that the scene holds one task and its material.
+    shaders_[key] = engine::shading_model(scene->task_material(*scene->task_kind())->shading);
     models_[key] = std::make_unique<engine::Model>(std::move(model).value());
     return {};
   }
   const engine::Model& model(const TaskCondition& task) const { return *models_.at(key_of(task)); }
-  const std::string& shader(const TaskCondition& task) const { return shaders_.at(key_of(task)); }
+  engine::ShadingModel shader(const TaskCondition& task) const { return shaders_.at(key_of(task)); }
 
  private:
   static std::string key_of(const TaskCondition& t) { return t.task_id + "|" + t.shader_override.value_or(""); }
-  static std::string shader_name(const engine::Scene& scene, const std::string& within_level) {
-    const std::string material = scene.hoop && within_level != "ceramic" ? scene.hoop->fabric_material
-                                 : scene.vase                             ? scene.vase->material
-                                                                          : std::string();
-    const engine::Material* m = scene.find_material(material);
-    if (!m) return "";
-    switch (m->shading.index()) {
-      case 0: return "cook_torrance";
-      case 1: return "kajiya_kay";
-      default: return "blinn_phong";
-    }
-  }
   std::map<std::string, std::unique_ptr<engine::Model>> models_;
-  std::map<std::string, std::string> shaders_;
+  std::map<std::string, engine::ShadingModel> shaders_;
 };
 
 struct TaskResult {
@@ -131,7 +120,7 @@ void simulate_participant(Work& w, const ModelCache& models, const Protocol& pro
     ResponseContext ctx;
     ctx.experience = r.trials.back().experience;
     ctx.haptics = setup.arm.haptics;
-    ctx.material = task.within_level;
+    ctx.task = *setup.model->scene().task_kind();
     ctx.shader = setup.arm.shader;
     ctx.targets = setup.model->stencil() ? static_cast<int>(setup.model->stencil()->size()) : 1;
     Rng q = participant_stream(seed, index, kQuestionnaireStreamBase + p);

@@ -10,6 +10,7 @@
 #include <glm/geometric.hpp>
 
 #include "engine/haptics/passivity.hpp"
+#include "engine/haptics/servo_loop.hpp"
 #include "engine/haptics/simulated_touch.hpp"
 #include "engine/step.hpp"
 #include "study/participants/mouse_mapping.hpp"
@@ -351,25 +352,64 @@ class GlazingController {
   double reach_end_s_ = 0;
 };
 
+// The visual arm's device: the desktop mouse puts the tool where the hand
+// is, through the MouseMapping quantization the live MouseDevice uses; it
+// displays no force.
+class SimulatedMouse final : public engine::haptics::Device {
+ public:
+  std::string_view name() const noexcept override { return "mouse"; }
+  const engine::haptics::DeviceLimits& limits() const noexcept override { return limits_; }
+  void set_hand(const dvec3& hand_m, std::uint32_t buttons) noexcept {
+    hand_m_ = hand_m;
+    buttons_ = buttons;
+  }
+  engine::DeviceSample begin_tick() noexcept override {
+    const double period_s = limits_.servo_period_s;
+    const double t = static_cast<double>(tick_) * period_s;
+    return mapping_.sample(hand_m_, t, tick_++, buttons_, period_s);
+  }
+  void end_tick(const engine::ForceCommand&) noexcept override {}
+
+ private:
+  engine::haptics::DeviceLimits limits_ = engine::haptics::touch_limits();
+  MouseMapping mapping_;
+  dvec3 hand_m_{0.0};
+  std::uint32_t buttons_ = 0;
+  std::uint64_t tick_ = 0;
+};
+
+// The servo step of a simulated trial: engine::step on the trial's state.
+struct TrialStep {
+  const engine::Model& model;
+  engine::State& state;
+  engine::ForceCommand operator()(const engine::DeviceSample& sample, double dt_s) noexcept {
+    return engine::step(model, state, sample, dt_s);
+  }
+};
+
 template <typename Controller>
-TrialOutcome run(const TrialSetup& setup, Controller& controller, Rng& rng, double time_limit_s) {
-  (void)rng;
+TrialOutcome run(const TrialSetup& setup, Controller& controller, double time_limit_s) {
   const engine::Model& model = *setup.model;
   TrialOutcome out;
   engine::State state = engine::make_state(model);
-  const double dt = setup.servo_period_s;
 
+  // The device: the simulated Touch for the multimodal arm, the mouse for the
+  // visual arm. Either way the tick is ServoCore::tick, as in a live session.
   engine::haptics::SimulatedTouchParams touch_params;
   touch_params.home_position_m = controller.start_position();
   engine::haptics::SimulatedTouch touch(touch_params);
   touch.set_hand_target(touch_params.home_position_m);
-  engine::haptics::Safety safety(engine::haptics::SafetyParams::for_device(touch.limits()));
-  engine::haptics::PassivityController passivity(
-      engine::haptics::PassivityParams::for_device(touch.limits(), setup.arm.passivity_control));
-  MouseMapping mouse;
+  SimulatedMouse mouse;
+  engine::haptics::Device& device =
+      setup.arm.haptics ? static_cast<engine::haptics::Device&>(touch) : static_cast<engine::haptics::Device&>(mouse);
+  TrialStep step{model, state};
+  engine::haptics::ServoCore core(
+      device, engine::haptics::bind_step(step), engine::haptics::SafetyParams::for_device(device.limits()),
+      engine::haptics::PassivityParams::for_device(device.limits(), setup.arm.haptics && setup.arm.passivity_control));
+  const double dt = core.period_s();
+
   Command command;
   command.hand_m = touch_params.home_position_m;
-
   const auto telemetry_every = static_cast<std::uint64_t>(std::max(1.0, std::round(1.0 / (setup.telemetry_rate_Hz * dt))));
   const auto max_ticks = static_cast<std::uint64_t>((time_limit_s + 5.0) / dt);
   double felt_N = 0, contact_force_sum = 0;
@@ -377,22 +417,21 @@ TrialOutcome run(const TrialSetup& setup, Controller& controller, Rng& rng, doub
   bool done = false;
   for (std::uint64_t tick = 0; tick < max_ticks && !done; ++tick) {
     const double t = static_cast<double>(tick) * dt;
-    engine::DeviceSample sample;
     if (setup.arm.haptics) {
       touch.set_hand_target(command.hand_m, command.hand_velocity_m_per_s);
       touch.set_buttons(command.buttons);
-      sample = touch.begin_tick();
     } else {
-      sample = mouse.sample(command.hand_m, t, tick, command.buttons, dt);
+      mouse.set_hand(command.hand_m, command.buttons);
     }
-    const engine::ForceCommand env = engine::step(model, state, sample, dt);
-    engine::ForceCommand sent;
+    core.tick(t);
+    const engine::DeviceSample& sample = core.last().sample;
+    // What the stylus displays; a mouse displays none.
+    const glm::dvec3 felt_force_N = setup.arm.haptics ? core.last().sent_force_N : glm::dvec3(0.0);
+    if (setup.trace)
+      setup.trace->push_back(TickTrace{command.hand_m, command.hand_velocity_m_per_s, command.buttons,
+                                       core.last().sent_force_N});
     if (setup.arm.haptics) {
-      const engine::ForceCommand damped = passivity.apply(sample, env);
-      sent = safety.apply(sample, damped, t);
-      passivity.sent(sent);
-      touch.end_tick(sent);
-      felt_N = glm::length(sent.force_N);
+      felt_N = glm::length(felt_force_N);
       if (felt_N > 0.01) {
         contact_force_sum += felt_N;
         ++contact_ticks;
@@ -411,7 +450,7 @@ TrialOutcome run(const TrialSetup& setup, Controller& controller, Rng& rng, doub
       s.t_s = t;
       s.position_m = sample.position_m;
       s.velocity_m_per_s = sample.velocity_m_per_s;
-      s.force_N = sent.force_N;
+      s.force_N = felt_force_N;
       s.buttons = sample.buttons;
       out.telemetry.push_back(s);
     }
@@ -420,7 +459,7 @@ TrialOutcome run(const TrialSetup& setup, Controller& controller, Rng& rng, doub
     out.ticks = tick + 1;
   }
   out.events_dropped = state.events.dropped();
-  out.safety = safety.counters();
+  out.safety = core.safety().counters();
   out.experience.mean_force_N = contact_ticks ? contact_force_sum / static_cast<double>(contact_ticks) : 0.0;
   out.experience.time_pressure = static_cast<double>(out.ticks) * dt / time_limit_s;
   out.metrics = trial_metrics(model, state, {out.experience.camera_checks, out.experience.retries});
@@ -436,11 +475,11 @@ TrialOutcome run_trial(const TrialSetup& setup, Rng& rng) {
   const auto& scene = setup.model->scene();
   if (scene.embroidery) {
     EmbroideryController c(*setup.model, setup.arm, setup.traits, rng);
-    return run(setup, c, rng, scene.embroidery->time_limit_s);
+    return run(setup, c, scene.embroidery->time_limit_s);
   }
   CHECK(scene.glazing.has_value());
   GlazingController c(*setup.model, setup.arm, setup.traits, rng);
-  return run(setup, c, rng, scene.glazing->time_limit_s);
+  return run(setup, c, scene.glazing->time_limit_s);
 }
 
 }  // namespace heritage::study::participants

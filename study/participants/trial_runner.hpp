@@ -1,7 +1,8 @@
 // Runs one simulated participant through one trial of one task, in simulated
-// time at the servo rate, through exactly the real per-tick path: a device
-// (SimulatedTouch for the multimodal arm, the mouse mapping for the visual
-// arm), engine::step, the passivity controller and Safety. The participant's
+// time at the servo rate, through exactly the live session's per-tick path:
+// engine::haptics::ServoCore::tick with engine::step as its step and, as the
+// device, the SimulatedTouch (multimodal arm) or the mouse mapping (visual
+// arm), the participant moving the hand between ticks. The participant's
 // behaviour comes from its motor/perception traits (population.hpp), not
 // from target numbers. The outcome holds what a real session logs: engine
 // events, telemetry samples, the task metrics and the experience summary the
@@ -17,6 +18,7 @@
 #include "engine/event.hpp"
 #include "engine/haptics/safety.hpp"
 #include "engine/model.hpp"
+#include "engine/scene/shading_model.hpp"
 #include "study/logger/telemetry.hpp"
 #include "study/participants/population.hpp"
 
@@ -26,7 +28,7 @@ struct ArmConditions {
   bool haptics = false;        // force feedback through SimulatedTouch (multimodal arm)
   bool stereo = false;         // VR stereo view (else the monoscopic desktop view)
   bool passivity_control = true;
-  std::string shader;          // the task material's shading model, for the response model
+  engine::ShadingModel shader = engine::ShadingModel::cook_torrance;  // the task material's, for the response model
 };
 
 // What the participant lived through, for the questionnaire response model.
@@ -50,12 +52,23 @@ struct TrialOutcome {
   bool completed = false;      // the task ended by completion, not by its time limit
 };
 
+// One tick of a trial as the device saw it: the participant's hand command
+// before the tick and the force ServoCore sent at it.
+struct TickTrace {
+  glm::dvec3 hand_m{0.0};                 // [m] hand target (the mouse position in the visual arm)
+  glm::dvec3 hand_velocity_m_per_s{0.0};  // [m/s]
+  std::uint32_t buttons = 0;
+  glm::dvec3 sent_force_N{0.0};           // [N] after passivity control and Safety
+};
+
 struct TrialSetup {
   const engine::Model* model = nullptr;
   ArmConditions arm;
   Traits traits;
-  double servo_period_s = 1e-3;  // [s]
   double telemetry_rate_Hz = 100;
+  // When set, every tick is appended here (tests replay it through the live
+  // engine). The servo period is the device's (engine/haptics/device_limits).
+  std::vector<TickTrace>* trace = nullptr;
 };
 
 // Runs the model's task (glazing or embroidery) to its end. `rng` is the

@@ -19,7 +19,12 @@ using common::Status;
 namespace {
 
 constexpr double kMetresPerMillimetre = 1e-3;
-const std::vector<std::string> kShaders = {"cook_torrance", "kajiya_kay", "blinn_phong"};
+
+std::vector<std::string> shading_model_names() {
+  std::vector<std::string> out;
+  for (engine::ShadingModel m : engine::all_shading_models) out.emplace_back(engine::to_string(m));
+  return out;
+}
 
 // "line L, column C" of a byte offset, for JSON syntax errors.
 std::string line_column(const std::string& text, size_t byte) {
@@ -40,7 +45,7 @@ class Parser {
   Parser(std::string file, std::filesystem::path base_dir) : file_(std::move(file)), base_dir_(std::move(base_dir)) {}
 
   Status parse(const nlohmann::json& doc, Protocol& p) {
-    JsonObject root(doc, file_, "");
+    JsonObject root(doc, file_, "", &aliases_);
     HERITAGE_TRY(root.expect_object());
     auto version = root.integer("format_version", 1, 1);
     HERITAGE_TRY(version);
@@ -335,9 +340,9 @@ class Parser {
     auto set = o.object("set");
     HERITAGE_TRY(set);
     if (set->has("shader")) {
-      auto shader = set->enumeration("shader", kShaders);
+      auto shader = set->enumeration("shader", shading_model_names());
       HERITAGE_TRY(shader);
-      ov.shader = *shader;
+      ov.shader = engine::shading_model_named(*shader);
     }
     HERITAGE_TRY(set->no_unknown_keys());
     if (!ov.shader) return o.error_at("set", "must set at least one parameter (shader)");
@@ -372,31 +377,36 @@ class Parser {
     return m.no_unknown_keys();
   }
 
+  // A quantity of Eqs. (3)-(6) the protocol must give, under any of its
+  // spellings (its SI key, the seed's units, or the protocol's older name).
+  static Status require(const JsonObject& o, const char* si_key, const char* older_key = nullptr) {
+    const bool given = older_key ? o.has_quantity(si_key, {{older_key}}) : o.has_quantity(si_key);
+    if (given) return {};
+    if (older_key) return o.error_at(older_key, std::string("is required (or ") + si_key + ")");
+    const auto seed = common::seed_unit_key(si_key);
+    return o.error_at(si_key, seed ? "is required (or " + seed->key + ")" : std::string("is required"));
+  }
+
+  // The engine's own readers and validators (engine/scene/physics_params.hpp).
   Status parse_physics(JsonObject& ph, Protocol& p) {
     auto rc = ph.object("rigid_contact");
     HERITAGE_TRY(rc);
-    auto k = rc->positive("stiffness_N_per_mm", 100.0);
-    HERITAGE_TRY(k);
-    p.rigid_contact.stiffness_N_per_m = *k * 1e3;
-    HERITAGE_TRY(assign(p.rigid_contact.damping_Ns_per_m, rc->number("damping_Ns_per_m", 0, 100)));
-    HERITAGE_TRY(assign(p.rigid_contact.friction_coefficient, rc->number("friction_coefficient", 0, 2, 0.0)));
-    HERITAGE_TRY(rc->no_unknown_keys());
+    HERITAGE_TRY(require(*rc, "stiffness_N_per_m"));
+    HERITAGE_TRY(require(*rc, "damping_Ns_per_m"));
+    HERITAGE_TRY(engine::read_contact(*rc, p.rigid_contact));
+    HERITAGE_TRY(engine::validate_contact(p.rigid_contact, file_, rc->pointer(), &aliases_));
 
     auto pu = ph.object("puncture");
     HERITAGE_TRY(pu);
-    HERITAGE_TRY(assign(p.puncture.beta, pu->number("beta", 1.0, 3.0)));
-    // alpha is written in N/mm^beta; x in mm -> x_m = x / 1000, so alpha_SI = alpha_mm * 1000^beta.
-    auto alpha = pu->positive("alpha_N_per_mm_pow_beta", 1e3);
-    HERITAGE_TRY(alpha);
-    p.puncture.alpha_N_per_m_pow_beta = *alpha * std::pow(1e3, p.puncture.beta);
-    HERITAGE_TRY(assign(p.puncture.yield_force_N, pu->positive("yield_force_N", 10)));
-    HERITAGE_TRY(assign(p.puncture.pop_drop_N, pu->positive("pop_drop_N", 10)));
-    if (p.puncture.pop_drop_N >= p.puncture.yield_force_N)
-      return pu->error_at("pop_drop_N", "must be smaller than yield_force_N (the force after the pop stays positive)");
-    HERITAGE_TRY(assign(p.puncture.pop_duration_s, pu->positive("pop_duration_s", 0.5)));
-    HERITAGE_TRY(assign(p.puncture.friction_coefficient, pu->number("friction_coefficient", 0, 2)));
-    HERITAGE_TRY(assign(p.puncture.shaft_normal_force_N, pu->number("shaft_normal_force_N", 0, 10)));
-    HERITAGE_TRY(pu->no_unknown_keys());
+    HERITAGE_TRY(require(*pu, "alpha_N_per_m_pow_beta", "alpha_N_per_mm_pow_beta"));
+    HERITAGE_TRY(require(*pu, "beta"));
+    HERITAGE_TRY(require(*pu, "yield_force_N"));
+    HERITAGE_TRY(require(*pu, "drop_force_N", "pop_drop_N"));
+    HERITAGE_TRY(require(*pu, "drop_time_s", "pop_duration_s"));
+    HERITAGE_TRY(require(*pu, "friction_coefficient"));
+    HERITAGE_TRY(require(*pu, "grip_normal_force_N", "shaft_normal_force_N"));
+    HERITAGE_TRY(engine::read_puncture(*pu, p.puncture));
+    HERITAGE_TRY(engine::validate_puncture(p.puncture, file_, pu->pointer(), &aliases_));
     return ph.no_unknown_keys();
   }
 
@@ -409,7 +419,7 @@ class Parser {
     p.haptics.wall_check = engine::haptics::check_wall(engine::haptics::touch_limits(), p.rigid_contact.stiffness_N_per_m,
                                                        p.rigid_contact.damping_Ns_per_m);
     if (!p.haptics.wall_check.ok() && !p.haptics.passivity_control && !p.haptics.stiffness_override)
-      return bad_input(file_, "/physics/rigid_contact/stiffness_N_per_mm",
+      return bad_input(file_, alias_of("/physics/rigid_contact/stiffness_N_per_m"),
                        p.haptics.wall_check.explanation +
                            "; enable /haptics/passivity_control or set /haptics/stiffness_override to run it anyway");
     return {};
@@ -432,8 +442,14 @@ class Parser {
     return q.no_unknown_keys();
   }
 
+  std::string alias_of(const std::string& si_pointer) const {
+    const auto it = aliases_.find(si_pointer);
+    return it == aliases_.end() ? si_pointer : it->second;
+  }
+
   std::string file_;
   std::filesystem::path base_dir_;
+  common::KeyAliases aliases_;  // SI pointer -> the key the file used
 };
 
 }  // namespace

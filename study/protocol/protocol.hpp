@@ -3,8 +3,10 @@
 // generate the allocation sequence and everything a session needs to run a
 // participant. Physical parameters are SI here even where the JSON states the
 // seed's units (the unit is always in the JSON key). This is not the scene:
-// scenes (engine/scene) describe geometry and materials; a protocol's
-// `physics` section overrides a scene's material parameters.
+// scenes (engine/scene) describe geometry and materials. A protocol's
+// `physics` section holds the engine's own contact and puncture structs
+// (engine/scene/physics_params.hpp, read by the same functions as a scene
+// file's), and a study's scenes get them by assignment (scene_overrides.hpp).
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -16,6 +18,8 @@
 #include <vector>
 
 #include "engine/haptics/device_limits.hpp"
+#include "engine/scene/physics_params.hpp"
+#include "engine/scene/shading_model.hpp"
 #include "study/questionnaire/instrument.hpp"  // Questionnaire
 
 namespace heritage::study {
@@ -54,7 +58,7 @@ struct ConditionOverride {
   std::vector<std::pair<std::string, std::string>> where;  // between factor -> level
   int n = 0;                                         // how many of that arm
   std::vector<std::string> tasks;                    // task ids it applies to
-  std::optional<std::string> shader;                 // cook_torrance | kajiya_kay | blinn_phong
+  std::optional<engine::ShadingModel> shader;        // the shading model the task's material gets
 };
 
 // How each level of the modality factor is presented.
@@ -86,22 +90,6 @@ struct Task {
   std::optional<double> error_tolerance_m;   // [m] a puncture farther than this is an error
 };
 
-struct RigidContactParams {
-  double stiffness_N_per_m = 0;   // k_c, Eq. (3)
-  double damping_Ns_per_m = 0;    // b_c, Eq. (3)
-  double friction_coefficient = 0;
-};
-
-struct PunctureParams {
-  double alpha_N_per_m_pow_beta = 0;  // Eq. (4), F1 = alpha x^beta with x in metres
-  double beta = 1.5;                  // Eq. (4)
-  double yield_force_N = 0;           // Eq. (5)
-  double pop_drop_N = 0;              // Eq. (5) delta F
-  double pop_duration_s = 0;          // the drop is shaped over this time (impulse limit)
-  double friction_coefficient = 0;    // Eq. (6) mu
-  double shaft_normal_force_N = 0;    // Eq. (6) F_normal of the weave on the shaft
-};
-
 struct HapticsPolicy {
   std::string device = "touch";
   bool passivity_control = true;
@@ -126,8 +114,10 @@ struct Protocol {
   std::string modality_factor;  // the between factor whose levels are modalities
   std::vector<Modality> modalities;
   std::vector<Task> tasks;
-  RigidContactParams rigid_contact;
-  PunctureParams puncture;
+  // Every study scene's contact and puncture parameters; keys the protocol
+  // omits take the engine's defaults, not the scene file's values.
+  engine::ContactParams rigid_contact;
+  engine::PunctureParams puncture;
   HapticsPolicy haptics;
   std::vector<Questionnaire> questionnaires;
   bool nasa_tlx_weighted = true;

@@ -53,7 +53,8 @@ common::Result<Condition> condition_for(const Protocol& p, const AllocationRow& 
     t.within_level = it->within_level;
     t.trials = it->trials;
     t.practice_trial = it->practice_trial;
-    if (ov && std::find(ov->tasks.begin(), ov->tasks.end(), it->id) != ov->tasks.end()) t.shader_override = ov->shader;
+    if (ov && ov->shader && std::find(ov->tasks.begin(), ov->tasks.end(), it->id) != ov->tasks.end())
+      t.shader_override = engine::to_string(*ov->shader);
     c.tasks.push_back(std::move(t));
   }
   return c;

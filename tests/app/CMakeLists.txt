@@ -39,3 +39,6 @@ target_compile_definitions(heritage_app_xr_tests PRIVATE HERITAGE_FAKE_OPENXR_JS
 heritage_add_test_suite(heritage_app_practice_tests
   SOURCES session_practice_test.cpp x_session_driver.cpp ../support/no_leak_check.cpp
   LIBS heritage_app)
+
+# One servo tick: a simulated trial and the live engine send identical forces.
+heritage_add_test_suite(heritage_servo_equivalence_tests SOURCES servo_equivalence_test.cpp LIBS heritage_app)

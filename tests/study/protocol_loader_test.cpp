@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "study/protocol/loader.hpp"
+#include "study/protocol/scene_overrides.hpp"
 #include "tests/support/fixture.hpp"
 
 namespace heritage::study {
@@ -53,7 +54,7 @@ TEST_F(ProtocolLoaderTest, ReplicationIsTheSeedDesign) {
   EXPECT_TRUE(p->stratification.by_gender);
   ASSERT_EQ(p->overrides.size(), 1u);
   EXPECT_EQ(p->overrides[0].n, 20);
-  EXPECT_EQ(p->overrides[0].shader, "blinn_phong");
+  EXPECT_EQ(p->overrides[0].shader, engine::ShadingModel::blinn_phong);
   EXPECT_EQ(p->overrides[0].tasks, std::vector<std::string>{"embroidery"});
   // The seed's k_c = 0.8 N/mm is 800 N/m inside the code.
   EXPECT_DOUBLE_EQ(p->rigid_contact.stiffness_N_per_m, 800.0);
@@ -123,10 +124,14 @@ INSTANTIATE_TEST_SUITE_P(
         BadField{"/tasks/1/within_level", "wood", false, "/tasks/1/within_level", "not a level of within factor"},
         BadField{"/tasks/0/time_limit_s", -5, false, "/tasks/0/time_limit_s", "must be positive"},
         BadField{"/physics/rigid_contact/stiffness_N_per_mm", -0.8, false, "/physics/rigid_contact/stiffness_N_per_mm",
-                 "must be positive"},
+                 "must be > 0"},
+        BadField{"/physics/rigid_contact/damping_Ns_per_m", nullptr, true, "/physics/rigid_contact/damping_Ns_per_m",
+                 "is required"},
         BadField{"/physics/puncture/pop_drop_N", 1.5, false, "/physics/puncture/pop_drop_N",
-                 "smaller than yield_force_N"},
-        BadField{"/physics/puncture/beta", 0.5, false, "/physics/puncture/beta", "must be in"},
+                 "must not exceed yield_force_N"},
+        BadField{"/physics/puncture/pop_drop_N", nullptr, true, "/physics/puncture/pop_drop_N", "is required"},
+        BadField{"/physics/puncture/drop_force_N", 0.7, false, "/physics/puncture/pop_drop_N", "conflicts with drop_force_N"},
+        BadField{"/physics/puncture/beta", 20, false, "/physics/puncture/beta", "must be in"},
         BadField{"/haptics/passivity_control", false, false, "/physics/rigid_contact/stiffness_N_per_mm",
                  "passivity control"},
         BadField{"/modality/levels/multimodal/input", "joystick", false, "/modality/levels/multimodal/input",
@@ -169,6 +174,68 @@ TEST_F(ProtocolLoaderTest, StiffnessOverrideAllowsRunningWithoutPassivity) {
   ASSERT_TRUE(p.ok()) << p.error().message();
   EXPECT_FALSE(p->haptics.wall_check.ok());
   EXPECT_NE(p->haptics.wall_check.explanation.find("buzz"), std::string::npos);
+}
+
+// The physics section is the engine's contact and puncture sections: the
+// engine's key names and SI units are accepted beside the protocol's own
+// (pop_drop_N, pop_duration_s, shaft_normal_force_N, N/mm) with the same meaning.
+TEST_F(ProtocolLoaderTest, PhysicsTakesTheEnginesSpellingsWithTheSameMeaning) {
+  auto seed = parse(replication());
+  ASSERT_TRUE(seed.ok()) << seed.error().message();
+  nlohmann::json j = replication();
+  auto& rc = j["physics"]["rigid_contact"];
+  rc["stiffness_N_per_m"] = rc["stiffness_N_per_mm"].get<double>() * 1e3;
+  rc.erase("stiffness_N_per_mm");
+  auto& pu = j["physics"]["puncture"];
+  for (const auto& [old_key, engine_key] : {std::pair{"pop_drop_N", "drop_force_N"}, std::pair{"pop_duration_s", "drop_time_s"},
+                                           std::pair{"shaft_normal_force_N", "grip_normal_force_N"}}) {
+    pu[engine_key] = pu[old_key];
+    pu.erase(old_key);
+  }
+  pu["alpha_N_per_m_pow_beta"] = seed->puncture.alpha_N_per_m_pow_beta;
+  pu.erase("alpha_N_per_mm_pow_beta");
+  pu["hole_radius_mm"] = 0.7;  // a key the protocol did not know before, in the seed's unit
+  auto p = parse(j);
+  ASSERT_TRUE(p.ok()) << p.error().message();
+  EXPECT_EQ(p->rigid_contact.stiffness_N_per_m, seed->rigid_contact.stiffness_N_per_m);
+  EXPECT_EQ(p->puncture.drop_force_N, seed->puncture.drop_force_N);
+  EXPECT_EQ(p->puncture.drop_time_s, seed->puncture.drop_time_s);
+  EXPECT_EQ(p->puncture.grip_normal_force_N, seed->puncture.grip_normal_force_N);
+  EXPECT_EQ(p->puncture.alpha_N_per_m_pow_beta, seed->puncture.alpha_N_per_m_pow_beta);
+  EXPECT_DOUBLE_EQ(p->puncture.hole_radius_m, 0.7e-3);
+  EXPECT_DOUBLE_EQ(seed->puncture.drop_force_N, 0.7);
+  EXPECT_DOUBLE_EQ(seed->puncture.grip_normal_force_N, 0.6);
+}
+
+// Applying a protocol to a scene assigns its physics: every field of the
+// scene's contact and puncture is the protocol's, whatever the scene file said.
+TEST_F(ProtocolLoaderTest, ApplyingAProtocolAssignsItsPhysics) {
+  nlohmann::json j = replication();
+  j["physics"]["rigid_contact"]["ramp_time_s"] = 0.25;
+  j["physics"]["puncture"]["max_holes"] = 17;
+  auto p = parse(j);
+  ASSERT_TRUE(p.ok()) << p.error().message();
+  auto glazing = scene_for_task(*p, *p->find_task("glazing"), std::nullopt);
+  ASSERT_TRUE(glazing.ok()) << glazing.error().message();
+  const engine::ContactParams& c = glazing->vase->contact;
+  EXPECT_EQ(c.stiffness_N_per_m, p->rigid_contact.stiffness_N_per_m);
+  EXPECT_EQ(c.damping_Ns_per_m, 0.5);
+  EXPECT_EQ(c.friction_coefficient, 0.2);
+  EXPECT_EQ(c.friction_velocity_m_per_s, p->rigid_contact.friction_velocity_m_per_s);
+  EXPECT_EQ(c.ramp_time_s, 0.25);
+  auto embroidery = scene_for_task(*p, *p->find_task("embroidery"), std::string("blinn_phong"));
+  ASSERT_TRUE(embroidery.ok()) << embroidery.error().message();
+  const engine::PunctureParams& u = embroidery->hoop->puncture;
+  EXPECT_EQ(u.alpha_N_per_m_pow_beta, p->puncture.alpha_N_per_m_pow_beta);
+  EXPECT_EQ(u.drop_force_N, 0.7);
+  EXPECT_EQ(u.drop_time_s, 0.005);
+  EXPECT_EQ(u.grip_normal_force_N, 0.6);
+  EXPECT_EQ(u.max_holes, 17);
+  EXPECT_EQ(u.hole_radius_m, p->puncture.hole_radius_m);
+  // The shader override reshades the task's own material, the fabric.
+  EXPECT_EQ(engine::shading_model(embroidery->task_material(engine::TaskKind::embroidery)->shading),
+            engine::ShadingModel::blinn_phong);
+  EXPECT_FALSE(scene_for_task(*p, *p->find_task("embroidery"), std::string("phong")).ok());
 }
 
 TEST_F(ProtocolLoaderTest, StockStiffnessNeedsNoPassivity) {

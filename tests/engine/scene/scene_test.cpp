@@ -63,6 +63,60 @@ TEST_F(SceneTest, SeedUnitsAreConvertedToSI) {
   EXPECT_NEAR(r->hoop->puncture.alpha_N_per_m_pow_beta, 0.2309 * std::pow(1000.0, 1.5), 1e-9);
 }
 
+// Every SI key takes its seed-unit spelling, derived from the unit suffix in
+// one place (common::seed_unit_key), and the puncture section takes the
+// protocol's older names of three fields.
+TEST_F(SceneTest, UnitSpellingsAndOlderNamesHaveOneMeaning) {
+  EXPECT_EQ(common::seed_unit_key("stiffness_N_per_m")->key, "stiffness_N_per_mm");
+  EXPECT_EQ(common::seed_unit_key("stiffness_N_per_m")->to_si, 1e3);
+  EXPECT_EQ(common::seed_unit_key("lateral_damping_Ns_per_m")->key, "lateral_damping_Ns_per_mm");
+  EXPECT_EQ(common::seed_unit_key("deposition_rate_m_per_s")->key, "deposition_rate_mm_per_s");
+  EXPECT_EQ(common::seed_unit_key("deposition_rate_m_per_s")->to_si, 1e-3);
+  EXPECT_EQ(common::seed_unit_key("hole_radius_m")->key, "hole_radius_mm");
+  EXPECT_FALSE(common::seed_unit_key("damping_Ns_per_m3").has_value());
+  EXPECT_FALSE(common::seed_unit_key("alpha_N_per_m_pow_beta").has_value());
+
+  json doc = shipped("silk_embroidery.json");
+  auto& p = doc["objects"]["hoop"]["puncture"];
+  p["lateral_damping_Ns_per_mm"] = 0.25e-3;
+  p.erase("lateral_damping_Ns_per_m");
+  p["pop_drop_N"] = 0.8;
+  p.erase("drop_force_N");
+  p["shaft_normal_force_N"] = 0.6;
+  p.erase("grip_normal_force_N");
+  auto r = parse_scene(doc, "x.json");
+  ASSERT_TRUE(r.ok()) << r.error().message();
+  EXPECT_DOUBLE_EQ(r->hoop->puncture.lateral_damping_Ns_per_m, 0.25);
+  EXPECT_EQ(r->hoop->puncture.drop_force_N, 0.8);
+  EXPECT_EQ(r->hoop->puncture.grip_normal_force_N, 0.6);
+  // A range error names the key the file used.
+  p["pop_drop_N"] = 5.0;
+  EXPECT_EQ(refused(doc).field, "/objects/hoop/puncture/pop_drop_N");
+  // Two spellings of one quantity are refused.
+  p["pop_drop_N"] = 0.8;
+  p["drop_force_N"] = 0.8;
+  EXPECT_EQ(refused(doc).field, "/objects/hoop/puncture/pop_drop_N");
+}
+
+TEST_F(SceneTest, TheTaskKindAndItsMaterialComeFromTheScene) {
+  auto silk = load_scene(testing::source_dir() / "protocols/scenes/silk_embroidery.json");
+  ASSERT_TRUE(silk.ok());
+  EXPECT_EQ(silk->task_kind(), TaskKind::embroidery);
+  EXPECT_EQ(silk->task_material(TaskKind::embroidery)->name, silk->hoop->fabric_material);
+  EXPECT_EQ(shading_model(silk->task_material(TaskKind::embroidery)->shading), ShadingModel::kajiya_kay);
+  auto vase = load_scene(testing::source_dir() / "protocols/scenes/ceramic_glazing.json");
+  ASSERT_TRUE(vase.ok());
+  EXPECT_EQ(vase->task_kind(), TaskKind::glazing);
+  EXPECT_EQ(shading_model(vase->task_material(TaskKind::glazing)->shading), ShadingModel::cook_torrance);
+  auto both = load_scene(testing::source_dir() / "protocols/scenes/combined_test.json");
+  ASSERT_TRUE(both.ok());
+  EXPECT_FALSE(both->task_kind().has_value());
+  // reshade keeps the colour.
+  const Shading bp = reshade(silk->task_material(TaskKind::embroidery)->shading, ShadingModel::blinn_phong);
+  EXPECT_EQ(std::get<BlinnPhongShading>(bp).diffuse_color_linear,
+            std::get<KajiyaKayShading>(silk->task_material(TaskKind::embroidery)->shading).thread_color_linear);
+}
+
 TEST_F(SceneTest, NegativeStiffnessNamesTheKeyTheFileUsed) {
   json doc = shipped("ceramic_glazing.json");
   doc["objects"]["vase"]["contact"]["stiffness_N_per_mm"] = -0.8;

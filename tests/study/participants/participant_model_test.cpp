@@ -114,7 +114,7 @@ TEST_F(ParticipantModelTest, TlxAnswersAreQuantisedAndWeightsSumTo15) {
   Traits t;
   t.tlx_noise = 20;
   ResponseContext ctx;
-  ctx.material = "embroidery";
+  ctx.task = engine::TaskKind::embroidery;
   ctx.experience.camera_checks = 12;
   ctx.experience.error_fraction = 0.3;
   ctx.targets = 20;
@@ -154,9 +154,9 @@ TEST_F(ParticipantModelTest, FrustrationFollowsChecksAndRetries) {
 TEST_F(ParticipantModelTest, BlinnPhongSilkRatesLessRealistic) {
   Traits t;
   ResponseContext kk, bp;
-  kk.material = bp.material = "embroidery";
-  kk.shader = "kajiya_kay";
-  bp.shader = "blinn_phong";
+  kk.task = bp.task = engine::TaskKind::embroidery;
+  kk.shader = engine::ShadingModel::kajiya_kay;
+  bp.shader = engine::ShadingModel::blinn_phong;
   double sum_kk = 0, sum_bp = 0;
   Rng rng = participant_stream(9, 9, 9);
   for (int i = 0; i < 400; ++i) {
