@@ -16,6 +16,7 @@ option(HERITAGE_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(HERITAGE_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(HERITAGE_WITH_ANALYSIS "Build the analysis module" ON)
 option(HERITAGE_WITH_RENDER "Build the renderer (GL)" ON)
+option(HERITAGE_FUZZ "Build only the parsers' libraries and their libFuzzer targets (clang; fuzz/README.md)" OFF)
 
 include(cmake/HeritageDeps.cmake)
 
@@ -26,6 +27,9 @@ target_compile_options(heritage_warnings INTERFACE -Wall -Wextra -Wpedantic
 if(HERITAGE_SANITIZE)
   target_compile_options(heritage_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(heritage_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+if(HERITAGE_FUZZ)
+  include(cmake/HeritageFuzz.cmake)
 endif()
 
 add_subdirectory(common)
@@ -45,6 +49,11 @@ if(TARGET heritage_render)
       add_subdirectory(${sub})
     endif()
   endforeach()
+endif()
+if(HERITAGE_FUZZ)
+  enable_testing()
+  add_subdirectory(fuzz)
+  return()  # the fuzz build has no CLI, tests or benchmarks
 endif()
 add_subdirectory(study/cli)
 

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Heritage's front door. Two commands:
 #   ./run.sh demo   install what is missing, build Release, run the main job
-#   ./run.sh test   install what is missing, build the ASan+UBSan preset, run ctest
+#   ./run.sh test   install what is missing, build the ASan+UBSan preset, run ctest,
+#                   then build the fuzz preset and run each fuzz target for 30 s
 set -euo pipefail
 cd "$(dirname "$0")"
 
@@ -38,9 +39,12 @@ case "$cmd" in
     build asan
     # GL tests need a display: run the whole suite under one Xvfb server.
     if [[ -z "${DISPLAY:-}" ]]; then
-      exec xvfb-run -a -s "-screen 0 1280x1024x24" ctest --preset asan -j "$(nproc)"
+      xvfb-run -a -s "-screen 0 1280x1024x24" ctest --preset asan -j "$(nproc)"
+    else
+      ctest --preset asan -j "$(nproc)"
     fi
-    exec ctest --preset asan -j "$(nproc)"
+    # Then the parsers' fuzz targets (clang + libFuzzer), 30 s each: fuzz/README.md.
+    exec ./scripts/fuzz.sh --ci 30
     ;;
   *) usage ;;
 esac

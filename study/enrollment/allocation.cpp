@@ -45,7 +45,8 @@ std::vector<int> cycle_cells(const std::vector<Cell>& cs) {
 
 bool matches(const ConditionOverride& ov, const ArmLevels& arm) {
   for (const auto& [factor, level] : ov.where) {
-    const auto it = std::find_if(arm.begin(), arm.end(), [&](const auto& a) { return a.first == factor; });
+    // (an init-capture: clang 14, the fuzz build's compiler, cannot capture a structured binding)
+    const auto it = std::find_if(arm.begin(), arm.end(), [&name = factor](const auto& a) { return a.first == name; });
     if (it == arm.end() || it->second != level) return false;
   }
   return true;
@@ -55,7 +56,7 @@ bool matches(const ConditionOverride& ov, const ArmLevels& arm) {
 int planned_group_size(const Protocol& p, const ConditionOverride& ov) {
   double share = 1.0;
   for (const auto& [factor, level] : ov.where) {
-    const auto& f = *std::find_if(p.between.begin(), p.between.end(), [&](const BetweenFactor& b) { return b.name == factor; });
+    const auto& f = *std::find_if(p.between.begin(), p.between.end(), [&name = factor](const BetweenFactor& b) { return b.name == name; });
     const auto k = static_cast<size_t>(std::find(f.levels.begin(), f.levels.end(), level) - f.levels.begin());
     share *= static_cast<double>(f.ratio[k]) / std::accumulate(f.ratio.begin(), f.ratio.end(), 0);
   }

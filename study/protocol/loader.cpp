@@ -308,7 +308,8 @@ class Parser {
     auto where = o.object("where");
     HERITAGE_TRY(where);
     for (const auto& [factor, level] : o.raw("where").items()) {
-      const auto it = std::find_if(p.between.begin(), p.between.end(), [&](const BetweenFactor& f) { return f.name == factor; });
+      // (an init-capture: clang 14, the fuzz build's compiler, cannot capture a structured binding)
+      const auto it = std::find_if(p.between.begin(), p.between.end(), [&name = factor](const BetweenFactor& f) { return f.name == name; });
       if (it == p.between.end()) return where->error_at(factor, "'" + factor + "' is not a between-subjects factor");
       if (!level.is_string() || std::find(it->levels.begin(), it->levels.end(), level.get<std::string>()) == it->levels.end())
         return where->error_at(factor, "must be a level of '" + factor + "'");
@@ -318,7 +319,7 @@ class Parser {
     // Expected arm size under the ratios; the subset cannot exceed it.
     double share = 1.0;
     for (const auto& [factor, level] : ov.where) {
-      const auto& f = *std::find_if(p.between.begin(), p.between.end(), [&](const BetweenFactor& b) { return b.name == factor; });
+      const auto& f = *std::find_if(p.between.begin(), p.between.end(), [&name = factor](const BetweenFactor& b) { return b.name == name; });
       const auto k = static_cast<size_t>(std::find(f.levels.begin(), f.levels.end(), level) - f.levels.begin());
       share *= static_cast<double>(f.ratio[k]) / std::accumulate(f.ratio.begin(), f.ratio.end(), 0);
     }

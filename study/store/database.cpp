@@ -207,7 +207,9 @@ Status Database::check_integrity() {
     auto row = stmt->step();
     if (!row.ok()) return common::bad_input(path_, "", "integrity check could not run: " + row.error().reason);
     if (!*row) break;
-    const std::string line = stmt->column_text(0);
+    std::string line = stmt->column_text(0);
+    for (char& c : line)
+      if (c == '\n') c = ' ';  // SQLite's report spans lines; the refusal is one
     if (line != "ok") problems += (problems.empty() ? "" : "; ") + line;
   }
   if (!problems.empty()) return common::bad_input(path_, "", "integrity check failed: " + problems);
