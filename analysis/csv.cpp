@@ -1,5 +1,6 @@
 #include "analysis/csv.hpp"
 
+#include <algorithm>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -112,7 +113,10 @@ common::Result<CsvTable> parse_csv(std::string text, std::string file_name) {
     if (!have_header) {
       for (const auto& v : row) table.header_.emplace_back(trim_cell(view(v)));
       expected = row.size();
-      reserve_bulk(table.cells_, table.lines_.capacity() * expected);
+      // Every cell but the file's last ends at a byte of its own (a comma or a
+      // line end), so no file holds more than size + 1 cells: a wide header
+      // over many blank lines must not reserve rows x columns.
+      reserve_bulk(table.cells_, std::min(table.lines_.capacity() * expected, n + 1));
       have_header = true;
       continue;
     }

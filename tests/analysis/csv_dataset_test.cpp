@@ -37,6 +37,33 @@ TEST_F(CsvTest, RaggedRowIsBadInputNamingTheLine) {
   EXPECT_EQ(t.error().message().rfind("f.csv:3:", 0), 0u) << t.error().message();
 }
 
+// Found by fuzz/csv_fuzz.cpp: the cell reservation was rows x header columns,
+// so 2 MiB of commas and blank lines asked for 8 TiB (ASan: allocation-size-too-big;
+// a release build: std::bad_alloc).
+TEST_F(CsvTest, WideHeaderOverBlankLinesReservesOnlyWhatTheFileHolds) {
+  const size_t n = size_t{1} << 20;
+  auto t = parse_csv(std::string(n, ',') + "\n" + std::string(n, '\n'), "wide.csv");
+  ASSERT_TRUE(t.ok()) << t.error().message();
+  EXPECT_EQ(t->columns(), n + 1);
+  EXPECT_EQ(t->rows(), 0u);
+}
+
+// Found by fuzz/csv_fuzz.cpp (the crash input reduced): a quoted dependent
+// variable cell with a line break is refused on one line.
+TEST_F(CsvTest, NonNumberWithALineBreakIsRefusedOnOneLine) {
+  auto t = parse_csv("s,g,y\nS1,a,\"he\nline said \"\"hi\"\"\"\nS2,b,2\n", "f.csv");
+  ASSERT_TRUE(t.ok()) << t.error().message();
+  DatasetSpec spec;
+  spec.dv = "y";
+  spec.subject = "s";
+  spec.between = {"g"};
+  auto ds = dataset_from_csv(*t, spec);
+  ASSERT_FALSE(ds.ok());
+  EXPECT_EQ(ds.error().exit_code(), 2);
+  EXPECT_EQ(ds.error().message().find('\n'), std::string::npos) << ds.error().message();
+  EXPECT_NE(ds.error().message().find("he\\nline"), std::string::npos) << ds.error().message();
+}
+
 TEST_F(CsvTest, UnterminatedQuoteIsBadInput) {
   auto t = parse_csv("a,b\n1,\"open\n", "f.csv");
   ASSERT_FALSE(t.ok());

@@ -44,6 +44,15 @@ TEST_F(ResultTest, MessageElidesEmptyParts) {
   EXPECT_EQ(failure("a.db", "", "locked").exit_code(), 1);
 }
 
+// A refusal echoes the user's text (a CSV cell, a JSON key): its message stays
+// one line (found by fuzz/csv_fuzz.cpp).
+TEST_F(ResultTest, MessageIsOneLine) {
+  EXPECT_EQ(bad_input("f.csv", "3:2", "'1\nx\r\ty\x01' is not a number").message(),
+            "f.csv:3:2: '1\\nx\\r\\ty\\x01' is not a number");
+  EXPECT_EQ(bad_input("p.json", "/a\nb", "unknown field").message(), "p.json:/a\\nb: unknown field");
+  EXPECT_EQ(failure("", "", "caf\xc3\xa9 ~").message(), "caf\xc3\xa9 ~");  // UTF-8 and printable ASCII as they are
+}
+
 TEST_F(ResultTest, CheckAbortsWithOperands) {
   EXPECT_DEATH({ CHECK_LT(5, 3); }, "CHECK failed: 5 < 3 with 5 = 5, 3 = 3");
 }

@@ -132,6 +132,9 @@ TEST_F(StoreTest, CorruptFileFailsTheIntegrityCheck) {
   ASSERT_FALSE(db.ok());
   EXPECT_EQ(db.error().exit_code(), 2);
   EXPECT_EQ(db.error().file, (scratch() / "s.db").string());
+  // SQLite's report spans lines ("*** in database main ***\nOn tree page ..."):
+  // the refusal is one line (found by fuzz/study_db_fuzz.cpp).
+  EXPECT_EQ(db.error().reason.find('\n'), std::string::npos) << db.error().reason;
 }
 
 TEST_F(StoreTest, NotADatabaseIsBadInput) {
