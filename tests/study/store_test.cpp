@@ -132,8 +132,35 @@ TEST_F(StoreTest, CorruptFileFailsTheIntegrityCheck) {
   ASSERT_FALSE(db.ok());
   EXPECT_EQ(db.error().exit_code(), 2);
   EXPECT_EQ(db.error().file, (scratch() / "s.db").string());
-  // SQLite's report spans lines ("*** in database main ***\nOn tree page ..."):
-  // the refusal is one line (found by fuzz/study_db_fuzz.cpp).
+}
+
+// Found by fuzz/study_db_fuzz.cpp: SQLite's integrity report of a damaged
+// b-tree spans lines ("*** in database main ***\nOn tree page N cell K: ...");
+// the refusal is one line all the same.
+TEST_F(StoreTest, IntegrityReportIsOneLine) {
+  {
+    Database db = fresh();
+    ASSERT_TRUE(db.exec("CREATE TABLE filler (x TEXT)").ok());
+    auto ins = db.prepare("INSERT INTO filler VALUES (?1)");
+    for (int i = 0; i < 200; ++i) {
+      ins->bind(1, std::string(200, static_cast<char>('a' + i % 26)));
+      ASSERT_TRUE(ins->run().ok());
+    }
+    ASSERT_TRUE(db.exec("PRAGMA wal_checkpoint(TRUNCATE)").ok());
+  }
+  const auto path = scratch() / "s.db";
+  const auto last_page = static_cast<std::streamoff>(std::filesystem::file_size(path) / 4096) - 1;
+  {
+    // The last page is a leaf of filler: its first cell pointer (after the
+    // 8-byte page header) now points into the page's header.
+    std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(last_page * 4096 + 8);
+    f.write("\x00\x27", 2);
+  }
+  auto db = Database::open(path, OpenOptions{});
+  ASSERT_FALSE(db.ok());
+  EXPECT_EQ(db.error().exit_code(), 2);
+  EXPECT_NE(db.error().reason.find("integrity check failed: "), std::string::npos) << db.error().reason;
   EXPECT_EQ(db.error().reason.find('\n'), std::string::npos) << db.error().reason;
 }
 
