@@ -37,8 +37,9 @@ TEST_F(CsvTest, RaggedRowIsBadInputNamingTheLine) {
   EXPECT_EQ(t.error().message().rfind("f.csv:3:", 0), 0u) << t.error().message();
 }
 
-// Found by fuzz/csv_fuzz.cpp: the cell reservation was rows x header columns,
-// so 2 MiB of commas and blank lines asked for 8 TiB (ASan: allocation-size-too-big;
+// Found while writing fuzz/csv_fuzz.cpp (by reading the reservation, then
+// confirmed on fuzz_csv): the cell reservation was rows x header columns, so
+// 2 MiB of commas and blank lines asked for 8 TiB (ASan: allocation-size-too-big;
 // a release build: std::bad_alloc).
 TEST_F(CsvTest, WideHeaderOverBlankLinesReservesOnlyWhatTheFileHolds) {
   const size_t n = size_t{1} << 20;
