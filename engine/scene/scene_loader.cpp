@@ -432,6 +432,9 @@ common::Result<Scene> parse_scene_text(std::string_view text, const std::string&
     return common::bad_input(file, "", "invalid JSON at line " + std::to_string(line) + ", column " +
                                            std::to_string(column) + " (" + what +
                                            "); NaN and Infinity are not JSON numbers");
+  } catch (const json::out_of_range& e) {  // 406: a number beyond a double's range (found by fuzz_protocol)
+    const std::string what = e.what();
+    return common::bad_input(file, "", "invalid JSON: " + what.substr(what.find("] ") + 2));
   }
   return parse_scene(doc, file);
 }

@@ -460,6 +460,9 @@ Result<Protocol> parse_protocol(const std::string& text, const std::string& file
     std::string what = e.what();
     const auto pos = what.find("syntax error");
     return bad_input(file, line_column(text, byte), "invalid JSON: " + (pos == std::string::npos ? what : what.substr(pos)));
+  } catch (const nlohmann::json::out_of_range& e) {  // 406: a number beyond a double's range (found by fuzz_protocol)
+    const std::string what = e.what();
+    return bad_input(file, "", "invalid JSON: " + what.substr(what.find("] ") + 2));
   }
   Protocol p;
   Parser parser(file, base_dir);

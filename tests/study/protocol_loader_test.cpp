@@ -155,6 +155,17 @@ TEST_F(ProtocolLoaderTest, SyntaxErrorNamesLineAndColumn) {
   EXPECT_NE(p.error().reason.find("invalid JSON"), std::string::npos);
 }
 
+// Found by fuzz_protocol: nlohmann reports a number beyond a double's range
+// as out_of_range (406), not parse_error, and the loader let it escape
+// (std::terminate).
+TEST_F(ProtocolLoaderTest, NumberBeyondDoubleIsBadInput) {
+  auto p = parse_protocol("{\n  \"format_Xersion\":33333333300E6774<77glea", "huge.json", ".");
+  ASSERT_FALSE(p.ok());
+  EXPECT_EQ(p.error().exit_code(), 2);
+  EXPECT_EQ(p.error().file, "huge.json");
+  EXPECT_NE(p.error().reason.find("number overflow"), std::string::npos) << p.error().message();
+}
+
 TEST_F(ProtocolLoaderTest, MissingFileIsBadInput) {
   auto p = load_protocol(scratch() / "nope.json");
   ASSERT_FALSE(p.ok());

@@ -95,6 +95,16 @@ TEST_F(SceneTest, NaNIsRefused) {
   EXPECT_NE(m.error().reason.find("finite"), std::string::npos);
 }
 
+// As the protocol loader (found by fuzz_protocol): a number beyond a double's
+// range is nlohmann's out_of_range (406), refused as bad input, not thrown.
+TEST_F(SceneTest, NumberBeyondDoubleIsBadInput) {
+  auto r = parse_scene_text("{\"name\": \"x\", \"event_capacity\": 1e999}", "huge.json");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().exit_code(), 2);
+  EXPECT_EQ(r.error().file, "huge.json");
+  EXPECT_NE(r.error().reason.find("number overflow"), std::string::npos) << r.error().message();
+}
+
 TEST_F(SceneTest, UnknownEffect) {
   json doc = shipped("ceramic_glazing.json");
   doc["effects"].push_back("shading:phong");
