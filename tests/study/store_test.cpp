@@ -21,6 +21,16 @@ class StoreTest : public testing::HeritageTest {
     EXPECT_TRUE(db.ok()) << (db.ok() ? "" : db.error().message());
     return std::move(db).value();
   }
+  // A table of `rows` 200-byte texts, checkpointed into the main file.
+  static void fill(Database& db, int rows) {
+    ASSERT_TRUE(db.exec("CREATE TABLE filler (x TEXT)").ok());
+    auto ins = db.prepare("INSERT INTO filler VALUES (?1)");
+    for (int i = 0; i < rows; ++i) {
+      ins->bind(1, std::string(200, static_cast<char>('a' + i % 26)));
+      ASSERT_TRUE(ins->run().ok());
+    }
+    ASSERT_TRUE(db.exec("PRAGMA wal_checkpoint(TRUNCATE)").ok());
+  }
   static std::string pragma(Database& db, const char* sql) {
     auto q = db.prepare(sql);
     EXPECT_TRUE(q.ok());
@@ -112,13 +122,7 @@ TEST_F(StoreTest, CorruptFileFailsTheIntegrityCheck) {
   {
     Database db = fresh();
     ASSERT_TRUE(migrate(db).ok());
-    ASSERT_TRUE(db.exec("CREATE TABLE filler (x TEXT)").ok());
-    auto ins = db.prepare("INSERT INTO filler VALUES (?1)");
-    for (int i = 0; i < 2000; ++i) {
-      ins->bind(1, std::string(200, static_cast<char>('a' + i % 26)));
-      ASSERT_TRUE(ins->run().ok());
-    }
-    ASSERT_TRUE(db.exec("PRAGMA wal_checkpoint(TRUNCATE)").ok());
+    ASSERT_NO_FATAL_FAILURE(fill(db, 2000));
   }
   {
     std::fstream f(scratch() / "s.db", std::ios::in | std::ios::out | std::ios::binary);
@@ -140,13 +144,7 @@ TEST_F(StoreTest, CorruptFileFailsTheIntegrityCheck) {
 TEST_F(StoreTest, IntegrityReportIsOneLine) {
   {
     Database db = fresh();
-    ASSERT_TRUE(db.exec("CREATE TABLE filler (x TEXT)").ok());
-    auto ins = db.prepare("INSERT INTO filler VALUES (?1)");
-    for (int i = 0; i < 200; ++i) {
-      ins->bind(1, std::string(200, static_cast<char>('a' + i % 26)));
-      ASSERT_TRUE(ins->run().ok());
-    }
-    ASSERT_TRUE(db.exec("PRAGMA wal_checkpoint(TRUNCATE)").ok());
+    ASSERT_NO_FATAL_FAILURE(fill(db, 200));
   }
   const auto path = scratch() / "s.db";
   const auto last_page = static_cast<std::streamoff>(std::filesystem::file_size(path) / 4096) - 1;
