@@ -313,7 +313,8 @@ class Parser {
     auto where = o.object("where");
     HERITAGE_TRY(where);
     for (const auto& [factor, level] : o.raw("where").items()) {
-      const auto it = std::find_if(p.between.begin(), p.between.end(), [&](const BetweenFactor& f) { return f.name == factor; });
+      // (an init-capture: clang 14, the fuzz build's compiler, cannot capture a structured binding)
+      const auto it = std::find_if(p.between.begin(), p.between.end(), [&name = factor](const BetweenFactor& f) { return f.name == name; });
       if (it == p.between.end()) return where->error_at(factor, "'" + factor + "' is not a between-subjects factor");
       if (!level.is_string() || std::find(it->levels.begin(), it->levels.end(), level.get<std::string>()) == it->levels.end())
         return where->error_at(factor, "must be a level of '" + factor + "'");
@@ -323,7 +324,7 @@ class Parser {
     // Expected arm size under the ratios; the subset cannot exceed it.
     double share = 1.0;
     for (const auto& [factor, level] : ov.where) {
-      const auto& f = *std::find_if(p.between.begin(), p.between.end(), [&](const BetweenFactor& b) { return b.name == factor; });
+      const auto& f = *std::find_if(p.between.begin(), p.between.end(), [&name = factor](const BetweenFactor& b) { return b.name == name; });
       const auto k = static_cast<size_t>(std::find(f.levels.begin(), f.levels.end(), level) - f.levels.begin());
       share *= static_cast<double>(f.ratio[k]) / std::accumulate(f.ratio.begin(), f.ratio.end(), 0);
     }
@@ -475,6 +476,9 @@ Result<Protocol> parse_protocol(const std::string& text, const std::string& file
     std::string what = e.what();
     const auto pos = what.find("syntax error");
     return bad_input(file, line_column(text, byte), "invalid JSON: " + (pos == std::string::npos ? what : what.substr(pos)));
+  } catch (const nlohmann::json::out_of_range& e) {  // 406: a number beyond a double's range (found by fuzz_protocol)
+    const std::string what = e.what();
+    return bad_input(file, "", "invalid JSON: " + what.substr(what.find("] ") + 2));
   }
   Protocol p;
   Parser parser(file, base_dir);

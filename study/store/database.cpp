@@ -195,7 +195,9 @@ Status Database::check_integrity() {
   HERITAGE_TRY(stmt);
   std::string problems;
   auto walked = for_each_row(*stmt, [&](Statement& r) {
-    const std::string line = r.column_text(0);
+    std::string line = r.column_text(0);
+    for (char& c : line)
+      if (c == '\n') c = ' ';  // SQLite's report spans lines; the refusal is one
     if (line != "ok") problems += (problems.empty() ? "" : "; ") + line;
   });
   if (!walked.ok()) return common::bad_input(path_, "", "integrity check could not run: " + walked.error().reason);

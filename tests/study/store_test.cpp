@@ -22,6 +22,16 @@ class StoreTest : public testing::HeritageTest {
     EXPECT_TRUE(db.ok()) << (db.ok() ? "" : db.error().message());
     return std::move(db).value();
   }
+  // A table of `rows` 200-byte texts, checkpointed into the main file.
+  static void fill(Database& db, int rows) {
+    ASSERT_TRUE(db.exec("CREATE TABLE filler (x TEXT)").ok());
+    auto ins = db.prepare("INSERT INTO filler VALUES (?1)");
+    for (int i = 0; i < rows; ++i) {
+      ins->bind(1, std::string(200, static_cast<char>('a' + i % 26)));
+      ASSERT_TRUE(ins->run().ok());
+    }
+    ASSERT_TRUE(db.exec("PRAGMA wal_checkpoint(TRUNCATE)").ok());
+  }
   static std::string pragma(Database& db, const char* sql) {
     auto q = db.prepare(sql);
     EXPECT_TRUE(q.ok());
@@ -113,13 +123,7 @@ TEST_F(StoreTest, CorruptFileFailsTheIntegrityCheck) {
   {
     Database db = fresh();
     ASSERT_TRUE(migrate(db).ok());
-    ASSERT_TRUE(db.exec("CREATE TABLE filler (x TEXT)").ok());
-    auto ins = db.prepare("INSERT INTO filler VALUES (?1)");
-    for (int i = 0; i < 2000; ++i) {
-      ins->bind(1, std::string(200, static_cast<char>('a' + i % 26)));
-      ASSERT_TRUE(ins->run().ok());
-    }
-    ASSERT_TRUE(db.exec("PRAGMA wal_checkpoint(TRUNCATE)").ok());
+    ASSERT_NO_FATAL_FAILURE(fill(db, 2000));
   }
   {
     std::fstream f(scratch() / "s.db", std::ios::in | std::ios::out | std::ios::binary);
@@ -133,6 +137,30 @@ TEST_F(StoreTest, CorruptFileFailsTheIntegrityCheck) {
   ASSERT_FALSE(db.ok());
   EXPECT_EQ(db.error().exit_code(), 2);
   EXPECT_EQ(db.error().file, (scratch() / "s.db").string());
+}
+
+// Found by fuzz/study_db_fuzz.cpp: SQLite's integrity report of a damaged
+// b-tree spans lines ("*** in database main ***\nOn tree page N cell K: ...");
+// the refusal is one line all the same.
+TEST_F(StoreTest, IntegrityReportIsOneLine) {
+  {
+    Database db = fresh();
+    ASSERT_NO_FATAL_FAILURE(fill(db, 200));
+  }
+  const auto path = scratch() / "s.db";
+  const auto last_page = static_cast<std::streamoff>(std::filesystem::file_size(path) / 4096) - 1;
+  {
+    // The last page is a leaf of filler: its first cell pointer (after the
+    // 8-byte page header) now points into the page's header.
+    std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(last_page * 4096 + 8);
+    f.write("\x00\x27", 2);
+  }
+  auto db = Database::open(path, OpenOptions{});
+  ASSERT_FALSE(db.ok());
+  EXPECT_EQ(db.error().exit_code(), 2);
+  EXPECT_NE(db.error().reason.find("integrity check failed: "), std::string::npos) << db.error().reason;
+  EXPECT_EQ(db.error().reason.find('\n'), std::string::npos) << db.error().reason;
 }
 
 TEST_F(StoreTest, NotADatabaseIsBadInput) {
