@@ -22,3 +22,5 @@ add_library(heritage_analysis STATIC
 target_include_directories(heritage_analysis PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(heritage_analysis
   PUBLIC heritage_common Boost::headers nlohmann_json::nlohmann_json SQLite::SQLite3)
+# The mixed models (issue 16): formula, model frame, LMM.
+add_subdirectory(models)

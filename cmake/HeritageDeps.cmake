@@ -12,6 +12,12 @@ find_package(PNG REQUIRED)
 pkg_check_modules(LIBUSB REQUIRED IMPORTED_TARGET libusb-1.0)
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
+if(HERITAGE_WITH_ANALYSIS)
+  # The mixed models (analysis/models): Eigen's dense and sparse Cholesky
+  # (libeigen3-dev) and NLopt's BOBYQA (libnlopt-dev), the optimizer lme4 uses.
+  find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+  pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
+endif()
 if(HERITAGE_WITH_RENDER)
   include(${CMAKE_CURRENT_LIST_DIR}/ImGui.cmake)  # the session app's UI
   # The session app's headset display: Debian's OpenXR loader (libopenxr-dev)

@@ -1,0 +1,10 @@
+# heritage_models: model formulas in lme4's syntax, R-style design matrices
+# and the mixed models fitted on them (issue 16).
+add_library(heritage_models STATIC
+  formula.cpp
+  model_frame.cpp
+)
+target_include_directories(heritage_models PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(heritage_models
+  PUBLIC heritage_analysis Eigen3::Eigen
+  PRIVATE PkgConfig::NLOPT heritage_warnings)

@@ -1,0 +1,4 @@
+heritage_add_test_suite(heritage_models_tests
+  SOURCES
+    formula_test.cpp
+  LIBS heritage_models)
