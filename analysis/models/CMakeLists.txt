@@ -3,6 +3,12 @@
 add_library(heritage_models STATIC
   formula.cpp
   model_frame.cpp
+  lmm.cpp
+  contrasts.cpp
+  satterthwaite.cpp
+  kenward_roger.cpp
+  lmm_tests.cpp
+  lmm_report.cpp
 )
 target_include_directories(heritage_models PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(heritage_models

@@ -4,3 +4,7 @@
 heritage_add_benchmark(heritage_bench_anova_accuracy SOURCES nist_accuracy_bench.cpp LIBS heritage_analysis)
 heritage_add_benchmark(heritage_bench_anova_million SOURCES anova_million_bench.cpp LIBS heritage_analysis)
 heritage_add_benchmark(heritage_bench_decimal_parse SOURCES decimal_parse_bench.cpp LIBS heritage_analysis)
+# Linear mixed models against lme4/lmerTest/pbkrtest (issue 16).
+if(TARGET heritage_models)
+  heritage_add_benchmark(heritage_bench_lmm SOURCES lmm_bench.cpp LIBS heritage_models)
+endif()

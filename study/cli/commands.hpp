@@ -28,6 +28,7 @@ void add_scene_commands(CLI::App& app, Context& ctx);     // scene check
 void add_render_commands(CLI::App& app, Context& ctx);    // render
 void add_bench_commands(CLI::App& app, Context& ctx);     // bench
 void add_simulate_commands(CLI::App& app, Context& ctx);  // simulate
+void add_model_commands(CLI::App& app, Context& ctx);     // model (mixed models, issue 16)
 #ifdef HERITAGE_HAVE_APP
 void add_session_commands(CLI::App& app, Context& ctx);   // session run
 #endif

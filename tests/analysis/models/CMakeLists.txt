@@ -1,4 +1,5 @@
 heritage_add_test_suite(heritage_models_tests
   SOURCES
     formula_test.cpp
+    lmm_reference_test.cpp
   LIBS heritage_models)
