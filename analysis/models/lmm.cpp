@@ -88,7 +88,7 @@ common::Result<std::shared_ptr<const LmmProblem>> LmmProblem::create(const Model
   const Eigen::VectorXd yc = pr->X_.cols() > 0 ? Eigen::VectorXd(y - pr->X_ * pr->beta0_) : y;
   pr->Zty_ = pr->Z_.transpose() * yc;
   pr->Xty_ = pr->X_.transpose() * yc;
-  pr->yty_ = yc.squaredNorm();
+  pr->yc_ = yc;
   return std::shared_ptr<const LmmProblem>(std::move(pr));
 }
 
@@ -159,16 +159,20 @@ LmmProblem::Solution LmmProblem::solve(const Eigen::VectorXd& theta, bool want_m
   const Eigen::VectorXd cbeta = rx.matrixL().solve(Xty_ - RZX.transpose() * cu);
   const Eigen::VectorXd beta_c = rx.matrixU().solve(cbeta);
   s.beta = beta_c + beta0_;
-  s.pwrss = std::max(yty_ - cu.squaredNorm() - cbeta.squaredNorm(), 0.0);
   s.ldL2 = D.array().log().sum();
   s.ldRX2 = 0;
   for (Eigen::Index i = 0; i < s.RXtRX.rows(); ++i) s.ldRX2 += 2.0 * std::log(rx.matrixLLT()(i, i));
-  if (want_modes) {
-    Eigen::VectorXd v = (cu - RZX * beta_c).array() * inv_sqrt_D;
-    ldlt.matrixU().solveInPlace(v);
-    const Eigen::VectorXd u = ldlt.permutationPinv() * v;
-    s.b = Lambda * u;
-  }
+  Eigen::VectorXd v = (cu - RZX * beta_c).array() * inv_sqrt_D;
+  ldlt.matrixU().solveInPlace(v);
+  const Eigen::VectorXd u = ldlt.permutationPinv() * v;
+  Eigen::VectorXd b = Lambda * u;
+  // pwrss from the residuals, as lme4 computes it: at the minimiser over
+  // (beta, u) rounding errors in the solution enter only to second order,
+  // where yty - |cu|^2 - |cbeta|^2 would carry the cancellation error of
+  // its terms (enough to spoil the finite-difference Hessian of the df).
+  const Eigen::VectorXd r = yc_ - X_ * beta_c - Z_ * b;
+  s.pwrss = r.squaredNorm() + u.squaredNorm();
+  if (want_modes) s.b = std::move(b);
   return s;
 }
 

@@ -77,9 +77,8 @@ class LmmProblem {
   Eigen::MatrixXd X_;
   Eigen::SparseMatrix<double> Z_, ZtZ_;
   Eigen::MatrixXd ZtX_, XtX_;
-  Eigen::VectorXd beta0_;    // least-squares start; the cross-products below are of y - X beta0
-  Eigen::VectorXd Zty_, Xty_;
-  double yty_ = 0;
+  Eigen::VectorXd beta0_;    // least-squares start; yc_ = y - X beta0, and the cross-products are of yc_
+  Eigen::VectorXd yc_, Zty_, Xty_;
   std::vector<TermLayout> terms_;
   size_t n_theta_ = 0;
 };

@@ -13,8 +13,9 @@ constexpr int kRichardsonSteps = 4;  // numDeriv's r
 // numDeriv's step h = d |x| + eps (|x| < zero.tol), with d = eps = 1e-3 and
 // zero.tol = 1 rather than numDeriv's 1e-4, 1e-4 and 1.8e-5: at lmerTest's
 // steps a small theta (sleepstudy's covariance factor 0.015) is perturbed
-// by 1.5e-6 and rounding in the deviance leaves errors of several percent in
-// that Hessian entry. Richardson's four levels keep truncation negligible.
+// by 1.5e-6, down to 1.9e-7 at the last Richardson level, so a rounding
+// error of 1e-13 in the deviance moves that Hessian entry by several units.
+// Richardson's four levels keep the truncation error negligible at 1e-3.
 constexpr double kD = 1e-3, kEps = 1e-3, kZeroTol = 1.0;
 
 Eigen::VectorXd initial_steps(const Eigen::VectorXd& x) {

@@ -2,10 +2,11 @@
 // an LMM, computed as lmerTest 3.1 computes them: the Hessian of the
 // deviance over varpar = (theta, sigma) and the Jacobian of vcov(beta) over
 // varpar, both by numDeriv's Richardson extrapolation (r = 4, v = 2) at
-// steps of 1e-3 |x| + 1e-3: lmerTest's default steps (1e-4 |x|) are too
-// small for a small theta, where rounding in the deviance then leaves
-// percent-level errors in the Hessian and in the df (sleepstudy: 17.00 from
-// lmerTest, 17.03 at these steps; see satterthwaite.cpp).
+// steps of 1e-3 |x| + 1e-3: at lmerTest's default steps (1e-4 |x|) a small
+// theta is perturbed by ~1e-6 and the second differences amplify any
+// rounding in the deviance by 1e12 (see satterthwaite.cpp). On the
+// reference cases lmerTest's default df and the df at these steps differ by
+// at most 8.6e-5 relative.
 #pragma once
 
 #include <Eigen/Dense>

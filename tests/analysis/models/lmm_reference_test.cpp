@@ -51,7 +51,10 @@ Fitted fit_case(const json& c) {
   EXPECT_TRUE(table.ok());
   auto formula = parse_formula(c["formula"].get<std::string>());
   EXPECT_TRUE(formula.ok()) << formula.error().message();
-  auto data = data_frame_from_csv(*table, {}, c["factors"].get<std::vector<std::string>>());
+  // jsonlite writes a one-element vector as a bare string.
+  const json& fj = c["factors"];
+  const auto factors = fj.is_string() ? std::vector<std::string>{fj.get<std::string>()} : fj.get<std::vector<std::string>>();
+  auto data = data_frame_from_csv(*table, {}, factors);
   EXPECT_TRUE(data.ok());
   f.data = std::move(*data);
   auto frame = build_model_frame(*formula, f.data);
