@@ -128,8 +128,7 @@ Eigen::SparseMatrix<double> LmmProblem::lambda(const Eigen::VectorXd& theta) con
     for (size_t l = 0; l < t.levels; ++l) {
       const auto base = static_cast<Eigen::Index>(t.first_column + l * t.effects.size());
       for (Eigen::Index j = 0; j < q_t; ++j)
-        for (Eigen::Index i = j; i < q_t; ++i)
-          if (T(i, j) != 0) trip.emplace_back(base + i, base + j, T(i, j));
+        for (Eigen::Index i = j; i < q_t; ++i) trip.emplace_back(base + i, base + j, T(i, j));  // zeros too: a fixed pattern
     }
   }
   Eigen::SparseMatrix<double> L(static_cast<Eigen::Index>(q()), static_cast<Eigen::Index>(q()));
@@ -145,7 +144,14 @@ LmmProblem::Solution LmmProblem::solve(const Eigen::VectorXd& theta, bool want_m
   Eigen::SparseMatrix<double> I(A.rows(), A.cols());
   I.setIdentity();
   A += I;
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(A);
+  // The pattern of A does not depend on theta (lambda() stores explicit
+  // zeros), so the fill-reducing order and symbolic factor are computed once.
+  if (!ldlt_) {
+    ldlt_ = std::make_unique<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>>();
+    ldlt_->analyzePattern(A);
+  }
+  ldlt_->factorize(A);
+  const auto& ldlt = *ldlt_;
   const Eigen::VectorXd D = ldlt.vectorD();
   const Eigen::ArrayXd inv_sqrt_D = D.array().sqrt().inverse();
   Eigen::VectorXd cu = ldlt.permutationP() * (Lt * Zty_);

@@ -81,6 +81,8 @@ class LmmProblem {
   Eigen::VectorXd yc_, Zty_, Xty_;
   std::vector<TermLayout> terms_;
   size_t n_theta_ = 0;
+  // The symbolic factorisation, reused by every solve(): a problem is not for concurrent use.
+  mutable std::unique_ptr<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>> ldlt_;
 };
 
 struct LmmOptions {

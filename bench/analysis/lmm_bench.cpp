@@ -3,8 +3,9 @@
 //    120 participants x 2 tasks x 20 trials (4800 rows), REML fit plus the
 //    t-tests and Type III F-tests with Satterthwaite df. Goal: <= 1/10 of
 //    lmerTest's time (lmer + summary + anova).
-//  - BM_LmmKenwardRoger: the same with Kenward-Roger. Goal: <= 1/50 of
-//    pbkrtest's time through lmerTest (summary + anova with ddf = "Kenward-Roger").
+//  - BM_LmmKenwardRoger: the same with Kenward-Roger (four t-tests, three
+//    F-tests). Goal: <= 1/50 of pbkrtest's time through lmerTest (summary and
+//    anova with ddf = "Kenward-Roger", one pbkrtest::vcovAdj per test).
 //  - BM_Lmm1e5Fit: y ~ x + (x | participant), 1000 participants x 100
 //    trials, the REML fit only. Goal: <= 1 s.
 // Timed from the model frame (R: from the data frame; neither reads the

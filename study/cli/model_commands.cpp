@@ -25,24 +25,10 @@ using namespace heritage::analysis;
 using namespace heritage::analysis::models;
 
 struct ModelOptions {
-  std::string csv, formula, family = "gaussian", link, df = "satterthwaite", transform, format = "text", factors;
+  std::string csv, formula, family = "gaussian", link, df = "satterthwaite", transform, format = "text";
+  std::vector<std::string> factors;
   bool reml = false, ml = false, r_script = false;
 };
-
-std::vector<std::string> split_list(const std::string& s) {
-  std::vector<std::string> out;
-  std::string cur;
-  for (char c : s) {
-    if (c == ',') {
-      if (!cur.empty()) out.push_back(cur);
-      cur.clear();
-    } else if (c != ' ') {
-      cur += c;
-    }
-  }
-  if (!cur.empty()) out.push_back(cur);
-  return out;
-}
 
 int run_model(Context& ctx, const ModelOptions& o) {
   auto format = parse_format(o.format);
@@ -69,7 +55,7 @@ int run_model(Context& ctx, const ModelOptions& o) {
       return ctx.fail(common::bad_input("--transform", "", "the formula already transforms the response"));
     formula->response_transform = "log";
   }
-  const std::vector<std::string> factors = split_list(o.factors);
+  const std::vector<std::string>& factors = o.factors;
   auto table = read_csv(o.csv);
   if (!table) return ctx.fail(table.error());
   auto data = data_frame_from_csv(*table, formula->variables(), factors);
@@ -104,7 +90,8 @@ void add_model_commands(CLI::App& app, Context& ctx) {
   model->add_flag("--ml", o->ml, "fit by maximum likelihood");
   model->add_option("--df", o->df, "denominator df: satterthwaite (default, as lmerTest) or kenward-roger (as pbkrtest)");
   model->add_option("--transform", o->transform, "transform the response: log or none");
-  model->add_option("--factor", o->factors, "numeric columns to treat as factors: A or A,B (as R's factor())");
+  model->add_option("--factor", o->factors, "numeric columns to treat as factors: A or A,B (as R's factor())")
+      ->delimiter(',');
   model->add_option("--format", o->format, "text, json, markdown or latex");
   model->add_flag("--r-script", o->r_script, "print the equivalent lme4/lmerTest R script instead of fitting");
   model->callback([&ctx, o] { run_model(ctx, *o); });

@@ -12,6 +12,8 @@
 
 #include <cmath>
 #include <fstream>
+#include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "analysis/csv.hpp"
@@ -68,11 +70,29 @@ Fitted fit_case(const json& c) {
   return f;
 }
 
+// The largest relative difference per quantity, printed after each case.
+std::map<std::string, double>& worst() {
+  static std::map<std::string, double> w;
+  return w;
+}
+
 void expect_rel(double got, double want, double tol, const std::string& what) {
-  EXPECT_LE(std::abs(got - want), tol * std::max(std::abs(want), 1e-300)) << what << ": got " << got << ", R " << want;
+  const double rel = std::abs(got - want) / std::max(std::abs(want), 1e-300);
+  double& w = worst()[what.substr(what.rfind(' ') + 1)];
+  w = std::max(w, rel);
+  EXPECT_LE(rel, tol) << what << ": got " << got << ", R " << want;
 }
 
 void compare_case(const std::string& name, double est_tol = 1e-6, double df_tol = 1e-4) {
+  worst().clear();
+  struct Print {
+    std::string name;
+    ~Print() {
+      std::cout << name << ": max relative difference to R";
+      for (const auto& [k, v] : worst()) std::cout << " " << k << " " << v;
+      std::cout << "\n";
+    }
+  } print{name};
   const json all = reference();
   const json& c = find_case(all, name);
   Fitted f = fit_case(c);

@@ -72,8 +72,9 @@ TEST_F(ModelCliFiles, SingularFitIsAWarningInTheOutput) {
 }
 
 TEST(ModelCli, RScriptIsTheLme4Call) {
-  auto r = model("--csv " + sleepstudy() + " --formula 'Reaction ~ Days + (Days || Subject)' --df kenward-roger --r-script");
+  auto r = model("--csv " + sleepstudy() + " --formula 'Reaction ~ Days + (Days || Subject)' --df kenward-roger --factor Subject --r-script");
   ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("d[[\"Subject\"]] <- factor(d[[\"Subject\"]])"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("lmer(Reaction ~ Days + (1 | Subject) + (0 + Days | Subject), data = d, REML = TRUE)"),
             std::string::npos)
       << r.output;
