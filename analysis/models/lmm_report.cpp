@@ -12,6 +12,13 @@ using nlohmann::json;
 
 json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
+// p, with "p_underflow": true where p is only the bound kSmallestReportedP.
+json with_p(json row, const PValue& p) {
+  row["p"] = to_json(p);
+  if (p.kind == PValue::Kind::underflow) row["p_underflow"] = true;
+  return row;
+}
+
 std::string fmt(double v, const char* f = "%.4f") {
   if (!std::isfinite(v)) return "n/a";
   char buf[64];
@@ -62,12 +69,13 @@ json lmm_json(const LmmFit& fit, const LmmTests& tests, const std::string& formu
   j["df_method"] = df_method_name(tests.method);
   json fixed = json::array();
   for (const auto& r : tests.fixed)
-    fixed.push_back({{"term", r.term}, {"estimate", num(r.estimate)}, {"se", num(r.se)}, {"df", num(r.df)},
-                     {"t", num(r.t)}, {"p", to_json(r.p)}});
+    fixed.push_back(with_p({{"term", r.term}, {"estimate", num(r.estimate)}, {"se", num(r.se)}, {"df", num(r.df)},
+                            {"t", num(r.t)}},
+                           r.p));
   j["fixed"] = fixed;
   json anova = json::array();
   for (const auto& r : tests.anova) {
-    json a{{"effect", r.effect}, {"df1", num(r.df1)}, {"df2", num(r.df2)}, {"F", num(r.F)}, {"p", to_json(r.p)}};
+    json a = with_p({{"effect", r.effect}, {"df1", num(r.df1)}, {"df2", num(r.df2)}, {"F", num(r.F)}}, r.p);
     if (tests.method == DfMethod::kenward_roger) a["F_scaling"] = num(r.F_scaling);
     anova.push_back(a);
   }
@@ -119,7 +127,10 @@ void write_lmm(std::ostream& os, const LmmFit& fit, const LmmTests& tests, const
     for (size_t i = 0; i < r.effects.size(); ++i) {
       const double v = r.covariance(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i));
       std::string c;
-      for (size_t k = 0; k < i; ++k) c += (k ? " " : "") + fmt(corr(r, i, k), "%.3f");
+      for (size_t k = 0; k < i; ++k) {
+        if (k) c += ' ';
+        c += fmt(corr(r, i, k), "%.3f");
+      }
       rnd.rows.push_back({i == 0 ? r.group : "", r.effects[i], fmt(v), fmt(std::sqrt(v)), c});
     }
   rnd.rows.push_back({"Residual", "", fmt(fit.sigma * fit.sigma), fmt(fit.sigma), ""});
