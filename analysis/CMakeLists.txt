@@ -22,3 +22,5 @@ add_library(heritage_analysis STATIC
 target_include_directories(heritage_analysis PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(heritage_analysis
   PUBLIC heritage_common Boost::headers Eigen3::Eigen nlohmann_json::nlohmann_json)
+# The mixed models (issue 16): formula, model frame, LMM.
+add_subdirectory(models)
