@@ -18,7 +18,13 @@ add_library(heritage_analysis STATIC
   r_script.cpp
   svg_plot.cpp
   study_dataset.cpp
+  models/factorial_lm.cpp
+  models/art.cpp
+  models/art_report.cpp
+  models/studentized_range.cpp
+  models/ordinal.cpp
 )
 target_include_directories(heritage_analysis PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(heritage_analysis
-  PUBLIC heritage_common Boost::headers nlohmann_json::nlohmann_json SQLite::SQLite3)
+  PUBLIC heritage_common Boost::headers nlohmann_json::nlohmann_json SQLite::SQLite3
+  Eigen3::Eigen NLopt::nlopt)

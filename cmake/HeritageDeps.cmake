@@ -7,6 +7,8 @@ find_package(nlohmann_json 3.11 REQUIRED)
 find_package(Boost 1.74 REQUIRED)            # Boost.Math is header-only
 find_package(glm REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)  # the statistical models' linear algebra
+find_package(NLopt REQUIRED)                 # BOBYQA for the models' outer optimisation
 find_package(glfw3 3.3 REQUIRED)
 find_package(PNG REQUIRED)
 pkg_check_modules(LIBUSB REQUIRED IMPORTED_TARGET libusb-1.0)

@@ -4,3 +4,4 @@
 heritage_add_benchmark(heritage_bench_anova_accuracy SOURCES nist_accuracy_bench.cpp LIBS heritage_analysis)
 heritage_add_benchmark(heritage_bench_anova_million SOURCES anova_million_bench.cpp LIBS heritage_analysis)
 heritage_add_benchmark(heritage_bench_decimal_parse SOURCES decimal_parse_bench.cpp LIBS heritage_analysis)
+heritage_add_benchmark(heritage_bench_ordinal_art SOURCES ordinal_art_bench.cpp LIBS heritage_analysis)

@@ -23,6 +23,7 @@ struct Context {
 
 void add_study_commands(CLI::App& app, Context& ctx);     // study init|enroll|status|...
 void add_analysis_commands(CLI::App& app, Context& ctx);  // anova, analyze, power, check-summary
+void add_art_commands(CLI::App& app, Context& ctx);       // art
 void add_haptics_commands(CLI::App& app, Context& ctx);   // devices, haptics wall
 void add_scene_commands(CLI::App& app, Context& ctx);     // scene check
 void add_render_commands(CLI::App& app, Context& ctx);    // render

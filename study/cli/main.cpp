@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   cli::add_study_commands(app, ctx);
   cli::add_analysis_commands(app, ctx);
+  cli::add_art_commands(app, ctx);
   cli::add_haptics_commands(app, ctx);
   cli::add_scene_commands(app, ctx);
   cli::add_render_commands(app, ctx);

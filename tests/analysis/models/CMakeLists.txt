@@ -1,0 +1,6 @@
+heritage_add_test_suite(heritage_models_ordinal_art_tests
+  SOURCES
+    art_test.cpp
+    ordinal_test.cpp
+    ordinal_art_r_crosscheck_test.cpp
+  LIBS heritage_analysis)

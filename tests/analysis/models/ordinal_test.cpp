@@ -1,0 +1,119 @@
+// Cumulative link models against R's ordinal package on its wine data
+// (tests/data/wine.csv; reference values in tests/data/ordinal_reference.json,
+// written by tests/data/ordinal_reference.R): clm(rating ~ temp + contact)
+// with logit and probit links, and clmm(rating ~ temp + contact + (1|judge)).
+// The row: tempwarm 2.5031020, contactyes 1.5277977, logLik -86.49192.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "analysis/csv.hpp"
+#include "analysis/models/ordinal.hpp"
+#include "tests/support/fixture.hpp"
+
+namespace heritage::analysis::models {
+namespace {
+
+using nlohmann::json;
+
+// rating ~ temp + contact with R's treatment coding (tempwarm, contactyes).
+OrdinalData wine_data() {
+  auto table = read_csv(testing::data_dir() / "wine.csv");
+  EXPECT_TRUE(table) << table.error().message();
+  OrdinalData d;
+  d.source = "wine.csv";
+  d.response = "rating";
+  d.categories = {"1", "2", "3", "4", "5"};
+  const size_t n = table->rows();
+  d.X.resize(static_cast<Eigen::Index>(n), 2);
+  d.coefficient_names = {"tempwarm", "contactyes"};
+  d.group_name = "judge";
+  const size_t judge = *table->column("judge"), temp = *table->column("temp"), contact = *table->column("contact"),
+               rating = *table->column("rating");
+  for (size_t i = 0; i < n; ++i) {
+    d.y.push_back(static_cast<std::uint32_t>(std::stoi(std::string(table->cell(i, rating))) - 1));
+    d.X(static_cast<Eigen::Index>(i), 0) = table->cell(i, temp) == "warm" ? 1.0 : 0.0;
+    d.X(static_cast<Eigen::Index>(i), 1) = table->cell(i, contact) == "yes" ? 1.0 : 0.0;
+    const std::string j(table->cell(i, judge));
+    auto it = std::find(d.group_levels.begin(), d.group_levels.end(), j);
+    if (it == d.group_levels.end()) {
+      d.group_levels.push_back(j);
+      it = d.group_levels.end() - 1;
+    }
+    d.group.push_back(static_cast<std::uint32_t>(it - d.group_levels.begin()));
+  }
+  return d;
+}
+
+json reference() {
+  std::ifstream in(testing::data_dir() / "ordinal_reference.json");
+  return json::parse(in);
+}
+
+double rel(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-300); }
+
+// Compares estimates and SEs with relative tolerances, and logLik.
+void expect_matches(const OrdinalFit& fit, const json& ref, double est_tol, double se_tol) {
+  ASSERT_EQ(fit.thresholds.size(), ref["thresholds"].size());
+  ASSERT_EQ(fit.fixed.size(), ref["fixed"].size());
+  auto check = [&](const OrdinalCoefficient& c, const json& r) {
+    EXPECT_EQ(c.term, r["term"].get<std::string>());
+    EXPECT_LT(rel(c.estimate, r["estimate"]), est_tol) << c.term << " " << c.estimate;
+    EXPECT_LT(rel(c.se, r["se"]), se_tol) << c.term << " se " << c.se;
+  };
+  for (size_t k = 0; k < fit.thresholds.size(); ++k) check(fit.thresholds[k], ref["thresholds"][k]);
+  for (size_t k = 0; k < fit.fixed.size(); ++k) check(fit.fixed[k], ref["fixed"][k]);
+  EXPECT_LT(rel(fit.loglik, ref["loglik"]), est_tol) << fit.loglik;
+  EXPECT_LT(rel(fit.aic, ref["aic"]), est_tol) << fit.aic;
+}
+
+class OrdinalTest : public testing::HeritageTest {};
+
+TEST_F(OrdinalTest, ClmLogitMatchesOrdinalWine) {
+  auto fit = fit_clm(wine_data(), Link::logit);
+  ASSERT_TRUE(fit) << fit.error().message();
+  // The row, to the digits it gives.
+  EXPECT_NEAR(fit->fixed[0].estimate, 2.5031020, 0.5e-7);
+  EXPECT_NEAR(fit->fixed[1].estimate, 1.5277977, 0.5e-7);
+  EXPECT_NEAR(fit->loglik, -86.49192, 0.5e-5);
+  expect_matches(*fit, reference()["clm_logit"], 1e-6, 1e-6);
+  EXPECT_TRUE(fit->warnings.empty());
+  EXPECT_LT(fit->max_abs_gradient, 1e-9);
+}
+
+TEST_F(OrdinalTest, ClmProbitMatchesOrdinalWine) {
+  auto fit = fit_clm(wine_data(), Link::probit);
+  ASSERT_TRUE(fit) << fit.error().message();
+  expect_matches(*fit, reference()["clm_probit"], 1e-6, 1e-6);
+  EXPECT_TRUE(fit->warnings.empty());
+}
+
+TEST_F(OrdinalTest, ClmmLaplaceMatchesOrdinalWine) {
+  for (const auto& [link, key] : {std::pair{Link::logit, "clmm_logit"}, std::pair{Link::probit, "clmm_probit"}}) {
+    auto fit = fit_clmm(wine_data(), link);
+    ASSERT_TRUE(fit) << fit.error().message();
+    const json ref = reference()[key];
+    // R's clmm stops at max |gradient| ~1e-5 (nlminb's defaults), which
+    // limits the agreement of the estimates to about 1e-5 relative.
+    expect_matches(*fit, ref, 2e-5, 1e-4);
+    EXPECT_LT(rel(fit->random_variance, ref["random"][0]["variance"]), 1e-4) << key;
+    EXPECT_TRUE(fit->warnings.empty()) << fit->warnings.front();
+  }
+}
+
+TEST_F(OrdinalTest, BadInputIsNamed) {
+  OrdinalData d = wine_data();
+  for (auto& y : d.y)
+    if (y == 4) y = 3;  // category 5 now has no observation
+  auto fit = fit_clm(d, Link::logit);
+  ASSERT_FALSE(fit);
+  EXPECT_NE(fit.error().message().find("'5'"), std::string::npos);
+  OrdinalData aliased = wine_data();
+  aliased.X.col(1) = aliased.X.col(0);
+  EXPECT_FALSE(fit_clm(aliased, Link::logit));
+}
+
+}  // namespace
+}  // namespace heritage::analysis::models
