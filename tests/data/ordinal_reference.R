@@ -38,6 +38,13 @@ ref <- list(
   clm_logit = fit_json(clm(rating ~ temp + contact, data = wine, link = "logit"), FALSE),
   clm_probit = fit_json(clm(rating ~ temp + contact, data = wine, link = "probit"), FALSE),
   clmm_logit = fit_json(clmm(rating ~ temp + contact + (1 | judge), data = wine, link = "logit"), TRUE),
-  clmm_probit = fit_json(clmm(rating ~ temp + contact + (1 | judge), data = wine, link = "probit"), TRUE)
+  clmm_probit = fit_json(clmm(rating ~ temp + contact + (1 | judge), data = wine, link = "probit"), TRUE),
+  # clmm's default inner tolerance (gradTol = 1e-4 on the conditional modes)
+  # leaves its Laplace log-likelihood about 1e-6 from the exact one; with the
+  # modes converged (gradTol = 1e-12) the value is the one heritage computes.
+  clmm_tight_inner_loglik = sapply(c(logit = "logit", probit = "probit"), function(link)
+    suppressWarnings(clmm(rating ~ temp + contact + (1 | judge), data = wine, link = link,
+                          control = clmm.control(gradTol = 1e-12, rel.tol = 1e-14, x.tol = 1e-14,
+                                                 eval.max = 5000, iter.max = 5000)))$logLik, simplify = FALSE)
 )
 writeLines(toJSON(ref, auto_unbox = TRUE, digits = NA, pretty = TRUE), "tests/data/ordinal_reference.json")
