@@ -1,6 +1,11 @@
+heritage_add_test_suite(heritage_models_tests
+  SOURCES
+    formula_test.cpp
+  LIBS heritage_models)
+# Ordinal models and the aligned rank transform (helper ordart).
 heritage_add_test_suite(heritage_models_ordinal_art_tests
   SOURCES
     art_test.cpp
     ordinal_test.cpp
     ordinal_art_r_crosscheck_test.cpp
-  LIBS heritage_analysis)
+  LIBS heritage_models)
