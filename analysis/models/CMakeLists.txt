@@ -8,6 +8,8 @@ add_library(heritage_models STATIC
   art.cpp
   art_report.cpp
   ordinal.cpp
+  ordinal_frame.cpp
+  ordinal_report.cpp
 )
 target_include_directories(heritage_models PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(heritage_models

@@ -101,6 +101,23 @@ TEST_F(ArtTest, ContrastsWithoutErrorTermMatchArtoolTests) {
   EXPECT_FALSE(art_contrasts(d, "Moisture:Nope"));
 }
 
+TEST_F(ArtTest, ContrastsWithErrorTermMatchArtoolTests) {
+  // ARTool tests/testthat/test.artcon.R, "with error term": Moisture (all
+  // between trays) is estimated in the Tray stratum.
+  const ArtData d = higgins(true);
+  auto m = art_contrasts(d, "Moisture");
+  ASSERT_TRUE(m) << m.error().message();
+  const double t[] = {-5.606839446, -8.197725544, -3.68391617, -2.590886098, 1.9229232756, 4.5138093733};
+  ASSERT_EQ(m->rows.size(), 6u);
+  for (size_t k = 0; k < 6; ++k) EXPECT_NEAR(m->rows[k].t, t[k], 1e-8) << m->rows[k].contrast;
+  EXPECT_EQ(m->rows[0].df, 8.0);
+  auto f = art_contrasts(d, "Fertilizer");  // all within: the Within stratum
+  ASSERT_TRUE(f) << f.error().message();
+  EXPECT_EQ(f->rows[0].df, 24.0);
+  // A term across both strata would need emmeans' inter-stratum recovery.
+  EXPECT_FALSE(art_contrasts(d, "Moisture:Fertilizer"));
+}
+
 TEST_F(ArtTest, AlignmentSumsToZeroAndRanksAverageTies) {
   // Two crossed factors, unbalanced, with ties in the response.
   std::vector<double> y{1, 2, 2, 3, 5, 5, 4, 9, 1, 1};

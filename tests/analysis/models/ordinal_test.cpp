@@ -11,6 +11,8 @@
 
 #include "analysis/csv.hpp"
 #include "analysis/models/ordinal.hpp"
+#include "analysis/models/ordinal_frame.hpp"
+#include "analysis/models/ordinal_report.hpp"
 #include "tests/support/fixture.hpp"
 
 namespace heritage::analysis::models {
@@ -98,9 +100,39 @@ TEST_F(OrdinalTest, ClmmLaplaceMatchesOrdinalWine) {
     // R's clmm stops at max |gradient| ~1e-5 (nlminb's defaults), which
     // limits the agreement of the estimates to about 1e-5 relative.
     expect_matches(*fit, ref, 2e-5, 1e-4);
+    // The Laplace likelihood itself equals clmm's with its conditional modes
+    // converged (gradTol = 1e-12).
+    EXPECT_LT(rel(fit->loglik, reference()["clmm_tight_inner_loglik"][link_name(link)]), 1e-9) << key;
     EXPECT_LT(rel(fit->random_variance, ref["random"][0]["variance"]), 1e-4) << key;
     EXPECT_TRUE(fit->warnings.empty()) << fit->warnings.front();
   }
+}
+
+TEST_F(OrdinalTest, FormulaAndModelFrameGiveRsNamesAndFit) {
+  auto table = read_csv(testing::data_dir() / "wine.csv");
+  ASSERT_TRUE(table);
+  auto frame = data_frame_from_csv(*table, {}, {});
+  ASSERT_TRUE(frame) << frame.error().message();
+  auto formula = parse_formula("rating ~ temp + contact + (1|judge)");
+  ASSERT_TRUE(formula) << formula.error().message();
+  auto d = ordinal_data(*formula, *frame);
+  ASSERT_TRUE(d) << d.error().message();
+  EXPECT_EQ(d->categories, (std::vector<std::string>{"1", "2", "3", "4", "5"}));
+  EXPECT_EQ(d->coefficient_names, (std::vector<std::string>{"tempwarm", "contactyes"}));
+  EXPECT_EQ(d->group_levels.size(), 9u);
+  auto fit = fit_clmm(*d, Link::logit);
+  ASSERT_TRUE(fit) << fit.error().message();
+  const json j = to_json(*fit);
+  EXPECT_EQ(j["thresholds"][0]["term"], "1|2");
+  EXPECT_EQ(j["random"][0]["group"], "judge");
+  EXPECT_LT(rel(j["loglik"].get<double>(), reference()["clmm_tight_inner_loglik"]["logit"]), 1e-9);
+  EXPECT_EQ(ordinal_r_call(*formula, Link::logit),
+            "ordinal::clmm(rating ~ temp + contact + (1 | judge), data = d, link = \"logit\")");
+  auto slope = parse_formula("rating ~ temp + (contact|judge)");
+  ASSERT_TRUE(slope);
+  auto bad = ordinal_data(*slope, *frame);
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.error().message().find("random intercept"), std::string::npos);
 }
 
 TEST_F(OrdinalTest, BadInputIsNamed) {
