@@ -365,13 +365,14 @@ double nlopt_objective(unsigned n, const double* x, double* grad, void* data) {
   return std::isfinite(v) ? v : 1e300;
 }
 
-// Gradient and Hessian of f by central differences with one Richardson step.
-void numeric_derivatives(const Laplace& lp, const Eigen::VectorXd& x, Eigen::VectorXd& g, Eigen::MatrixXd& H) {
+// Gradient (and, with hessian, the Hessian) of f by central differences
+// with one Richardson step; H is left as it is without hessian.
+void numeric_derivatives(const Laplace& lp, const Eigen::VectorXd& x, Eigen::VectorXd& g, Eigen::MatrixXd& H,
+                         bool hessian) {
   const Eigen::Index n = x.size();
   g.setZero(n);
-  H.setZero(n, n);
   auto f = [&](const Eigen::VectorXd& v) { return lp.nll(v); };
-  const double f0 = f(x);
+  const double f0 = hessian ? f(x) : 0.0;
   auto hessian_at = [&](double scale, Eigen::VectorXd& gg, Eigen::MatrixXd& HH) {
     gg.setZero(n);
     HH.setZero(n, n);
@@ -384,6 +385,7 @@ void numeric_derivatives(const Laplace& lp, const Eigen::VectorXd& x, Eigen::Vec
       xm[i] -= hi;
       const double fp = f(xp), fm = f(xm);
       gg[i] = (fp - fm) / (2 * hi);
+      if (!hessian) continue;
       HH(i, i) = (fp - 2 * f0 + fm) / (hi * hi);
       for (Eigen::Index j = 0; j < i; ++j) {
         const double hj = h[static_cast<size_t>(j)];
@@ -401,7 +403,7 @@ void numeric_derivatives(const Laplace& lp, const Eigen::VectorXd& x, Eigen::Vec
   hessian_at(2e-4, g1, H1);
   hessian_at(1e-4, g2, H2);
   g = (4.0 * g2 - g1) / 3.0;
-  H = (4.0 * H2 - H1) / 3.0;
+  if (hessian) H = (4.0 * H2 - H1) / 3.0;
 }
 
 }  // namespace
@@ -485,22 +487,26 @@ common::Result<OrdinalFit> fit_clmm(const OrdinalData& data, Link link, const Or
   par = Eigen::Map<Eigen::VectorXd>(x.data(), static_cast<Eigen::Index>(x.size()));
   // Polish with Newton steps on the numerical derivatives, then take the
   // Hessian for the standard errors at the final estimate.
+  // The Hessian is taken again only if the polish moved the estimate.
   Eigen::VectorXd g;
   Eigen::MatrixXd H;
   double f = lp.nll(par);
-  numeric_derivatives(lp, par, g, H);
+  numeric_derivatives(lp, par, g, H, true);
+  double moved = 0.0;
   for (int it = 0; it < 5 && par[static_cast<Eigen::Index>(q)] > -19.0; ++it) {
     Eigen::LLT<Eigen::MatrixXd> llt(H);
     if (llt.info() != Eigen::Success) break;
     const Eigen::VectorXd cand = par - llt.solve(g);
     const double fc = lp.nll(cand);
     if (!(fc <= f)) break;
-    const bool tiny = (cand - par).cwiseAbs().maxCoeff() < 1e-12;
+    const double step_size = (cand - par).cwiseAbs().maxCoeff();
+    moved = std::max(moved, step_size);
     par = cand;
     f = fc;
-    numeric_derivatives(lp, par, g, H);
-    if (tiny) break;
+    numeric_derivatives(lp, par, g, H, false);
+    if (step_size < 1e-10) break;
   }
+  if (moved > 1e-7) numeric_derivatives(lp, par, g, H, true);
   fit.iterations = static_cast<int>(lp.evaluations);
   if (lp.inner_failed) fit.warnings.push_back("the inner Newton iterations (conditional modes) did not all converge");
   fit.loglik = -f;

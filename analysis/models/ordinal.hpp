@@ -64,7 +64,7 @@ struct OrdinalFit {
   double aic = 0.0;
   double max_abs_gradient = 0.0;  // at the returned estimate
   double hessian_condition = 0.0; // ratio of the largest to smallest eigenvalue (clm's cond.H)
-  int iterations = 0;
+  int iterations = 0;             // Newton iterations (clm); Laplace evaluations (clmm)
   std::vector<std::string> warnings;  // non-convergence, a singular Hessian, a zero variance
 };
 

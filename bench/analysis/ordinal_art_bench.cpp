@@ -177,7 +177,9 @@ BENCHMARK(BM_ClmRating4800)->Unit(benchmark::kMillisecond);
 
 void BM_ClmmRating4800(benchmark::State& state) {
   const OrdinalData d = ordinal_from_csv(rating_csv(), false);
-  for (auto _ : state) benchmark::DoNotOptimize(fit_clmm(d, Link::logit));
+  int evaluations = 0;
+  for (auto _ : state) evaluations = fit_clmm(d, Link::logit)->iterations;
+  state.counters["laplace_evals"] = evaluations;
   state.counters["R_ms"] = r_ms("d <- read.csv('" + rating_csv() + "'); d$rating <- factor(d$rating, ordered = TRUE)",
                                 "clmm(rating ~ mode + trial + (1|participant), data = d)", 3);
 }
