@@ -305,14 +305,17 @@ common::Result<ArtContrasts> art_contrasts(const ArtData& data, const std::strin
   const size_t k = C.levels.size();
   size_t others = 1;
   for (size_t f = 0; f + 1 < factors.size(); ++f) others *= factors[f].levels.size();
-  std::vector<double> sum(others * k, 0.0), count(others * k, 0.0);
-  for (size_t i = 0; i < n; ++i) {
+  auto cell_of = [&](size_t i) {  // (other factors' cell) * k + combined level
     size_t o = 0, radix = 1;
     for (size_t f = 0; f + 1 < factors.size(); ++f) {
       o += radix * factors[f].codes[i];
       radix *= factors[f].levels.size();
     }
-    const size_t cell = o * k + C.codes[i];
+    return o * k + C.codes[i];
+  };
+  std::vector<double> sum(others * k, 0.0), count(others * k, 0.0);
+  for (size_t i = 0; i < n; ++i) {
+    const size_t cell = cell_of(i);
     sum[cell] += ranks[static_cast<Eigen::Index>(i)];
     count[cell] += 1.0;
   }
@@ -323,12 +326,7 @@ common::Result<ArtContrasts> art_contrasts(const ArtData& data, const std::strin
     sum[c] /= count[c];
   }
   for (size_t i = 0; i < n; ++i) {
-    size_t o = 0, radix = 1;
-    for (size_t f = 0; f + 1 < factors.size(); ++f) {
-      o += radix * factors[f].codes[i];
-      radix *= factors[f].levels.size();
-    }
-    const double e = ranks[static_cast<Eigen::Index>(i)] - sum[o * k + C.codes[i]];
+    const double e = ranks[static_cast<Eigen::Index>(i)] - sum[cell_of(i)];
     rss += e * e;
   }
   double df = static_cast<double>(n) - static_cast<double>(sum.size());
