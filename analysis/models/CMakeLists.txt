@@ -3,6 +3,12 @@
 add_library(heritage_models STATIC
   formula.cpp
   model_frame.cpp
+  lmm.cpp
+  contrasts.cpp
+  satterthwaite.cpp
+  kenward_roger.cpp
+  lmm_tests.cpp
+  lmm_report.cpp
   factorial_lm.cpp
   studentized_range.cpp
   art.cpp

@@ -1,6 +1,7 @@
 heritage_add_test_suite(heritage_models_tests
   SOURCES
     formula_test.cpp
+    lmm_reference_test.cpp
   LIBS heritage_models)
 # Ordinal models and the aligned rank transform (helper ordart).
 heritage_add_test_suite(heritage_models_ordinal_art_tests

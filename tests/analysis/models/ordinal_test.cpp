@@ -149,3 +149,29 @@ TEST_F(OrdinalTest, BadInputIsNamed) {
 
 }  // namespace
 }  // namespace heritage::analysis::models
+
+namespace heritage::analysis::models {
+namespace {
+
+TEST(OrdinalCli, ModelFamilyOrdinalWritesClmmJson) {
+  const std::string csv = (testing::data_dir() / "wine.csv").string();
+  const std::string bin = testing::heritage_bin().string();
+  auto r = testing::run_command(bin + " model --csv " + csv +
+                                " --formula 'rating ~ temp + contact + (1|judge)' --family ordinal --format json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
+  EXPECT_EQ(j["model"], "clmm");
+  EXPECT_EQ(j["fixed"][0]["term"], "tempwarm");
+  EXPECT_NEAR(j["fixed"][0]["estimate"].get<double>(), 3.0630, 1e-4);
+  auto clm = testing::run_command(bin + " model --csv " + csv +
+                                  " --formula 'rating ~ temp + contact' --family ordinal --link probit");
+  ASSERT_EQ(clm.exit_code, 0) << clm.output;
+  EXPECT_NE(clm.output.find("contactyes"), std::string::npos);
+  auto bad = testing::run_command(bin + " model --csv " + csv +
+                                  " --formula 'rating ~ temp' --family ordinal --link cloglog");
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("--link"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace heritage::analysis::models
