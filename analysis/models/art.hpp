@@ -4,7 +4,11 @@
 // For each effect of the full factorial of the fixed factors, the response
 // is aligned (the residual from the full-factorial cell means plus the
 // effect's estimate: the inclusion-exclusion sum of the marginal means of
-// the factors it involves, signed by order), rounded to 8 decimals (as
+// the factors it involves, signed by order; for up to three factors this is
+// ARTool's rule term for term, while for four or more ARTool's code also
+// subtracts lower-order terms that merely share a factor, which breaks its
+// own zero-sum check, and the inclusion-exclusion here does not), rounded
+// to 8 decimals (as
 // ARTool, so that ties are found consistently), given average ranks, and
 // the full factorial model is fitted to the ranks; only the effect's own
 // row is kept. Without a subject the model is lm with Type III tests
