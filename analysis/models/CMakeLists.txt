@@ -9,6 +9,13 @@ add_library(heritage_models STATIC
   kenward_roger.cpp
   lmm_tests.cpp
   lmm_report.cpp
+  factorial_lm.cpp
+  studentized_range.cpp
+  art.cpp
+  art_report.cpp
+  ordinal.cpp
+  ordinal_frame.cpp
+  ordinal_report.cpp
 )
 target_include_directories(heritage_models PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(heritage_models

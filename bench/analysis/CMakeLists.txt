@@ -10,3 +10,7 @@ heritage_add_benchmark(heritage_bench_anova_factorial SOURCES factorial_bench.cp
 if(TARGET heritage_models)
   heritage_add_benchmark(heritage_bench_lmm SOURCES lmm_bench.cpp LIBS heritage_models)
 endif()
+# Ordinal models and the aligned rank transform against ordinal / base R (issue 16).
+if(TARGET heritage_models)
+  heritage_add_benchmark(heritage_bench_ordinal_art SOURCES ordinal_art_bench.cpp LIBS heritage_models)
+endif()

@@ -16,6 +16,7 @@
 #include "analysis/models/model_frame.hpp"
 #include "analysis/report.hpp"
 #include "study/cli/commands.hpp"
+#include "study/cli/ordinal_model.hpp"
 
 namespace heritage::cli {
 
@@ -39,7 +40,8 @@ int run_model(Context& ctx, const ModelOptions& o) {
   if (o.df == "kenward-roger" || o.df == "kr") df = DfMethod::kenward_roger;
   else if (o.df != "satterthwaite")
     return ctx.fail(common::bad_input("--df", "", "unknown df method '" + o.df + "' (satterthwaite, kenward-roger)"));
-  if (o.family == "binomial" || o.family == "poisson" || o.family == "ordinal")
+  if (o.family == "ordinal") return run_ordinal_model(ctx, {o.csv, o.formula, o.link, o.factors, o.format, o.r_script});
+  if (o.family == "binomial" || o.family == "poisson")
     return ctx.fail(common::bad_input("--family", "", "the " + o.family +
                                                           " family is not available in this build of heritage (gaussian only)"));
   if (o.family != "gaussian")

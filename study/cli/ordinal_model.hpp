@@ -1,0 +1,20 @@
+// `heritage model --family ordinal`: a cumulative link model (clm) or, with
+// one random intercept `(1|g)` in the formula, a cumulative link mixed model
+// (clmm, Laplace), logit (default) or probit link, as R's ordinal package.
+// model_commands.cpp routes the ordinal family here.
+#pragma once
+
+#include <string>
+
+#include "study/cli/commands.hpp"
+
+namespace heritage::cli {
+
+struct OrdinalModelOptions {
+  std::string csv, formula, link, factors, format;
+  bool r_script = false;  // print the equivalent ordinal call instead of fitting
+};
+
+int run_ordinal_model(Context& ctx, const OrdinalModelOptions& o);
+
+}  // namespace heritage::cli
