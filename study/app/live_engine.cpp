@@ -174,7 +174,8 @@ engine::ForceCommand LiveEngine::operator()(const engine::DeviceSample& sample, 
       s.t_s = state.time_s;
       s.position_m = sample.position_m;
       s.velocity_m_per_s = sample.velocity_m_per_s;
-      s.force_N = core_ ? core_->last().sent_force_N : force.force_N;
+      s.force_commanded_N = force.force_N;
+      s.force_sent_N = core_ ? core_->last().sent_force_N : force.force_N;
       s.buttons = sample.buttons;
       channels_.offer_sample(TrialSample{live_.trial_id, s});
     }

@@ -28,6 +28,9 @@ void add_scene_commands(CLI::App& app, Context& ctx);     // scene check
 void add_render_commands(CLI::App& app, Context& ctx);    // render
 void add_bench_commands(CLI::App& app, Context& ctx);     // bench
 void add_simulate_commands(CLI::App& app, Context& ctx);  // simulate
+#ifdef HERITAGE_HAVE_ANALYSIS
+void add_plot_commands(CLI::App& app, Context& ctx);      // plot trial
+#endif
 #ifdef HERITAGE_HAVE_APP
 void add_session_commands(CLI::App& app, Context& ctx);   // session run
 #endif

@@ -12,6 +12,7 @@
 #include "study/enrollment/allocation.hpp"
 #include "study/enrollment/enrollment.hpp"
 #include "study/export/export.hpp"
+#include "study/export/telemetry_export.hpp"
 #include "study/protocol/loader.hpp"
 #include "study/session/correction.hpp"
 #include "study/session/record_check.hpp"
@@ -279,7 +280,18 @@ int run_verify(const DbArgs& args, Context& ctx) {
   return 0;
 }
 
+int run_telemetry_export(const ExportArgs& args, Context& ctx) {
+  auto db = study::store::open_study(args.db);
+  if (!db.ok()) return ctx.fail(db.error());
+  auto summary = study::export_telemetry_csv(*db, {args.out, common::system_utc_now(), "cli"});
+  if (!summary.ok()) return ctx.fail(summary.error());
+  ctx.out << "wrote " << args.out << " (telemetry-csv, " << summary->rows << " samples of " << summary->trials << " trials, "
+          << summary->bytes << " bytes)\n";
+  return 0;
+}
+
 int run_export(const ExportArgs& args, Context& ctx) {
+  if (args.format == "telemetry-csv") return run_telemetry_export(args, ctx);
   auto format = study::parse_export_format(args.format);
   if (!format.ok()) return ctx.fail(format.error());
   auto db = study::store::open_study(args.db);
@@ -365,9 +377,9 @@ void add_study_commands(CLI::App& app, Context& ctx) {
   verify->callback([verify_args, &ctx] { run_verify(*verify_args, ctx); });
 
   auto export_args = std::make_shared<ExportArgs>();
-  auto* exp = study->add_subcommand("export", "Export the study data (csv, csv-wide, json, sav)");
+  auto* exp = study->add_subcommand("export", "Export the study data (csv, csv-wide, json, sav; telemetry-csv: one row per telemetry sample)");
   exp->add_option("--db", export_args->db, "Study database")->required();
-  exp->add_option("--format", export_args->format, "csv | csv-wide | json | sav")->required();
+  exp->add_option("--format", export_args->format, "csv | csv-wide | json | sav | telemetry-csv")->required();
   exp->add_option("--out", export_args->out, "Output file (replaced atomically)")->required();
   exp->callback([export_args, &ctx] { run_export(*export_args, ctx); });
 }

@@ -1,1 +1,1 @@
-target_sources(heritage_study PRIVATE export.cpp sav.cpp)
+target_sources(heritage_study PRIVATE export.cpp sav.cpp telemetry_export.cpp trial_trace.cpp)

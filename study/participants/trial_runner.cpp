@@ -412,7 +412,8 @@ TrialOutcome run(const TrialSetup& setup, Controller& controller, Rng& rng, doub
       s.t_s = t;
       s.position_m = sample.position_m;
       s.velocity_m_per_s = sample.velocity_m_per_s;
-      s.force_N = sent.force_N;
+      s.force_commanded_N = env.force_N;
+      s.force_sent_N = sent.force_N;
       s.buttons = sample.buttons;
       out.telemetry.push_back(s);
     }

@@ -18,6 +18,7 @@ target_sources(heritage_study PRIVATE
   trial_metrics.cpp
   questionnaires.cpp
   recordings.cpp
+  sha256_stream.cpp
   corrections.cpp
   effective_values.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/migrations_embedded.cpp

@@ -35,4 +35,55 @@ Result<int> next_telemetry_chunk_index(Database& db, std::int64_t trial_id) {
   return next;
 }
 
+Result<std::vector<TelemetryTrial>> telemetry_trials(Database& db, const std::optional<std::string>& participant_code,
+                                                     const std::optional<std::string>& task) {
+  auto q = db.prepare(
+      "SELECT t.id, p.code, t.task, t.trial_index, t.attempt, t.practice, t.status, t.condition_json, "
+      "(SELECT sum(c.sample_count) FROM telemetry_chunk c WHERE c.trial_id = t.id), "
+      "(SELECT sum(c.dropped_count) FROM telemetry_chunk c WHERE c.trial_id = t.id) FROM trial t "
+      "JOIN session s ON s.id = t.session_id JOIN participant p ON p.id = s.participant_id "
+      "WHERE EXISTS (SELECT 1 FROM telemetry_chunk c WHERE c.trial_id = t.id) "
+      "AND (?1 IS NULL OR p.code = ?1) AND (?2 IS NULL OR t.task = ?2) ORDER BY p.id, t.id");
+  HERITAGE_TRY(q);
+  q->bind(1, participant_code).bind(2, task);
+  std::vector<TelemetryTrial> out;
+  HERITAGE_TRY(for_each_row(*q, [&](Statement& r) {
+    out.push_back({r.column_int(0), r.column_text(1), r.column_text(2), static_cast<int>(r.column_int(3)),
+                   static_cast<int>(r.column_int(4)), r.column_int(5) != 0, r.column_text(6), r.column_text(7),
+                   r.column_int(8), r.column_int(9)});
+  }));
+  return out;
+}
+
+Status for_each_telemetry_chunk(Database& db, std::int64_t trial_id,
+                                const std::function<Status(const StoredTelemetryChunk&)>& fn) {
+  auto q = db.prepare(
+      "SELECT chunk_index, t0_s, rate_Hz, sample_count, dropped_count, format, data FROM telemetry_chunk "
+      "WHERE trial_id = ?1 ORDER BY chunk_index");
+  HERITAGE_TRY(q);
+  q->bind(1, trial_id);
+  return for_each_row(*q, [&](Statement& r) {
+    const StoredTelemetryChunk c{static_cast<int>(r.column_int(0)), r.column_double(1), r.column_double(2), r.column_int(3),
+                                 r.column_int(4), r.column_text(5), r.column_blob(6)};
+    return fn(c);
+  });
+}
+
+Result<std::int64_t> stored_telemetry_samples(Database& db) {
+  auto q = db.prepare("SELECT coalesce(sum(sample_count), 0) FROM telemetry_chunk");
+  HERITAGE_TRY(q);
+  std::int64_t n = 0;
+  HERITAGE_TRY(read_one_row(*q, [&](Statement& r) { n = r.column_int(0); }));
+  return n;
+}
+
+Result<std::vector<EventRecord>> trial_events(Database& db, std::int64_t trial_id) {
+  auto q = db.prepare("SELECT t_s, kind, data_json FROM event WHERE trial_id = ?1 ORDER BY t_s, id");
+  HERITAGE_TRY(q);
+  q->bind(1, trial_id);
+  std::vector<EventRecord> out;
+  HERITAGE_TRY(for_each_row(*q, [&](Statement& r) { out.push_back({trial_id, r.column_double(0), r.column_text(1), r.column_text(2)}); }));
+  return out;
+}
+
 }  // namespace heritage::study::store

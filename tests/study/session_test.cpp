@@ -267,7 +267,8 @@ TEST_F(SessionTest, LoggerDecimatesChunksAndRoundTripsTelemetry) {
     x.t_s = 0.001 * k;
     x.position_m = {0.001 * k, -0.5, 1e-9 * k};
     x.velocity_m_per_s = {1, 2, 3};
-    x.force_N = {0.25, 0, -3.3};
+    x.force_commanded_N = {0.5, 0.125, -4};
+    x.force_sent_N = {0.25, 0, -3.3};
     x.buttons = static_cast<std::uint32_t>(k % 3);
     if (k % 10 == 0) expected.push_back(x);
     channels.offer_sample({t->trial_id, x});
@@ -279,16 +280,17 @@ TEST_F(SessionTest, LoggerDecimatesChunksAndRoundTripsTelemetry) {
   std::vector<TelemetrySample> got;
   while (*q->step()) {
     auto blob = q->column_blob(0);
-    auto samples = decode_telemetry(blob);
-    ASSERT_TRUE(samples.ok());
-    EXPECT_EQ(static_cast<std::int64_t>(samples->size()), q->column_int(1));
+    EXPECT_EQ(blob.size(), static_cast<std::size_t>(q->column_int(1)) * kTelemetryRecordBytes);
+    auto records = decode_telemetry(q->column_text(3), blob, q->column_int(1));
+    ASSERT_TRUE(records.ok());
+    EXPECT_TRUE(records->has_force_commanded);
     EXPECT_EQ(q->column_double(2), 100.0);
     EXPECT_EQ(q->column_text(3), kTelemetryFormat);
-    got.insert(got.end(), samples->begin(), samples->end());
+    got.insert(got.end(), records->samples.begin(), records->samples.end());
   }
   EXPECT_EQ(got, expected);
   ASSERT_TRUE((*logger)->stop().ok());
-  EXPECT_FALSE(decode_telemetry(std::vector<std::byte>(kTelemetryRecordBytes + 1)).ok());
+  EXPECT_FALSE(decode_telemetry(kTelemetryFormat, std::vector<std::byte>(kTelemetryRecordBytes + 1), 1).ok());
 }
 
 TEST_F(SessionTest, DroppedEventsAndSamplesAreCountedAndStored) {
