@@ -58,7 +58,7 @@ std::vector<PuncturePhases> puncture_phases(const TrialTrace& trace, const std::
       while (i > 0 && trace.depth_m(static_cast<std::size_t>(i)) > 0) --i;
       if (i >= 0) p.deformation_s = samples[static_cast<std::size_t>(i)].t_s;
     }
-    p.exit_s = end_s;
+    p.exit_s = std::max(end_s, p.yield_s);  // the last puncture may end the task after the last sample
     for (std::size_t j = k + 1; j < events.size(); ++j)
       if (events[j].kind == "hole_exit" || events[j].kind == "puncture") {
         p.exit_s = events[j].t_s;

@@ -1,0 +1,1 @@
+heritage_add_test_suite(heritage_plot_trial_tests SOURCES plot_trial_test.cpp LIBS heritage_study)

@@ -1,0 +1,1 @@
+heritage_add_test_suite(heritage_telemetry_export_tests SOURCES telemetry_export_test.cpp LIBS heritage_study)
