@@ -2,25 +2,11 @@
 // operator new in this test binary, over a session that exercises every effect.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
-#include <new>
 
 #include "tests/engine/physics/test_scenes.hpp"
+#include "tests/support/counting_new.hpp"
 #include "tests/support/fixture.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace heritage::engine {
 namespace {
@@ -42,13 +28,13 @@ TEST_F(StepAllocationTest, StepNeverAllocates) {
     for (int i = 0; i <= 300; ++i)
       path.push_back(stencil[k].position_m + glm::dvec3(0, 0.002 - 0.009 * std::sin(M_PI * i / 300.0), 0));
   int punctures = 0;
-  const long before = g_allocations.load();
+  const long before = testing::g_allocations.load();
   for (const glm::dvec3& p : path) {
     step(model, state, sample(p), 1e-3);
     for (const Event& e : state.events) punctures += e.kind == EventKind::puncture;
     state.events.clear();
   }
-  const long after = g_allocations.load();
+  const long after = testing::g_allocations.load();
   EXPECT_EQ(after - before, 0);
   EXPECT_EQ(punctures, static_cast<int>(stencil.size()));
   EXPECT_EQ(state.puncture->holes.size(), stencil.size());

@@ -9,10 +9,9 @@
 #include <fstream>
 
 #include "study/export/trial_trace.hpp"
-#include "study/participants/simulate.hpp"
 #include "study/store/recordings.hpp"
 #include "study/store/study_store.hpp"
-#include "tests/support/fixture.hpp"
+#include "tests/study/simulated_pilot.hpp"
 
 namespace heritage::study {
 namespace {
@@ -41,13 +40,7 @@ class PlotTrialTest : public testing::HeritageTest {
  protected:
   void SetUp() override {
     db_ = scratch() / "s.db";
-    participants::SimulateOptions o;
-    o.protocol_path = testing::source_dir() / "protocols/pilot-small.json";
-    o.db_path = db_;
-    o.participants = 2;
-    o.seed = 9;
-    auto r = participants::simulate_study(o, log());
-    ASSERT_TRUE(r.ok()) << r.error().message();
+    ASSERT_NO_FATAL_FAILURE(testing::simulate_pilot(db_, 2, 9, log()));
     auto db = store::open_study(db_, true);
     ASSERT_TRUE(db.ok());
     auto trials = store::telemetry_trials(*db);
@@ -59,6 +52,19 @@ class PlotTrialTest : public testing::HeritageTest {
   testing::CommandResult heritage(const std::string& args) {
     return testing::run_command(testing::heritage_bin().string() + " " + args);
   }
+  // Plots `task` into a fresh folder and loads the trace the plots drew; the folder.
+  std::filesystem::path plot(const std::string& task, std::optional<TrialTrace>& trace) {
+    const auto dir = scratch() / "plots";
+    std::filesystem::create_directories(dir);
+    const auto r = heritage("plot trial --db " + db_.string() + " --participant " + code_ + " --task " + task + " --out-dir " + dir.string());
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    auto db = store::open_study(db_, true);
+    EXPECT_TRUE(db.ok());
+    auto t = load_trial_trace(*db, code_, task, std::nullopt);
+    EXPECT_TRUE(t.ok());
+    if (t.ok()) trace.emplace(std::move(*t));
+    return dir;
+  }
   nlohmann::json marks(const std::filesystem::path& svg) {
     const auto r = testing::run_command("python3 " + (scratch() / "marks.py").string() + " " + svg.string());
     EXPECT_EQ(r.exit_code, 0) << r.output;
@@ -69,14 +75,9 @@ class PlotTrialTest : public testing::HeritageTest {
 };
 
 TEST_F(PlotTrialTest, EmbroideryPlotsMarkEveryPuncturePhaseAndEveryPoint) {
-  const auto dir = scratch() / "plots";
-  std::filesystem::create_directories(dir);
-  const auto r = heritage("plot trial --db " + db_.string() + " --participant " + code_ + " --task embroidery --out-dir " + dir.string());
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  auto db = store::open_study(db_, true);
-  ASSERT_TRUE(db.ok());
-  auto trace = load_trial_trace(*db, code_, "embroidery", std::nullopt);
-  ASSERT_TRUE(trace.ok());
+  std::optional<TrialTrace> trace;
+  const auto dir = plot("embroidery", trace);
+  ASSERT_TRUE(trace.has_value());
   const auto n = static_cast<int>(trace->telemetry.samples.size());
   int first = 0;
   for (const auto& p : trace->punctures) first += !p.reentry;
@@ -115,14 +116,9 @@ TEST_F(PlotTrialTest, EmbroideryPlotsMarkEveryPuncturePhaseAndEveryPoint) {
 }
 
 TEST_F(PlotTrialTest, GlazingPlotsTheThicknessMapCellByCell) {
-  const auto dir = scratch() / "plots";
-  std::filesystem::create_directories(dir);
-  const auto r = heritage("plot trial --db " + db_.string() + " --participant " + code_ + " --task glazing --out-dir " + dir.string());
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  auto db = store::open_study(db_, true);
-  ASSERT_TRUE(db.ok());
-  auto trace = load_trial_trace(*db, code_, "glazing", std::nullopt);
-  ASSERT_TRUE(trace.ok());
+  std::optional<TrialTrace> trace;
+  const auto dir = plot("glazing", trace);
+  ASSERT_TRUE(trace.has_value());
   const auto map = marks(dir / (code_ + "_glazing_t0_glaze_map.svg"));
   EXPECT_EQ(map["axes"], 2);
   EXPECT_EQ(map["cells"], trace->glaze->width * trace->glaze->height);

@@ -11,11 +11,10 @@
 #include "study/export/telemetry_export.hpp"
 #include "study/export/trial_trace.hpp"
 #include "study/logger/telemetry.hpp"
-#include "study/participants/simulate.hpp"
 #include "study/store/audit.hpp"
 #include "study/store/recordings.hpp"
 #include "study/store/study_store.hpp"
-#include "tests/support/fixture.hpp"
+#include "tests/study/simulated_pilot.hpp"
 
 namespace heritage::study {
 namespace {
@@ -33,14 +32,7 @@ class TelemetryExportTest : public testing::HeritageTest {
  protected:
   void SetUp() override {
     db_path_ = scratch() / "s.db";
-    participants::SimulateOptions o;
-    o.protocol_path = testing::source_dir() / "protocols/pilot-small.json";
-    o.db_path = db_path_;
-    o.participants = 2;
-    o.seed = 5;
-    o.jobs = 1;
-    auto r = participants::simulate_study(o, log());
-    ASSERT_TRUE(r.ok()) << r.error().message();
+    ASSERT_NO_FATAL_FAILURE(testing::simulate_pilot(db_path_, 2, 5, log()));
     auto db = store::open_study(db_path_);
     ASSERT_TRUE(db.ok());
     db_.emplace(std::move(*db));

@@ -4,24 +4,10 @@
 // rings both filling and overflowing (drops counted, never allocated).
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
 
 #include "study/logger/logger.hpp"
+#include "tests/support/counting_new.hpp"
 #include "tests/support/fixture.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace heritage::study {
 namespace {
@@ -34,7 +20,7 @@ TEST_F(TelemetryPushAllocationTest, OfferingSamplesAndEventsNeverAllocates) {
   s.trial_id = 7;
   TrialEvent e;
   e.trial_id = 7;
-  const long before = g_allocations.load();
+  const long before = testing::g_allocations.load();
   for (int k = 0; k < 1000; ++k) {
     s.sample.t_s = 1e-3 * k;
     s.sample.position_m = {1e-4 * k, 0, 0};
@@ -43,7 +29,7 @@ TEST_F(TelemetryPushAllocationTest, OfferingSamplesAndEventsNeverAllocates) {
     channels.offer_sample(s);
     if (k % 10 == 0) channels.offer_event(e);
   }
-  const long after = g_allocations.load();
+  const long after = testing::g_allocations.load();
   EXPECT_EQ(after - before, 0);
   EXPECT_EQ(channels.samples_dropped(), 1000u - 256u) << "the ring filled and the rest was counted";
   EXPECT_EQ(channels.events_dropped(), 100u - 64u);
