@@ -451,7 +451,8 @@ TrialOutcome run(const TrialSetup& setup, Controller& controller, double time_li
       s.t_s = t;
       s.position_m = sample.position_m;
       s.velocity_m_per_s = sample.velocity_m_per_s;
-      s.force_N = felt_force_N;
+      s.force_commanded_N = core.last().step_force_N;  // what the step asked for
+      s.force_sent_N = felt_force_N;                   // what reached the stylus (none for a mouse)
       s.buttons = sample.buttons;
       out.telemetry.push_back(s);
     }
