@@ -18,6 +18,8 @@ add_library(heritage_analysis STATIC
   report.cpp
   r_script.cpp
   svg_plot.cpp
+  measure_analysis.cpp
+  rank_tests.cpp
 )
 target_include_directories(heritage_analysis PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(heritage_analysis

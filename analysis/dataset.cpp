@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <numeric>
@@ -288,6 +289,11 @@ common::Result<Dataset> dataset_from_csv(const CsvTable& table, const DatasetSpe
     return common::bad_input(table.file(), std::to_string(table.line(r)) + ":" + std::to_string(*dv_col + 1),
                              "column '" + spec.dv + "' value '" + std::string(cell) + "' is not a number");
   };
+  auto out_of_range = [&](std::uint32_t r, std::string_view cell) {
+    return common::bad_input(table.file(), std::to_string(table.line(r)) + ":" + std::to_string(*dv_col + 1),
+                             "column '" + spec.dv + "' value '" + std::string(cell) +
+                                 "' is outside the range of a double (about 1.8e308)");
+  };
   reserve_bulk(ds.lines, keep.size());
   for (std::uint32_t r : keep) ds.lines.push_back(table.line(r));
   if (spec.input == NumericInput::exact_decimal) {
@@ -297,6 +303,8 @@ common::Result<Dataset> dataset_from_csv(const CsvTable& table, const DatasetSpe
       const std::string_view cell = trim_cell(table.cell(r, *dv_col));
       auto d = parse_decimal(cell);
       if (!d) return not_number(r, cell);
+      if (!std::isfinite(d->to_double()))
+        return out_of_range(r, cell);
       parsed.push_back(*d);
     }
     CentredColumn centred = centre_exactly(std::span<const Decimal>(parsed));
@@ -312,7 +320,15 @@ common::Result<Dataset> dataset_from_csv(const CsvTable& table, const DatasetSpe
       if (!cell.empty() && cell.front() == '+') cell.remove_prefix(1);
       double v = 0.0;
       const auto res = std::from_chars(cell.data(), cell.data() + cell.size(), v);
-      if (res.ec != std::errc() || res.ptr != cell.data() + cell.size() || !std::isfinite(v))
+      if (res.ec == std::errc::result_out_of_range && res.ptr == cell.data() + cell.size()) {
+        // Overflow is bad input; an underflow (1e-400) is a tiny number, as strtod rounds it.
+        v = std::strtod(std::string(cell).c_str(), nullptr);
+        if (!std::isfinite(v)) return out_of_range(keep[i], cell);
+        ds.dv[i] = v;
+        continue;
+      }
+      if (res.ec == std::errc() && !std::isfinite(v)) return out_of_range(keep[i], cell);
+      if (res.ec != std::errc() || res.ptr != cell.data() + cell.size())
         return not_number(keep[i], table.cell(keep[i], *dv_col));
       ds.dv[i] = v;
     }

@@ -26,7 +26,7 @@ std::string PValue::text() const {
   switch (kind) {
     case Kind::underflow: return "< 1e-300 (underflow)";
     case Kind::exact_zero: return "0 (infinite statistic)";
-    case Kind::undefined: return "undefined (0/0)";
+    case Kind::undefined: return "n/a (0/0)";
     case Kind::value: break;
   }
   if (p >= 1e-4) std::snprintf(buf, sizeof buf, "%.4f", p);

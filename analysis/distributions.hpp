@@ -20,7 +20,7 @@ struct PValue {
   double p = 1.0;
   Kind kind = Kind::value;
 
-  // "0.0123", "< 1e-300 (underflow)", "0 (F is infinite)", "undefined".
+  // "0.0123", "< 1e-300 (underflow)", "0 (F is infinite)", "n/a (0/0)".
   std::string text() const;
 };
 

@@ -2,6 +2,8 @@
 // study database, the design its protocol declares), power (noncentral F)
 // and check-summary (reported mean +- SD against reported p). Outputs are
 // written only after the analysis succeeded, so bad input writes nothing.
+#include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -14,12 +16,15 @@
 #include "analysis/consistency.hpp"
 #include "analysis/csv.hpp"
 #include "analysis/dataset.hpp"
+#include "analysis/measure_analysis.hpp"
 #include "analysis/descriptives.hpp"
 #include "analysis/power.hpp"
 #include "analysis/r_script.hpp"
 #include "analysis/report.hpp"
 #include "analysis/svg_plot.hpp"
 #include "study/cli/commands.hpp"
+#include "study/dataset/replication.hpp"
+#include "study/dataset/study_analysis.hpp"
 #include "study/dataset/study_dataset.hpp"
 
 namespace heritage::cli {
@@ -61,78 +66,6 @@ common::Status write_file(const std::string& path, const std::string& text) {
   out.close();
   if (!out) return common::failure(path, "", "write failed");
   return {};
-}
-
-// Everything one analysis of one dv produces.
-struct AnalysisOutput {
-  AnovaTable anova;
-  std::string input;        // exact_decimal | double
-  std::string offset_text;  // the decimal offset removed before rounding (exact input)
-  Descriptives descriptives;
-  std::optional<std::vector<ArmTaskRow>> arm_table;
-  std::optional<std::vector<SimpleEffect>> simple;
-  std::optional<BrownForsythe> levene;
-};
-
-common::Result<AnalysisOutput> analyse(const Dataset& data, const AnovaOptions& options) {
-  auto table = factorial_anova(data, options);
-  if (!table) return table.error();
-  AnalysisOutput out;
-  out.anova = std::move(*table);
-  out.input = data.input == NumericInput::exact_decimal ? "exact_decimal" : "double";
-  out.offset_text = data.dv_offset_text;
-  const CellData cells = cell_data(data);
-  out.descriptives = describe(cells);
-  const bool two_level_arm = !data.between.empty() && data.between[0].levels.size() == 2 &&
-                             (!data.within.empty() || data.between.size() == 2);
-  if (two_level_arm) {
-    auto rows = arm_task_table(data, &out.descriptives);
-    if (rows) out.arm_table = std::move(*rows);
-    auto se = simple_effects(data, &out.descriptives);
-    if (se) out.simple = std::move(*se);
-  }
-  if (cells.values.size() >= 2) {
-    bool all_two = true;
-    for (const auto& v : cells.values) all_two = all_two && v.size() >= 2;
-    if (all_two) out.levene = brown_forsythe(cells.values);
-  }
-  return out;
-}
-
-nlohmann::json to_json(const AnalysisOutput& a) {
-  nlohmann::json j = analysis::to_json(a.anova);
-  j["input"] = {{"numbers", a.input}, {"dv_offset", a.offset_text}};
-  j["descriptives"] = analysis::to_json(a.descriptives);
-  if (a.arm_table) j["arm_task_table"] = analysis::to_json(*a.arm_table);
-  if (a.simple) j["simple_effects"] = analysis::to_json(*a.simple);
-  if (a.levene) {
-    nlohmann::json l{{"F", a.levene->F}, {"df1", a.levene->df1}, {"df2", a.levene->df2}};
-    l["p"] = analysis::to_json(a.levene->p);
-    j["brown_forsythe"] = l;
-  }
-  return j;
-}
-
-void write_output(std::ostream& os, const AnalysisOutput& a, Format format) {
-  if (format == Format::json) {
-    os << to_json(a).dump(2) << '\n';
-    return;
-  }
-  write_anova(os, a.anova, format);
-  if (format == Format::csv) return;  // one table per CSV stream
-  os << '\n';
-  write_descriptives(os, a.descriptives, format);
-  if (a.arm_table && !a.arm_table->empty()) {
-    os << '\n';
-    write_arm_task_table(os, *a.arm_table, a.anova.dv, format);
-  }
-  if (a.simple && !a.simple->empty()) {
-    os << '\n';
-    write_simple_effects(os, *a.simple, format);
-  }
-  if (a.levene && format != Format::latex)
-    os << "\nBrown-Forsythe test of equal variances: F(" << a.levene->df1 << ", " << a.levene->df2
-       << ") = " << a.levene->F << ", p = " << a.levene->p.text() << '\n';
 }
 
 struct AnovaCommandOptions {
@@ -191,60 +124,136 @@ int run_anova_command(Context& ctx, const AnovaCommandOptions& o) {
 }
 
 struct AnalyzeOptions {
-  std::string db, dv, format = "text", svg_dir;
+  std::string db, dv, format = "text", svg_dir, replication;
   int ss_type = 3;
 };
+
+// Opens the study database and reads what the analyses need (one place, so
+// that an integrity check on open goes here).
+common::Result<study::StudyData> open_study_data(const std::string& db) { return study::load_study_data(db); }
+
+std::string fmt_num(double v, const char* f = "%.3g") {
+  if (!std::isfinite(v)) return "n/a";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+void write_comparisons(std::ostream& os, const std::vector<study::OverrideComparison>& cs, Format format) {
+  TextTable t;
+  t.caption = "Comparisons declared by the protocol's condition overrides (rest of the arm vs the sub-arm)";
+  t.header = {"dv", "task", "groups", "n", "mean", "SD", "Welch t", "df", "p", "Hedges g [95% CI]", "Brunner-Munzel W", "p (BM)"};
+  t.numeric = {false, false, false, false, false, false, true, true, true, false, true, true};
+  for (const auto& c : cs)
+    t.rows.push_back({c.dv, c.scope, c.rest.name + " vs " + c.subset.name,
+                      std::to_string(c.rest.summary.n) + " vs " + std::to_string(c.subset.summary.n),
+                      fmt_num(c.rest.summary.mean) + " vs " + fmt_num(c.subset.summary.mean),
+                      fmt_num(c.rest.summary.sd) + " vs " + fmt_num(c.subset.summary.sd), fmt_num(c.welch.t, "%.3f"),
+                      fmt_num(c.welch.df, "%.1f"), c.welch.p.text(),
+                      fmt_num(c.welch.effect.g, "%.2f") + " [" + fmt_num(c.welch.effect.ci_low, "%.2f") + ", " +
+                          fmt_num(c.welch.effect.ci_high, "%.2f") + "]",
+                      fmt_num(c.rank.statistic, "%.3f"), c.rank.p.text()});
+  write_table(os, t, format);
+}
+
+void write_replication(std::ostream& os, const std::vector<study::ReplicationRow>& rows, Format format) {
+  TextTable t;
+  t.caption = "The seed's reported claims and the study (source: emergent = from the engine, device, motor and "
+              "perception model; set:<parameter> = fixed by a response-model parameter, an assumption reproduced)";
+  t.header = {"claim", "measure", "groups", "seed", "seed p", "study", "study test", "p", "holds", "source"};
+  t.numeric = {false, false, false, false, false, false, false, true, false, false};
+  for (const auto& r : rows)
+    t.rows.push_back({r.claim.label, r.claim.measure + " (" + r.claim.task + ")", r.group_1 + " vs " + r.group_2,
+                      fmt_num(r.claim.seed_1) + " vs " + fmt_num(r.claim.seed_2), r.claim.seed_p.empty() ? "-" : r.claim.seed_p,
+                      fmt_num(r.simulated_1) + " vs " + fmt_num(r.simulated_2), r.test.empty() ? "n/a" : r.test, r.p.text(),
+                      r.holds ? (*r.holds ? "yes" : "no") : "n/a", r.claim.source});
+  write_table(os, t, format);
+}
+
+void write_measure(std::ostream& os, const study::MeasureAnalysis& m, Format format) {
+  if (m.not_analysed) {
+    os << m.dv << " (" << (m.scope == "all" ? "all tasks" : "task " + m.scope) << "): not analysed: " << *m.not_analysed
+       << '\n';
+    return;
+  }
+  if (m.scope != "all") os << m.dv << " in task " << m.scope << " (measured in this task only)\n";
+  write_output(os, *m.output, format);
+  if (m.tlx && format != Format::csv) {
+    os << "\n" << m.dv << " on the seed's 0-10 scale (the stored 0-100 / 10):\n";
+    write_descriptives(os, rescaled(m.output->descriptives, 0.1), format);
+  }
+}
 
 int run_analyze_command(Context& ctx, const AnalyzeOptions& o) {
   auto format = format_of(o.format);
   if (!format) return ctx.fail(format.error());
   auto type = ss_type_of(o.ss_type);
   if (!type) return ctx.fail(type.error());
-  auto data = study::load_study_data(o.db);
+  std::optional<std::vector<study::ReplicationClaim>> claims;
+  if (!o.replication.empty()) {
+    std::ifstream in(o.replication);
+    if (!in) return ctx.fail(common::bad_input(o.replication, "", "cannot open the file"));
+    const nlohmann::json doc = nlohmann::json::parse(in, nullptr, false);
+    if (doc.is_discarded()) return ctx.fail(common::bad_input(o.replication, "", "not valid JSON"));
+    auto c = study::read_claims(doc, o.replication);
+    if (!c) return ctx.fail(c.error());
+    claims = std::move(*c);
+  }
+  auto data = open_study_data(o.db);
   if (!data) return ctx.fail(data.error());
   if (data->rows.empty())
     return ctx.fail(common::failure(o.db, "trial_metric",
                                     "the study has no completed trials with metrics yet: nothing to analyse"));
   if (data->corrected_values > 0)
     ctx.err << o.db << ": " << data->corrected_values
-            << " trial metric value(s) taken from corrections (heritage study correct); originals stay stored\n";
-  std::vector<std::string> metrics = data->metrics;
-  if (!o.dv.empty()) metrics = {o.dv};
-  std::vector<std::pair<std::string, AnalysisOutput>> outputs;
-  for (const auto& m : metrics) {
-    auto ds = study::study_dataset(*data, m);
-    if (!ds) return ctx.fail(ds.error());
-    auto a = analyse(*ds, AnovaOptions{*type, {}});
-    if (!a) return ctx.fail(a.error());
-    outputs.emplace_back(m, std::move(*a));
-  }
+            << " stored value(s) taken from corrections (heritage study correct); originals stay stored\n";
+  auto result = study::analyse_study(*data, *type, o.dv.empty() ? std::nullopt : std::optional<std::string>(o.dv));
+  if (!result) return ctx.fail(result.error());
+  std::vector<study::ReplicationRow> replication;
+  if (claims) replication = study::replicate(*data, *claims);
+
+  std::vector<std::pair<std::string, std::string>> svgs;  // path, text
   if (!o.svg_dir.empty())
-    for (const auto& [m, a] : outputs) {
-      if (a.descriptives.factors.size() != 2) continue;
+    for (const auto& m : result->analyses) {
+      if (!m.output || m.output->descriptives.factors.size() != 2) continue;
+      const Descriptives d = m.tlx ? rescaled(m.output->descriptives, 0.1) : m.output->descriptives;
       std::ostringstream svg;
-      auto st = write_interaction_svg(svg, a.descriptives, PlotSpec{m + ": " + a.descriptives.factors[0] + " x " +
-                                                                       a.descriptives.factors[1], m});
+      const std::string y = m.tlx ? m.dv + " (0-10)" : m.unit.empty() ? m.dv : m.dv + " [" + m.unit + "]";
+      auto st = write_interaction_svg(svg, d, PlotSpec{m.dv + ": " + d.factors[0] + " x " + d.factors[1], y});
       if (!st) return ctx.fail(st.error());
-      if (auto w = write_file(o.svg_dir + "/" + m + ".svg", svg.str()); !w) return ctx.fail(w.error());
+      svgs.emplace_back(o.svg_dir + "/" + m.dv + ".svg", svg.str());
     }
+  for (const auto& [path, text] : svgs)
+    if (auto w = write_file(path, text); !w) return ctx.fail(w.error());
+
   if (*format == Format::json) {
-    if (!o.dv.empty()) {
-      nlohmann::json j = to_json(outputs[0].second);
-      j["db"] = o.db;
-      j["corrected_values"] = data->corrected_values;
-      ctx.out << j.dump(2) << '\n';
-    } else {
-      nlohmann::json arr = nlohmann::json::array();
-      for (const auto& [m, a] : outputs) arr.push_back(to_json(a));
-      ctx.out << nlohmann::json{{"db", o.db}, {"protocol_id", data->design.protocol_id},
-                                 {"corrected_values", data->corrected_values}, {"analyses", arr}}.dump(2)
-              << '\n';
+    nlohmann::json analyses = nlohmann::json::array(), comparisons = nlohmann::json::array();
+    for (const auto& m : result->analyses) analyses.push_back(study::to_json(m));
+    for (const auto& c : result->comparisons) comparisons.push_back(study::to_json(c));
+    nlohmann::json j{{"db", o.db},
+                     {"protocol_id", data->design.protocol_id},
+                     {"corrected_values", data->corrected_values},
+                     {"analyses", analyses},
+                     {"comparisons", comparisons}};
+    if (claims) {
+      nlohmann::json rows = nlohmann::json::array();
+      for (const auto& r : replication) rows.push_back(study::to_json(r));
+      j["replication"] = rows;
     }
+    ctx.out << j.dump(2) << '\n';
     return 0;
   }
-  for (size_t i = 0; i < outputs.size(); ++i) {
+  for (size_t i = 0; i < result->analyses.size(); ++i) {
     if (i) ctx.out << '\n';
-    write_output(ctx.out, outputs[i].second, *format);
+    write_measure(ctx.out, result->analyses[i], *format);
+  }
+  if (!result->comparisons.empty() && *format != Format::csv) {
+    ctx.out << '\n';
+    write_comparisons(ctx.out, result->comparisons, *format);
+  }
+  if (claims && *format != Format::csv) {
+    ctx.out << '\n';
+    write_replication(ctx.out, replication, *format);
   }
   return 0;
 }
@@ -355,10 +364,12 @@ void add_analysis_commands(CLI::App& app, Context& ctx) {
   auto analyze_opts = std::make_shared<AnalyzeOptions>();
   CLI::App* analyze = app.add_subcommand("analyze", "analyse a study database with the design its protocol declares");
   analyze->add_option("--db", analyze_opts->db, "study database")->required();
-  analyze->add_option("--dv", analyze_opts->dv, "metric to analyse (default: every metric)");
+  analyze->add_option("--dv", analyze_opts->dv, "measure to analyse, as the export names its column (default: every measure)");
   analyze->add_option("--format", analyze_opts->format, "text, json, csv, markdown or latex");
   analyze->add_option("--ss-type", analyze_opts->ss_type, "sums of squares type: 1, 2 or 3 (default 3)");
-  analyze->add_option("--svg-dir", analyze_opts->svg_dir, "also write one interaction plot per metric into this folder");
+  analyze->add_option("--svg-dir", analyze_opts->svg_dir, "also write one interaction plot per mixed analysis into this folder");
+  analyze->add_option("--replication", analyze_opts->replication,
+                      "the seed's reported claims (protocols/reported/paper-replication.json): print them beside the study");
   analyze->callback([&ctx, analyze_opts] { run_analyze_command(ctx, *analyze_opts); });
 
   auto power_opts = std::make_shared<PowerOptions>();

@@ -3,10 +3,13 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <map>
 #include <set>
 
 #include "study/store/effective_values.hpp"
+#include "study/store/participants.hpp"
 #include "study/store/protocol_snapshot.hpp"
+#include "study/store/questionnaires.hpp"
 #include "study/store/study_store.hpp"
 #include "study/store/trial_metrics.hpp"
 
@@ -28,7 +31,54 @@ common::Result<StudyDesign> design_of(store::Database& db) {
   d.between_levels = snapshot->between[0].second;
   d.within = snapshot->within_factor;
   d.within_levels = snapshot->within_levels;
+  for (const auto& t : snapshot->tasks) d.tasks.emplace_back(t.id, t.within_level);
+  for (const auto& o : snapshot->overrides) d.overrides.push_back({o.name, o.shader, o.tasks});
   return d;
+}
+
+common::Result<std::string> between_level_of(const std::string& file, const std::string& code, const std::string& arm_json,
+                                             const std::string& factor) {
+  const nlohmann::json arm = nlohmann::json::parse(arm_json, nullptr, false);
+  if (arm.is_discarded() || !arm.is_object() || !arm.contains(factor) || !arm[factor].is_string())
+    return common::bad_input(file, "allocation.arm",
+                             "participant " + code + ": arm " + arm_json + " has no string '" + factor + "'");
+  return arm[factor].get<std::string>();
+}
+
+// One row per participant x task x questionnaire score, after the trial rows.
+common::Status add_questionnaire_rows(store::Database& db, const store::EffectiveValues& effective, StudyData& out,
+                                      std::set<std::string>& measures) {
+  auto enrolled = store::enrolled_participants(db);
+  HERITAGE_TRY(enrolled);
+  std::map<std::string, std::string> level_of_task(out.design.tasks.begin(), out.design.tasks.end());
+  for (const auto& p : *enrolled) {
+    auto items = store::questionnaire_items(db, p.session_id);
+    HERITAGE_TRY(items);
+    if (items->empty()) continue;
+    auto level = between_level_of(out.db_file, p.participant.code, p.allocation.arm_json, out.design.between);
+    HERITAGE_TRY(level);
+    for (const auto& item : *items) {
+      const auto name = questionnaire_measure(item.instrument, item.item);
+      if (!name) continue;
+      auto value = effective.questionnaire_item(p.participant.code, item.task, item.instrument, item.item, item.value);
+      HERITAGE_TRY(value);
+      StudyRow r;
+      r.participant = p.participant.code;
+      r.between_level = *level;
+      const auto it = level_of_task.find(item.task);
+      r.within_level = it == level_of_task.end() ? item.task : it->second;
+      r.task = item.task;
+      r.sub_arm = p.allocation.sub_arm;
+      r.metric = *name;
+      r.unit = item.instrument == "nasa_tlx" ? "0-100" : "1-7";
+      r.value = value->value;
+      r.corrected_trials = value->corrected ? 1 : 0;
+      if (value->corrected) ++out.corrected_values;
+      measures.insert(r.metric);
+      out.rows.push_back(std::move(r));
+    }
+  }
+  return {};
 }
 
 }  // namespace
@@ -50,6 +100,12 @@ common::Result<StudyData> load_study_data(const std::filesystem::path& path) {
   // within level and metric, so each group's replicates are adjacent.
   auto rows = store::counted_trial_metrics(*db);
   HERITAGE_TRY(rows);
+  std::map<std::string, std::optional<std::string>> sub_arms;
+  if (!out.design.overrides.empty()) {
+    auto enrolled = store::enrolled_participants(*db);
+    HERITAGE_TRY(enrolled);
+    for (const auto& p : *enrolled) sub_arms[p.participant.code] = p.allocation.sub_arm;
+  }
   std::set<std::string> metrics;
   double sum = 0.0;
   int count = 0;
@@ -69,13 +125,12 @@ common::Result<StudyData> load_study_data(const std::filesystem::path& path) {
       close_group();
       StudyRow r;
       r.participant = row.code;
-      const nlohmann::json arm = nlohmann::json::parse(row.arm_json, nullptr, false);
-      if (arm.is_discarded() || !arm.is_object() || !arm.contains(out.design.between) ||
-          !arm[out.design.between].is_string())
-        return common::bad_input(file, "allocation.arm",
-                                 "participant " + r.participant + ": arm " + row.arm_json + " has no string '" +
-                                     out.design.between + "'");
-      r.between_level = arm[out.design.between].get<std::string>();
+      auto level = between_level_of(file, row.code, row.arm_json, out.design.between);
+      HERITAGE_TRY(level);
+      r.between_level = std::move(*level);
+      const auto sub = sub_arms.find(row.code);
+      if (sub != sub_arms.end()) r.sub_arm = sub->second;
+      r.task = row.task;
       r.within_level = row.within_level;
       r.metric = row.metric.name;
       r.unit = row.metric.unit;
@@ -87,9 +142,20 @@ common::Result<StudyData> load_study_data(const std::filesystem::path& path) {
     if (value->corrected) ++out.rows.back().corrected_trials;
   }
   close_group();
+  HERITAGE_TRY(add_questionnaire_rows(*db, *effective, out, metrics));
   out.metrics.assign(metrics.begin(), metrics.end());
   return out;
 }
+
+std::optional<std::string> questionnaire_measure(const std::string& instrument, const std::string& item) {
+  if (instrument == "realism_likert7") return item == "realism" ? std::optional<std::string>("realism") : std::nullopt;
+  if (instrument != "nasa_tlx" || item.rfind("weight_", 0) == 0) return std::nullopt;
+  if (item == "raw_0_100") return "tlx_raw";
+  if (item == "weighted_0_100") return "tlx_weighted";
+  return "tlx_" + item;
+}
+
+bool is_tlx_measure(const std::string& measure) { return measure.rfind("tlx_", 0) == 0; }
 
 namespace {
 
@@ -117,13 +183,17 @@ common::Result<Dataset> study_dataset(const StudyData& data, const std::string& 
     for (const auto& m : data.metrics) known += (known.empty() ? "" : ", ") + m;
     return common::bad_input(data.db_file, "--dv", "no metric named '" + metric + "' (the database has: " + known + ")");
   }
+  return scoped_dataset(data, DatasetScope{metric, std::nullopt, data.design.within.has_value()});
+}
+
+Dataset scoped_dataset(const StudyData& data, const DatasetScope& scope) {
   std::vector<std::string> subj, between, within;
   Dataset ds;
   ds.source = data.db_file;
-  ds.dv_name = metric;
+  ds.dv_name = scope.metric;
   ds.input = analysis::NumericInput::plain_double;
   for (const auto& r : data.rows) {
-    if (r.metric != metric) continue;
+    if (r.metric != scope.metric || (scope.task && r.task != *scope.task)) continue;
     subj.push_back(r.participant);
     between.push_back(r.between_level);
     within.push_back(r.within_level);
@@ -133,7 +203,7 @@ common::Result<Dataset> study_dataset(const StudyData& data, const std::string& 
   ds.subject = analysis::make_subject_ids("participant", subj);
   ds.between.push_back(analysis::make_factor(data.design.between, between));
   order_levels(ds.between.back(), data.design.between_levels);
-  if (data.design.within) {
+  if (scope.with_within && data.design.within) {
     ds.within.push_back(analysis::make_factor(*data.design.within, within));
     order_levels(ds.within.back(), data.design.within_levels);
   }
