@@ -66,6 +66,8 @@ struct ExportArgs {
   std::string db;
   std::string format;
   std::string out;
+  std::string r_script;  // written only when named (csv only)
+  bool force = false;    // replace existing files
 };
 
 int run_init(const InitArgs& args, Context& ctx) {
@@ -282,29 +284,41 @@ int run_verify(const DbArgs& args, Context& ctx) {
 int run_export(const ExportArgs& args, Context& ctx) {
   auto format = study::parse_export_format(args.format);
   if (!format.ok()) return ctx.fail(format.error());
+  // Everything named is checked before anything is written.
+  if (!args.r_script.empty()) {
+#ifndef HERITAGE_HAVE_ANALYSIS
+    return ctx.fail(common::bad_input("--r-script", "", "this build has no analysis module"));
+#endif
+    if (*format != study::ExportFormat::csv)
+      return ctx.fail(common::bad_input("--r-script", "", "an R script reads the long CSV: use it with --format csv"));
+    std::error_code ec;
+    if (!args.force && std::filesystem::exists(args.r_script, ec))
+      return ctx.fail(common::bad_input(args.r_script, "--r-script", "the file exists; pass --force to replace it"));
+  }
   auto db = study::store::open_study(args.db);
   if (!db.ok()) return ctx.fail(db.error());
-  auto bytes = study::export_study(*db, *format, args.out, common::system_utc_now(), "cli");
+  auto bytes = study::export_study(*db, *format, args.out, common::system_utc_now(), "cli", args.force);
   if (!bytes.ok()) return ctx.fail(bytes.error());
   ctx.out << "wrote " << args.out << " (" << study::to_string(*format) << ", " << bytes->size() << " bytes)\n";
 #ifdef HERITAGE_HAVE_ANALYSIS
-  if (*format == study::ExportFormat::csv) {
+  if (!args.r_script.empty()) {
     auto data = study::load_export_data(*db);
     if (!data.ok()) return ctx.fail(data.error());
     analysis::RScriptSpec spec;
-    const std::filesystem::path out(args.out);
-    spec.csv_path = out.filename().string();
+    const std::filesystem::path script(args.r_script);
+    const auto folder = std::filesystem::absolute(script).parent_path();
+    spec.csv_path = std::filesystem::absolute(args.out).lexically_relative(folder).generic_string();
     spec.dv = data->metric_units.count("tct_s") || data->metric_units.empty() ? "tct_s" : data->metric_units.begin()->first;
     spec.subject = "participant";
     for (const auto& [factor, levels] : data->between) spec.between.push_back(factor);
     spec.within = {data->within_factor};
     spec.filter_column = "analysable";
     spec.filter_value = "1";
-    const auto script = (out.has_parent_path() ? out.parent_path() : std::filesystem::path(".")) / "analysis.R";
-    std::ofstream f(script);
+    std::ofstream f(script, std::ios::binary | std::ios::trunc);
     analysis::write_r_script(f, spec);
-    if (!f) return ctx.fail(common::failure(script.string(), "", "cannot write the R script"));
-    ctx.out << "wrote " << script.string() << " (R cross-check of the " << spec.dv << " ANOVA)\n";
+    f.close();
+    if (!f) return ctx.fail(common::failure(args.r_script, "", "cannot write the R script"));
+    ctx.out << "wrote " << args.r_script << " (R cross-check of the " << spec.dv << " ANOVA)\n";
   }
 #endif
   return 0;
@@ -368,7 +382,10 @@ void add_study_commands(CLI::App& app, Context& ctx) {
   auto* exp = study->add_subcommand("export", "Export the study data (csv, csv-wide, json, sav)");
   exp->add_option("--db", export_args->db, "Study database")->required();
   exp->add_option("--format", export_args->format, "csv | csv-wide | json | sav")->required();
-  exp->add_option("--out", export_args->out, "Output file (replaced atomically)")->required();
+  exp->add_option("--out", export_args->out, "Output file (written atomically; an existing file needs --force)")->required();
+  exp->add_option("--r-script", export_args->r_script,
+                  "also write an R (afex/car) script reproducing the tct_s ANOVA from the CSV (--format csv)");
+  exp->add_flag("--force", export_args->force, "replace existing output files");
   exp->callback([export_args, &ctx] { run_export(*export_args, ctx); });
 }
 

@@ -489,7 +489,7 @@ std::string to_json(const ExportData& d) {
 }
 
 common::Result<std::string> export_study(Database& db, ExportFormat format, const std::filesystem::path& out,
-                                         const std::string& at_utc, const std::string& actor) {
+                                         const std::string& at_utc, const std::string& actor, bool replace) {
   auto data = load_export_data(db);
   HERITAGE_TRY(data);
   std::string bytes;
@@ -514,6 +514,8 @@ common::Result<std::string> export_study(Database& db, ExportFormat format, cons
   }
   const std::string file = out.string();
   std::error_code ec;
+  if (!replace && std::filesystem::exists(out, ec))
+    return common::bad_input(file, "--out", "the file exists; pass --force to replace it");
   const auto parent = out.has_parent_path() ? out.parent_path() : std::filesystem::path(".");
   if (!std::filesystem::is_directory(parent, ec)) return common::bad_input("--out", "", "folder '" + parent.string() + "' does not exist");
   const auto tmp = parent / ("." + out.filename().string() + ".writing-" + std::to_string(::getpid()));

@@ -113,8 +113,9 @@ std::string to_json(const ExportData& data);
 common::Result<std::string> to_sav(const ExportTable& table, const std::string& file_label);
 
 // Renders `format` and writes it to `out` atomically (temporary file, then
-// rename), then appends the audit row. Returns the bytes written.
+// rename), then appends the audit row. Returns the bytes written. An
+// existing `out` is bad input (nothing written) unless `replace` (--force).
 common::Result<std::string> export_study(store::Database& db, ExportFormat format, const std::filesystem::path& out,
-                                         const std::string& at_utc, const std::string& actor);
+                                         const std::string& at_utc, const std::string& actor, bool replace = false);
 
 }  // namespace heritage::study

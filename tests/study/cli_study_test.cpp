@@ -73,7 +73,7 @@ TEST_F(CliStudyTest, EnrollStatusWithdrawVerifyExport) {
     EXPECT_EQ(e.exit_code, 0) << e.output;
     EXPECT_TRUE(std::filesystem::exists(out)) << f;
   }
-  EXPECT_TRUE(std::filesystem::exists(scratch() / "analysis.R"));
+  EXPECT_FALSE(std::filesystem::exists(scratch() / "analysis.R"));  // written only with --r-script
   auto bad = run("study export --db " + db_ + " --format xlsx --out " + (scratch() / "x").string());
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.output.find("--format"), std::string::npos);

@@ -166,7 +166,11 @@ TEST_F(AnalyzeCliTest, AnalyzeRunsTheProtocolDesign) {
   const auto db = make_db(5, true);
   auto r = testing::run_command(testing::heritage_bin().string() + " analyze --db " + db.string() + " --dv tct_s --format json");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const auto j = nlohmann::json::parse(r.output);
+  const auto all_json = nlohmann::json::parse(r.output);
+  ASSERT_EQ(all_json["analyses"].size(), 1u);
+  const auto& j = all_json["analyses"][0];
+  EXPECT_EQ(j["dv"], "tct_s");
+  EXPECT_EQ(j["scope"], "all");
   EXPECT_EQ(j["design"], "mixed");
   EXPECT_EQ(j["effects"][0]["effect"], "mode");
   EXPECT_EQ(j["effects"][1]["effect"], "material");
