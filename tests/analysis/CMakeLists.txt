@@ -14,4 +14,5 @@ heritage_add_test_suite(heritage_analysis_tests
     report_test.cpp
     cli_test.cpp
     r_crosscheck_test.cpp
+    rank_tests_test.cpp
   LIBS heritage_analysis)

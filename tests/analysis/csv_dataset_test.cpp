@@ -127,3 +127,32 @@ TEST_F(CsvTest, SubjectIdsAreCodedByFirstAppearanceWhateverTheirForm) {
 
 }  // namespace
 }  // namespace heritage::analysis
+
+namespace heritage::analysis {
+namespace {
+
+class CsvRangeTest : public testing::HeritageTest {};
+
+TEST_F(CsvRangeTest, ValueBeyondTheDoubleRangeIsBadInputNamingLineAndColumn) {
+  for (NumericInput input : {NumericInput::exact_decimal, NumericInput::plain_double})
+    for (const char* value : {"1e400", "-1e400"}) {
+      auto t = parse_csv(std::string("s,g,y\n1,a,1\n2,b,2\n3,a,") + value + "\n", "f.csv");
+      ASSERT_TRUE(t.ok());
+      auto ds = dataset_from_csv(*t, DatasetSpec{"y", "s", {"g"}, {}, input});
+      ASSERT_FALSE(ds.ok()) << value;
+      EXPECT_EQ(ds.error().exit_code(), 2);
+      EXPECT_EQ(ds.error().message().rfind("f.csv:4:3:", 0), 0u) << ds.error().message();
+      EXPECT_NE(ds.error().message().find("outside the range of a double"), std::string::npos);
+    }
+}
+
+TEST_F(CsvRangeTest, AnUnderflowingValueIsATinyNumber) {
+  auto t = parse_csv("s,g,y\n1,a,1\n2,b,1e-400\n", "f.csv");
+  ASSERT_TRUE(t.ok());
+  auto ds = dataset_from_csv(*t, DatasetSpec{"y", "s", {"g"}, {}, NumericInput::plain_double});
+  ASSERT_TRUE(ds.ok()) << ds.error().message();
+  EXPECT_EQ(ds->dv[1], 0.0);
+}
+
+}  // namespace
+}  // namespace heritage::analysis
