@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Validates every shipped protocol and scene against its JSON Schema.
+"""Validates every shipped protocol, scene and reported-summaries file against its JSON Schema.
 
 Run with Debian's python3 (python3-jsonschema). Usage:
   validate_schemas.py REPO_ROOT
@@ -56,6 +56,13 @@ def main():
     scene_schema = root / "data_schema/scene.schema.json"
     if scene_schema.exists():
         check_dir(validator(scene_schema), (root / "protocols/scenes").glob("*.json"), "scene")
+    reported_v = validator(root / "data_schema/reported-summaries.schema.json")
+    check_dir(reported_v, (root / "protocols/reported").glob("*.json"), "reported-summaries")
+    bad = load(root / "protocols/reported/paper-replication.json")
+    bad["replication_claims"][0]["source"] = "calibrated"
+    if reported_v.is_valid(bad):
+        print("reported-summaries schema accepted a source that is neither emergent nor set:<parameter>")
+        sys.exit(1)
     print("schemas ok")
 
 

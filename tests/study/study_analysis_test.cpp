@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 
 #include "analysis/descriptives.hpp"
@@ -201,8 +202,9 @@ TEST_F(SimulatedStudyTest, JsonContractAndUnknownMeasure) {
     for (const char* k : {"dv", "scope", "design", "effects"}) EXPECT_TRUE(a.contains(k)) << k;
     for (const auto& e : a["effects"])
       for (const char* k : {"effect", "df1", "df2", "ss", "ms", "F", "p", "partial_eta_sq", "ges"}) EXPECT_TRUE(e.contains(k)) << k;
-    if (a["design"] == "between" && a["analysed"] == true)
+    if (a["design"] == "between" && a["analysed"] == true) {
       for (const char* k : {"t", "df", "p", "hedges_g"}) EXPECT_TRUE(a["welch"].contains(k)) << a["dv"];
+    }
   }
   for (const auto& c : j["comparisons"])
     for (const char* k : {"dv", "scope", "groups", "welch", "rank_test"}) EXPECT_TRUE(c.contains(k)) << k;
@@ -211,7 +213,8 @@ TEST_F(SimulatedStudyTest, JsonContractAndUnknownMeasure) {
   for (const auto& n : names) {
     auto one = testing::run_command(heritage("analyze --db " + db().string() + " --format json --dv " + n));
     ASSERT_EQ(one.exit_code, 0) << n << ": " << one.output;
-    for (const auto& a : nlohmann::json::parse(one.output)["analyses"]) EXPECT_EQ(a["dv"], n);
+    const auto parsed = nlohmann::json::parse(one.output);
+    for (const auto& a : parsed["analyses"]) EXPECT_EQ(a["dv"], n);
   }
   auto bad = testing::run_command(heritage("analyze --db " + db().string() + " --dv tlx_nonsense"));
   EXPECT_EQ(bad.exit_code, 2);
