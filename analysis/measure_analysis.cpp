@@ -4,23 +4,6 @@
 
 namespace heritage::analysis {
 
-namespace {
-
-nlohmann::json num(double v) {
-  if (std::isnan(v)) return nullptr;
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  return v;
-}
-
-std::string text(double v, const char* f) {
-  if (std::isnan(v)) return "n/a";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
-
-}  // namespace
 
 common::Result<AnalysisOutput> analyse(const Dataset& data, const AnovaOptions& options) {
   auto table = factorial_anova(data, options);
@@ -61,12 +44,12 @@ Descriptives rescaled(Descriptives d, double scale) {
 nlohmann::json to_json(const TwoGroupTest& w) {
   nlohmann::json j{{"factor", w.factor},
                    {"groups", {w.level_1, w.level_2}},
-                   {"mean_difference", num(w.test.mean_difference)},
-                   {"t", num(w.test.t)},
-                   {"df", num(w.test.df)},
+                   {"mean_difference", json_number(w.test.mean_difference)},
+                   {"t", json_number(w.test.t)},
+                   {"df", json_number(w.test.df)},
                    {"p", to_json(w.test.p)},
-                   {"hedges_g", num(w.test.effect.g)},
-                   {"hedges_g_ci95", {num(w.test.effect.ci_low), num(w.test.effect.ci_high)}}};
+                   {"hedges_g", json_number(w.test.effect.g)},
+                   {"hedges_g_ci95", {json_number(w.test.effect.ci_low), json_number(w.test.effect.ci_high)}}};
   return j;
 }
 
@@ -77,7 +60,7 @@ nlohmann::json to_json(const AnalysisOutput& a) {
   if (a.arm_table) j["arm_task_table"] = analysis::to_json(*a.arm_table);
   if (a.simple) j["simple_effects"] = analysis::to_json(*a.simple);
   if (a.levene) {
-    nlohmann::json l{{"F", num(a.levene->F)}, {"df1", num(a.levene->df1)}, {"df2", num(a.levene->df2)}};
+    nlohmann::json l{{"F", json_number(a.levene->F)}, {"df1", json_number(a.levene->df1)}, {"df2", json_number(a.levene->df2)}};
     l["p"] = analysis::to_json(a.levene->p);
     j["brown_forsythe"] = l;
   }
@@ -105,13 +88,13 @@ void write_output(std::ostream& os, const AnalysisOutput& a, Format format) {
   if (a.welch) {
     const TTest& t = a.welch->test;
     os << "\nWelch t-test " << a.welch->factor << ": " << a.welch->level_1 << " - " << a.welch->level_2 << " = "
-       << text(t.mean_difference, "%.4g") << ", t(" << text(t.df, "%.1f") << ") = " << text(t.t, "%.3f")
-       << ", p = " << t.p.text() << ", Hedges' g = " << text(t.effect.g, "%.3f") << " [" << text(t.effect.ci_low, "%.3f")
-       << ", " << text(t.effect.ci_high, "%.3f") << "]\n";
+       << number_text(t.mean_difference, "%.4g") << ", t(" << number_text(t.df, "%.1f") << ") = " << number_text(t.t, "%.3f")
+       << ", p = " << t.p.text() << ", Hedges' g = " << number_text(t.effect.g, "%.3f") << " [" << number_text(t.effect.ci_low, "%.3f")
+       << ", " << number_text(t.effect.ci_high, "%.3f") << "]\n";
   }
   if (a.levene && format != Format::latex)
-    os << "\nBrown-Forsythe test of equal variances: F(" << text(a.levene->df1, "%g") << ", "
-       << text(a.levene->df2, "%g") << ") = " << text(a.levene->F, "%.4g") << ", p = " << a.levene->p.text() << '\n';
+    os << "\nBrown-Forsythe test of equal variances: F(" << number_text(a.levene->df1, "%g") << ", "
+       << number_text(a.levene->df2, "%g") << ") = " << number_text(a.levene->F, "%.4g") << ", p = " << a.levene->p.text() << '\n';
 }
 
 }  // namespace heritage::analysis

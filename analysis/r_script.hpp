@@ -1,7 +1,7 @@
 // Writes an R script that reproduces a Heritage ANOVA from the exported CSV
 // with afex (aov_ez, sum-to-zero contrasts) and car::Anova, so an analyst can
-// cross-check our numbers. `heritage study export` puts it beside the CSV as
-// analysis.R. The script is text; nothing here runs R.
+// cross-check our numbers. `heritage study export --r-script PATH` writes one for
+// the exported CSV. The script is text; nothing here runs R.
 #pragma once
 
 #include <optional>

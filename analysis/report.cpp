@@ -110,6 +110,9 @@ std::string apa_sentence(const Effect& e, bool corrected) {
   return s;
 }
 
+json json_number(double v) { return num(v); }
+std::string number_text(double v, const char* format) { return fmt(v, format); }
+
 json to_json(const PValue& p) { return p.kind == PValue::Kind::undefined ? json(nullptr) : json(p.p); }
 
 namespace {

@@ -25,6 +25,10 @@ std::optional<Format> parse_format(std::string_view name);
 std::string apa_sentence(const Effect& effect, bool corrected = false);
 
 nlohmann::json to_json(const PValue& p);
+// A number for JSON: NaN -> null, +-infinity -> "inf" / "-inf".
+nlohmann::json json_number(double v);
+// printf-formats v; "n/a" for NaN, "inf" / "-inf" for infinities.
+std::string number_text(double v, const char* format);
 nlohmann::json to_json(const AnovaTable& table);
 nlohmann::json to_json(const Descriptives& d);
 nlohmann::json to_json(const std::vector<SimpleEffect>& effects);

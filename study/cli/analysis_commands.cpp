@@ -132,12 +132,7 @@ struct AnalyzeOptions {
 // that an integrity check on open goes here).
 common::Result<study::StudyData> open_study_data(const std::string& db) { return study::load_study_data(db); }
 
-std::string fmt_num(double v, const char* f = "%.3g") {
-  if (!std::isfinite(v)) return "n/a";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
+std::string fmt_num(double v, const char* f = "%.3g") { return number_text(v, f); }
 
 void write_comparisons(std::ostream& os, const std::vector<study::OverrideComparison>& cs, Format format) {
   TextTable t;

@@ -14,14 +14,8 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-
-std::string fmt(double v, const char* f) {
-  if (!std::isfinite(v)) return "n/a";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
+using analysis::json_number;
+std::string fmt(double v, const char* f) { return analysis::number_text(v, f); }
 
 }  // namespace
 
@@ -129,9 +123,9 @@ nlohmann::json to_json(const ReplicationRow& r) {
                    {"task", r.claim.task},
                    {"label", r.claim.label},
                    {"groups", {r.group_1, r.group_2}},
-                   {"reported", {num(r.claim.seed_1), num(r.claim.seed_2)}},
+                   {"reported", {json_number(r.claim.seed_1), json_number(r.claim.seed_2)}},
                    {"reported_p", r.claim.seed_p},
-                   {"simulated", {num(r.simulated_1), num(r.simulated_2)}},
+                   {"simulated", {json_number(r.simulated_1), json_number(r.simulated_2)}},
                    {"test", r.test},
                    {"p", analysis::to_json(r.p)},
                    {"holds", r.holds ? nlohmann::json(*r.holds) : nlohmann::json(nullptr)},

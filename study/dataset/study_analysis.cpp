@@ -1,5 +1,7 @@
 #include "study/dataset/study_analysis.hpp"
 
+#include "analysis/report.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -12,17 +14,7 @@ namespace {
 using analysis::AnalysisOutput;
 using analysis::Dataset;
 
-nlohmann::json num(double v) {
-  if (std::isnan(v)) return nullptr;
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  return v;
-}
-
-std::string text(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
+using analysis::json_number;
 
 // Why a dataset cannot be analysed, or nullopt when it can be.
 std::optional<std::string> unanalysable(const Dataset& ds) {
@@ -40,7 +32,7 @@ std::optional<std::string> unanalysable(const Dataset& ds) {
     if (subjects[l].size() == 1)
       return "too few subjects: " + between.name + " = " + between.levels[l] + " has 1 participant (2 needed)";
   const auto [lo, hi] = std::minmax_element(ds.dv.begin(), ds.dv.end());
-  if (*lo == *hi) return "no variance: every value is " + text(*hi + ds.dv_offset);
+  if (*lo == *hi) return "no variance: every value is " + analysis::number_text(*hi + ds.dv_offset, "%g");
   return std::nullopt;
 }
 
@@ -196,8 +188,8 @@ nlohmann::json to_json(const MeasureAnalysis& a) {
 
 nlohmann::json to_json(const OverrideComparison& c) {
   auto group = [](const GroupValues& g) {
-    return nlohmann::json{{"name", g.name}, {"n", g.summary.n}, {"mean", num(g.summary.mean)}, {"sd", num(g.summary.sd)},
-                          {"median", num(g.summary.median)}};
+    return nlohmann::json{{"name", g.name}, {"n", g.summary.n}, {"mean", json_number(g.summary.mean)}, {"sd", json_number(g.summary.sd)},
+                          {"median", json_number(g.summary.median)}};
   };
   return nlohmann::json{
       {"dv", c.dv},
@@ -205,17 +197,17 @@ nlohmann::json to_json(const OverrideComparison& c) {
       {"override", c.override_name},
       {"groups", {group(c.rest), group(c.subset)}},
       {"welch",
-       {{"mean_difference", num(c.welch.mean_difference)},
-        {"t", num(c.welch.t)},
-        {"df", num(c.welch.df)},
+       {{"mean_difference", json_number(c.welch.mean_difference)},
+        {"t", json_number(c.welch.t)},
+        {"df", json_number(c.welch.df)},
         {"p", analysis::to_json(c.welch.p)},
-        {"hedges_g", num(c.welch.effect.g)},
-        {"hedges_g_ci95", {num(c.welch.effect.ci_low), num(c.welch.effect.ci_high)}}}},
+        {"hedges_g", json_number(c.welch.effect.g)},
+        {"hedges_g_ci95", {json_number(c.welch.effect.ci_low), json_number(c.welch.effect.ci_high)}}}},
       {"rank_test",
        {{"name", c.rank.name},
-        {"statistic", num(c.rank.statistic)},
-        {"df", num(c.rank.df)},
-        {"estimate", num(c.rank.estimate)},
+        {"statistic", json_number(c.rank.statistic)},
+        {"df", json_number(c.rank.df)},
+        {"estimate", json_number(c.rank.estimate)},
         {"p", analysis::to_json(c.rank.p)}}}};
 }
 
