@@ -45,7 +45,10 @@ section() {  # title, dv...
     echo "### $dv"
     echo
     "$heritage" analyze --db out/demo.db --dv "$dv" --format markdown
-    [[ -f "out/$dv.svg" ]] && { echo; echo "![$dv interaction plot]($dv.svg)"; }
+    if [[ -f "out/$dv.svg" ]]; then
+      echo
+      echo "![$dv interaction plot]($dv.svg)"
+    fi
   done
 }
 {
