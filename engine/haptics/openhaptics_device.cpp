@@ -140,6 +140,9 @@ std::int64_t monotonic_ns() noexcept {
   return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
 }
 
+constexpr unsigned kHdVersion = 0x2500;  // HD_VERSION (hdDefines.h)
+using hdGetString_t = const char* (*)(unsigned);
+
 }  // namespace
 
 HdRuntimeProbe probe_hd_runtime(const std::string& library_path) {
@@ -303,6 +306,12 @@ void OpenHapticsDevice::end_tick(const engine::ForceCommand& command) noexcept {
   note_frame_error();
   clean_frames_ = frame_error_ ? 0 : clean_frames_ + 1;
   if (lost && clean_frames_ >= kRecoveryFrames) lost_.store(false, std::memory_order_release);
+}
+
+std::string OpenHapticsDevice::runtime_version() const {
+  const auto get = reinterpret_cast<hdGetString_t>(dlsym(library_, "hdGetString"));
+  const char* v = get ? get(kHdVersion) : nullptr;
+  return v ? std::string(v) : std::string("unknown");
 }
 
 }  // namespace heritage::engine::haptics

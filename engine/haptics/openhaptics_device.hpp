@@ -59,6 +59,8 @@ class OpenHapticsDevice final : public Device {
   void stop();
 
   const std::string& library_path() const noexcept { return library_path_; }
+  // hdGetString(HD_VERSION) of the loaded runtime; "unknown" when it lacks the call.
+  std::string runtime_version() const;
   std::uint64_t servo_errors() const noexcept { return servo_errors_.load(std::memory_order_relaxed); }
   hd::HDerror last_servo_error() const noexcept { return last_servo_error_.load(std::memory_order_relaxed); }
   std::uint64_t callbacks() const noexcept { return callbacks_.load(std::memory_order_relaxed); }

@@ -45,6 +45,8 @@ std::string_view DeviceLink::device_name() const {
   return openhaptics_ ? openhaptics_->name() : hand_device_->name();
 }
 
+std::string DeviceLink::openhaptics_version() const { return openhaptics_ ? openhaptics_->runtime_version() : ""; }
+
 common::Status DeviceLink::start(const ServoOptions& options) {
   channels_ = std::make_unique<LoggerChannels>(1 << 14, 1 << 16);
   LoggerOptions lo;

@@ -58,6 +58,8 @@ class DeviceLink {
   // Starts the Logger and the servo thread.
   common::Status start(const ServoOptions& options);
   std::string_view device_name() const;
+  // The OpenHaptics runtime's version; '' when the session runs on a hand device.
+  std::string openhaptics_version() const;
   bool simulated() const { return simulated_; }
 
   // Every frame, the study thread: the device's loss and return.

@@ -37,6 +37,7 @@ class Headset {
   bool used() const { return used_; }                     // one was opened in this run
   bool fell_back() const { return fell_back_; }           // ... and ended before the session did
   const std::string& display_line() const { return display_line_; }  // for the console
+  std::string runtime_name() const { return xr_ ? xr_->runtime_name() : ""; }  // the OpenXR runtime in use, '' without one
 
   // At the start of a participant frame: the runtime's events.
   void begin_frame();

@@ -222,6 +222,10 @@ Result<SessionAppReport> SessionApp::run() {
                              controller_->protocol().haptics.passivity_control};
     HERITAGE_TRY(link_->start(servo));
     progress_.say(std::string("haptic servo thread running on ") + std::string(link_->device_name()));
+    const Headset* headset = participant_->headset();
+    HERITAGE_TRY(controller_->record_environment({std::string(link_->device_name()), link_->openhaptics_version(),
+                                                  headset ? headset->runtime_name() : "", participant_->context().renderer(),
+                                                  participant_->context().version()}));
     controller_->attach(*link_, participant_.get());
     HERITAGE_TRY(controller_->advance());
     return loop();

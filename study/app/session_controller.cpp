@@ -56,6 +56,10 @@ Result<std::unique_ptr<SessionController>> SessionController::open(const std::fi
 
 std::string SessionController::now() const { return common::system_utc_now(); }
 
+common::Status SessionController::record_environment(const SessionDevices& devices) {
+  return session_->record_environment(devices, now());
+}
+
 Result<int> SessionController::resume() {
   auto resumed = session_->resume(now());
   HERITAGE_TRY(resumed);

@@ -77,6 +77,8 @@ class SessionController {
   bool haptics() const { return condition().modality.haptics; }
   bool stereo() const { return condition().modality.display == "vr_stereo"; }
 
+  // Records the devices and drivers this run uses (Session::record_environment).
+  common::Status record_environment(const SessionDevices& devices);
   // Marks a trial left `running` interrupted; the number marked.
   common::Result<int> resume();
   // The servo side and the views' hooks (before advance(); the hooks may be null).

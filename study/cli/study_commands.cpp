@@ -20,6 +20,8 @@
 #include "study/store/allocation_slots.hpp"
 #include "study/store/migrations.hpp"
 #include "study/store/protocol_snapshot.hpp"
+#include "study/store/provenance.hpp"
+#include "study/store/row_chain.hpp"
 #include "study/store/study_store.hpp"
 #include "study/store/trials.hpp"
 #ifdef HERITAGE_HAVE_ANALYSIS
@@ -45,6 +47,12 @@ struct EnrollArgs {
 
 struct DbArgs {
   std::string db;
+};
+
+struct VerifyArgs {
+  std::string db;
+  std::optional<std::string> expect_head;
+  std::optional<std::string> export_file;
 };
 
 struct WithdrawArgs {
@@ -198,6 +206,10 @@ int run_status(const DbArgs& args, Context& ctx) {
   if (data->corrected_cells > 0)
     ctx.out << "\n" << data->corrected_cells
             << " exported cells carry corrections (originals kept in the database; `study export` flags them)\n";
+  auto head = study::store::chain_head(*db);
+  if (!head.ok()) return ctx.fail(head.error());
+  ctx.out << "\nchain head: " << study::store::describe_head(*head)
+          << "\n(note it, e.g. in the lab book; `study verify --expect-head` checks the data still pass through it)\n";
   return 0;
 }
 
@@ -228,7 +240,10 @@ int run_correct(const CorrectArgs& args, Context& ctx) {
   return 0;
 }
 
-int run_verify(const DbArgs& args, Context& ctx) {
+int run_verify(const VerifyArgs& args, Context& ctx) {
+  if (args.expect_head &&
+      (args.expect_head->size() != 64 || args.expect_head->find_first_not_of("0123456789abcdef") != std::string::npos))
+    return ctx.fail(common::bad_input("--expect-head", "", "must be a chain head: 64 lowercase hex digits, as `study status` prints it"));
   auto db = Database::open(args.db, study::store::OpenOptions{.read_only = true, .integrity_check = false});
   if (!db.ok()) return ctx.fail(db.error());
   auto version = study::store::schema_version(*db);
@@ -253,6 +268,48 @@ int run_verify(const DbArgs& args, Context& ctx) {
   } else {
     ok = false;
     ctx.out << "audit chain: BROKEN at row " << *audit->first_broken_seq << ": " << audit->problem << "\n";
+  }
+  auto has_chain = study::store::has_table(*db, "row_chain");
+  if (!has_chain.ok()) return ctx.fail(has_chain.error());
+  if (!*has_chain) {
+    ctx.out << "row chain: none (schema version " << *version
+            << " predates it; a command that writes to the study, e.g. `study export`, migrates it and chains its rows)\n";
+    if (args.expect_head) {
+      ok = false;
+      ctx.out << "expected head: NOT in the chain (there is no row chain)\n";
+    }
+  } else {
+    auto chain = study::store::verify_row_chain(*db, args.expect_head);
+    if (!chain.ok()) return ctx.fail(chain.error());
+    auto head = study::store::chain_head(*db);
+    if (!head.ok()) return ctx.fail(head.error());
+    if (chain->ok()) {
+      ctx.out << "row chain: ok (" << chain->rows << " rows match their latest of " << chain->entries << " chain entries; head "
+              << study::store::describe_head(*head) << ")\n";
+    } else {
+      ok = false;
+      ctx.out << "row chain: BROKEN: " << *chain->problem << "\n";
+    }
+    if (args.expect_head) {
+      if (chain->ok() && chain->expected_head_found) {
+        ctx.out << "expected head: found in the chain\n";
+      } else {
+        ok = false;
+        ctx.out << "expected head: NOT in the chain" << (chain->ok() ? " (rows were removed since it was noted, or this is another database)" : "") << "\n";
+      }
+    }
+  }
+  if (args.export_file) {
+    auto check = study::store::check_export_file(*db, *args.export_file);
+    if (!check.ok()) return ctx.fail(check.error());
+    if (check->audit_seq) {
+      ctx.out << "export " << *args.export_file << ": ok (" << (check->is_sidecar ? "the provenance of the export" : "the export")
+              << " written by audit row " << *check->audit_seq << ", sha256 " << check->sha256 << ")\n";
+    } else {
+      ok = false;
+      ctx.out << "export " << *args.export_file << ": does NOT match any export this database wrote (sha256 " << check->sha256
+              << "; edited, or from another database)\n";
+    }
   }
   auto corrections = study::verify_corrections(*db);
   if (!corrections.ok()) return ctx.fail(corrections.error());
@@ -284,9 +341,13 @@ int run_export(const ExportArgs& args, Context& ctx) {
   if (!format.ok()) return ctx.fail(format.error());
   auto db = study::store::open_study(args.db);
   if (!db.ok()) return ctx.fail(db.error());
+  auto provenance = study::store::read_provenance(*db);  // as the sidecar has it: before the export's audit row
+  if (!provenance.ok()) return ctx.fail(provenance.error());
   auto bytes = study::export_study(*db, *format, args.out, common::system_utc_now(), "cli");
   if (!bytes.ok()) return ctx.fail(bytes.error());
-  ctx.out << "wrote " << args.out << " (" << study::to_string(*format) << ", " << bytes->size() << " bytes)\n";
+  ctx.out << "wrote " << args.out << " (" << study::to_string(*format) << ", " << bytes->size() << " bytes) and " << args.out
+          << ".provenance.json\n";
+  study::store::write_provenance_lines(ctx.out, *provenance, "  ");
 #ifdef HERITAGE_HAVE_ANALYSIS
   if (*format == study::ExportFormat::csv) {
     auto data = study::load_export_data(*db);
@@ -359,9 +420,14 @@ void add_study_commands(CLI::App& app, Context& ctx) {
   correct->add_option("--reason", correct_args->reason, "Why, stored verbatim in the correction and the audit trail")->required();
   correct->callback([correct_args, &ctx] { run_correct(*correct_args, ctx); });
 
-  auto verify_args = std::make_shared<DbArgs>();
-  auto* verify = study->add_subcommand("verify", "Check the database's integrity, its audit hash chain, its corrections and the audited session records");
+  auto verify_args = std::make_shared<VerifyArgs>();
+  auto* verify = study->add_subcommand(
+      "verify", "Check the database's integrity, its row and audit hash chains, its corrections and the audited session records");
   verify->add_option("--db", verify_args->db, "Study database")->required();
+  verify->add_option("--expect-head", verify_args->expect_head,
+                     "A chain head noted earlier (`study status`); fails when the chain does not pass through it");
+  verify->add_option("--export", verify_args->export_file,
+                     "An export (or its .provenance.json); fails unless this database's audit log recorded exactly its bytes");
   verify->callback([verify_args, &ctx] { run_verify(*verify_args, ctx); });
 
   auto export_args = std::make_shared<ExportArgs>();

@@ -14,6 +14,7 @@
 #include "study/store/effective_values.hpp"
 #include "study/store/participants.hpp"
 #include "study/store/protocol_snapshot.hpp"
+#include "study/store/provenance.hpp"
 #include "study/store/questionnaires.hpp"
 #include "study/store/sessions.hpp"
 #include "study/store/study_record.hpp"
@@ -516,32 +517,52 @@ common::Result<std::string> export_study(Database& db, ExportFormat format, cons
   std::error_code ec;
   const auto parent = out.has_parent_path() ? out.parent_path() : std::filesystem::path(".");
   if (!std::filesystem::is_directory(parent, ec)) return common::bad_input("--out", "", "folder '" + parent.string() + "' does not exist");
-  const auto tmp = parent / ("." + out.filename().string() + ".writing-" + std::to_string(::getpid()));
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    f.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  // The provenance goes beside the export (OUT.provenance.json), so the
+  // export's own bytes stay a function of the data alone.
+  auto provenance = store::read_provenance(db);
+  HERITAGE_TRY(provenance);
+  const std::string digest = store::sha256_hex(bytes);
+  Json sidecar = {{"format", "heritage.provenance.v1"},
+                  {"export", {{"file", out.filename().string()}, {"format", to_string(format)}, {"sha256", digest}, {"bytes", bytes.size()}}},
+                  {"provenance", store::provenance_json(*provenance)}};
+  const std::string sidecar_bytes = sidecar.dump(2) + "\n";
+  const auto sidecar_out = std::filesystem::path(file + ".provenance.json");
+  const auto tmp_of = [&](const std::filesystem::path& p) {
+    return parent / ("." + p.filename().string() + ".writing-" + std::to_string(::getpid()));
+  };
+  const auto tmp = tmp_of(out), sidecar_tmp = tmp_of(sidecar_out);
+  auto discard = [&] {
+    std::filesystem::remove(tmp, ec);
+    std::filesystem::remove(sidecar_tmp, ec);
+  };
+  using Pending = std::pair<std::filesystem::path, const std::string*>;
+  for (const auto& [path, content] : {Pending{tmp, &bytes}, Pending{sidecar_tmp, &sidecar_bytes}}) {
+    std::ofstream f(path, std::ios::binary | std::ios::trunc);
+    f.write(content->data(), static_cast<std::streamsize>(content->size()));
     f.flush();
     if (!f) {
-      std::filesystem::remove(tmp, ec);
+      discard();
       return failure(file, "", "cannot write the export");
     }
   }
   // Audit first: if the audit row cannot be written, no file appears.
-  Json details = {{"format", to_string(format)}, {"file", file}, {"sha256", store::sha256_hex(bytes)},
+  Json details = {{"format", to_string(format)}, {"file", file}, {"sha256", digest},
                   {"bytes", bytes.size()}, {"rows", rows}, {"participants", data->participants.size()},
-                  {"corrected_cells", data->corrected_cells}};
+                  {"corrected_cells", data->corrected_cells}, {"provenance_sha256", store::sha256_hex(sidecar_bytes)},
+                  {"chain_head", store::describe_head(provenance->chain_head)}};
   auto tx = store::Transaction::begin(db);
   if (!tx.ok()) {
-    std::filesystem::remove(tmp, ec);
+    discard();
     return tx.error();
   }
   if (auto a = store::append_audit(db, {at_utc, actor, "export", out.filename().string(), details.dump()}); !a.ok()) {
-    std::filesystem::remove(tmp, ec);
+    discard();
     return a.error();
   }
   std::filesystem::rename(tmp, out, ec);
+  if (!ec) std::filesystem::rename(sidecar_tmp, sidecar_out, ec);
   if (ec) {
-    std::filesystem::remove(tmp, ec);
+    discard();
     return failure(file, "", "cannot move the export into place: " + ec.message());
   }
   HERITAGE_TRY(tx->commit());

@@ -5,7 +5,10 @@
 // allocations appear (the sealed rest of the sequence never leaves the
 // database); practice trials and interrupted attempts are left out, so a
 // study resumed after a crash exports the same bytes as one that never
-// crashed. Writing a file appends an audit row with its SHA-256.
+// crashed. Writing a file appends an audit row with its SHA-256, and writes
+// the file's provenance beside it as OUT.provenance.json (store/provenance.hpp:
+// build, protocol and plan hashes, seed, chain head, session environments;
+// its SHA-256 is in the audit row too). `study verify --export` checks either.
 //
 // Corrections (study/session/correction.hpp): every export shows a cell's
 // latest corrected value, and says so. The CSV and SAV tables end with a

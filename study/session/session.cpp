@@ -8,7 +8,9 @@
 
 #include "study/questionnaire/likert.hpp"
 #include "study/store/audit.hpp"
+#include "study/store/build_info.hpp"
 #include "study/store/questionnaires.hpp"
+#include "study/store/session_environment.hpp"
 #include "study/store/sessions.hpp"
 #include "study/store/trial_metrics.hpp"
 #include "study/store/trials.hpp"
@@ -484,6 +486,16 @@ Status Session::record_tlx(const std::string& task_id, const TlxResponse& r, con
 Status Session::record_realism(const std::string& task_id, int rating, const std::string& at_utc) {
   HERITAGE_TRY(validate_realism(rating, std::string(kRealismInstrument) + "[" + task_id + "]"));
   return record_items(kRealismInstrument, task_id, {{"realism", static_cast<double>(rating)}}, at_utc);
+}
+
+Status Session::record_environment(const SessionDevices& d, const std::string& at_utc) {
+  auto tx = store::Transaction::begin(*db_);
+  HERITAGE_TRY(tx);
+  HERITAGE_TRY(store::insert_session_environment(
+      *db_, session_id_,
+      {at_utc, store::heritage_version(), store::heritage_git_commit(), d.haptic_device, d.openhaptics_version, d.xr_runtime,
+       d.gl_renderer, d.gl_version}));
+  return tx->commit();
 }
 
 Status Session::complete(const std::string& at_utc) {

@@ -88,6 +88,15 @@ struct ResumeReport {
 // telemetry sample of the trial is in the database (Logger::flush).
 using FlushFn = std::function<common::Status()>;
 
+// The devices and drivers a session runs with ('' for a part it does not use).
+struct SessionDevices {
+  std::string haptic_device;        // e.g. "OpenHaptics device", "mouse"
+  std::string openhaptics_version;  // the OpenHaptics runtime's version
+  std::string xr_runtime;           // OpenXR runtime name and version
+  std::string gl_renderer;          // GL_RENDERER
+  std::string gl_version;           // GL_VERSION
+};
+
 class Session {
  public:
   // Opens the session of an enrolled participant. `actor` goes into the audit rows.
@@ -137,6 +146,11 @@ class Session {
                             const std::optional<TlxPresentationRecord>& presentation = std::nullopt);
   common::Status record_realism(const std::string& task_id, int rating, const std::string& at_utc);
   common::Status complete(const std::string& at_utc);
+
+  // What this run of the session uses, recorded by the session app when it
+  // starts or resumes the session: stored (chained) with this build's version
+  // and git commit, and listed in every export's provenance.
+  common::Status record_environment(const SessionDevices& devices, const std::string& at_utc);
 
   // Terminal transitions; a running trial becomes `aborted`. Data stays.
   common::Status withdraw(const std::string& reason, const std::string& at_utc);

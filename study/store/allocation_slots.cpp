@@ -1,5 +1,7 @@
 #include "study/store/allocation_slots.hpp"
 
+#include "study/store/row_chain.hpp"
+
 namespace heritage::study::store {
 
 AllocationSlot read_allocation_slot(Statement& q, int c) {
@@ -29,7 +31,8 @@ Status insert_allocation_slot(Database& db, const AllocationSlot& s) {
       .bind(6, s.arm_json)
       .bind(7, s.sub_arm)
       .bind(8, s.within_order_json);
-  return ins->get().run();
+  HERITAGE_TRY(ins->get().run());
+  return chain_row(db, "allocation", {std::int64_t{s.slot}});
 }
 
 Result<std::optional<AllocationSlot>> first_free_slot(Database& db, const std::string& stratum) {
@@ -49,7 +52,7 @@ Status reveal_slot(Database& db, int slot, std::int64_t participant_id, const st
   up->bind(1, participant_id).bind(2, at_utc).bind(3, slot);
   HERITAGE_TRY(up->run());
   CHECK_EQ(db.changes(), 1);  // the caller holds the write lock and just read the slot as free
-  return {};
+  return chain_row(db, "allocation", {std::int64_t{slot}});
 }
 
 Result<std::map<std::string, int>> slots_per_stratum(Database& db) {

@@ -1,5 +1,7 @@
 #include "study/store/audit.hpp"
 
+#include "study/store/row_chain.hpp"
+
 #include <openssl/evp.h>
 
 #include <array>
@@ -64,6 +66,7 @@ Result<std::int64_t> append_audit(Database& db, const AuditEntry& entry) {
       .bind(7, prev)
       .bind(8, row_hash(prev, seq, entry));
   HERITAGE_TRY(ins->get().run());
+  HERITAGE_TRY(chain_row(db, "audit_log", {seq}));
   return seq;
 }
 

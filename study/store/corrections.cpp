@@ -1,5 +1,7 @@
 #include "study/store/corrections.hpp"
 
+#include "study/store/row_chain.hpp"
+
 namespace heritage::study::store {
 
 Result<std::int64_t> insert_correction(Database& db, const CorrectionRecord& c) {
@@ -9,7 +11,9 @@ Result<std::int64_t> insert_correction(Database& db, const CorrectionRecord& c) 
   HERITAGE_TRY(ins);
   ins->bind(1, c.table).bind(2, c.row_key).bind(3, c.column).bind(4, c.old_value).bind(5, c.new_value).bind(6, c.reason).bind(7, c.at_utc);
   HERITAGE_TRY(ins->run());
-  return db.last_insert_rowid();
+  const std::int64_t id = db.last_insert_rowid();
+  HERITAGE_TRY(chain_row(db, "correction", {id}));
+  return id;
 }
 
 Result<std::vector<CorrectionRecord>> load_corrections(Database& db) {

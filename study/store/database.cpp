@@ -68,9 +68,15 @@ std::string Statement::column_text(int col) const {
            : std::string();
 }
 std::vector<std::byte> Statement::column_blob(int col) const {
+  const auto view = column_blob_view(col);
+  return std::vector<std::byte>(view.begin(), view.end());
+}
+
+int Statement::column_type(int col) const { return sqlite3_column_type(stmt_.get(), col); }
+std::span<const std::byte> Statement::column_blob_view(int col) const {
   const auto* p = static_cast<const std::byte*>(sqlite3_column_blob(stmt_.get(), col));
   const int n = sqlite3_column_bytes(stmt_.get(), col);
-  return p ? std::vector<std::byte>(p, p + n) : std::vector<std::byte>();
+  return p ? std::span<const std::byte>(p, static_cast<size_t>(n)) : std::span<const std::byte>();
 }
 
 struct Database::Shared {

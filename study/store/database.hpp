@@ -72,6 +72,10 @@ class Statement {
   double column_double(int col) const;
   std::string column_text(int col) const;
   std::vector<std::byte> column_blob(int col) const;
+  // SQLITE_INTEGER, SQLITE_FLOAT, SQLITE_TEXT, SQLITE_BLOB or SQLITE_NULL.
+  int column_type(int col) const;
+  // The BLOB without a copy, valid until the next step or reset.
+  std::span<const std::byte> column_blob_view(int col) const;
 
  private:
   friend class Database;

@@ -3,6 +3,12 @@
 #include <cstdlib>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
+#include "common/clock.hpp"
+#include "study/store/audit.hpp"
+#include "study/store/row_chain.hpp"
+
 namespace heritage::study::store {
 
 std::vector<Migration> known_migrations() {
@@ -16,6 +22,27 @@ std::vector<Migration> known_migrations() {
   }
   return out;
 }
+
+namespace {
+
+// Migration row_chain needs SHA-256, which SQL lacks: after its tables exist
+// it chains the rows the database already has, and an upgraded study says so
+// in its audit log (a new, empty database has nothing to chain).
+Status after_migration(Database& db, const Migration& m) {
+  if (m.name != "row_chain") return {};
+  auto chained = chain_existing_rows(db);
+  HERITAGE_TRY(chained);
+  if (*chained == 0) return {};
+  const nlohmann::json details = {
+      {"schema_version", m.version},
+      {"rows_chained", *chained},
+      {"note", "rows written before this migration were chained as the file held them; they are only as trustworthy as "
+               "the file was before it"}};
+  HERITAGE_TRY(append_audit(db, {common::system_utc_now(), "migration", "row_chain", "", details.dump()}));
+  return {};
+}
+
+}  // namespace
 
 int latest_schema_version() { return static_cast<int>(known_migrations().size()); }
 
@@ -59,6 +86,7 @@ Status migrate(Database& db, int target, std::vector<Migration> migrations) {
     HERITAGE_TRY(tx);
     if (auto s = db.exec(m.sql); !s.ok())
       return common::failure(db.path(), "migration " + std::to_string(v) + " (" + m.name + ")", s.error().reason);
+    HERITAGE_TRY(after_migration(db, m));
     auto ins = db.prepare("INSERT INTO schema_version (version, name) VALUES (?1, ?2)");
     HERITAGE_TRY(ins);
     ins->bind(1, v).bind(2, m.name);

@@ -1,5 +1,7 @@
 #include "study/store/participants.hpp"
 
+#include "study/store/row_chain.hpp"
+
 namespace heritage::study::store {
 
 namespace {
@@ -34,7 +36,9 @@ Result<std::int64_t> insert_participant(Database& db, const ParticipantRecord& p
   HERITAGE_TRY(ins);
   ins->bind(1, p.code).bind(2, std::string(1, p.gender)).bind(3, p.age_years).bind(4, p.simulated ? 1 : 0).bind(5, p.enrolled_utc);
   HERITAGE_TRY(ins->run());
-  return db.last_insert_rowid();
+  const std::int64_t id = db.last_insert_rowid();
+  HERITAGE_TRY(chain_row(db, "participant", {p.code}));
+  return id;
 }
 
 Result<std::int64_t> count_participants(Database& db) {

@@ -1,5 +1,7 @@
 #include "study/store/protocol_snapshot.hpp"
 
+#include "study/store/row_chain.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
@@ -30,7 +32,8 @@ Status insert_protocol_snapshot(Database& db, const ProtocolSnapshot& s) {
   auto ins = db.prepare("INSERT INTO protocol_snapshot (sha256, source_path, json, loaded_utc) VALUES (?1, ?2, ?3, ?4)");
   HERITAGE_TRY(ins);
   ins->bind(1, s.sha256).bind(2, s.source_path).bind(3, s.json).bind(4, s.loaded_utc);
-  return ins->run();
+  HERITAGE_TRY(ins->run());
+  return chain_row(db, "protocol_snapshot", {db.last_insert_rowid()});
 }
 
 Result<ProtocolSnapshot> read_protocol_snapshot(Database& db) {

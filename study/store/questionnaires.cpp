@@ -1,5 +1,7 @@
 #include "study/store/questionnaires.hpp"
 
+#include "study/store/row_chain.hpp"
+
 #include "study/store/migrations.hpp"
 
 namespace heritage::study::store {
@@ -22,7 +24,8 @@ Status insert_questionnaire_item(Database& db, std::int64_t session_id, const Qu
       "INSERT INTO questionnaire_response (session_id, instrument, task, item, value, recorded_utc) VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
   HERITAGE_TRY(ins);
   ins->get().bind(1, session_id).bind(2, i.instrument).bind(3, i.task).bind(4, i.item).bind(5, i.value).bind(6, recorded_utc);
-  return ins->get().run();
+  HERITAGE_TRY(ins->get().run());
+  return chain_row(db, "questionnaire_response", {db.last_insert_rowid()});
 }
 
 Result<bool> has_questionnaire_response(Database& db, std::int64_t session_id, const std::string& instrument,
@@ -58,7 +61,8 @@ Status insert_tlx_presentation(Database& db, std::int64_t session_id, const TlxP
       .bind(6, x.right_item)
       .bind(7, x.chosen)
       .bind(8, x.order_seed);
-  return ins->get().run();
+  HERITAGE_TRY(ins->get().run());
+  return chain_row(db, "tlx_presentation", {session_id, x.task, std::int64_t{x.position}});
 }
 
 Result<std::vector<TlxPresentationRow>> tlx_presentation(Database& db, std::int64_t session_id) {

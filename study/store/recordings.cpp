@@ -1,12 +1,15 @@
 #include "study/store/recordings.hpp"
 
+#include "study/store/row_chain.hpp"
+
 namespace heritage::study::store {
 
 Status insert_event(Database& db, const EventRecord& e) {
   auto ins = db.prepare_cached("INSERT INTO event (trial_id, t_s, kind, data_json) VALUES (?1, ?2, ?3, ?4)");
   HERITAGE_TRY(ins);
   ins->get().bind(1, e.trial_id).bind(2, e.t_s).bind(3, e.kind).bind(4, e.data_json);
-  return ins->get().run();
+  HERITAGE_TRY(ins->get().run());
+  return chain_row(db, "event", {db.last_insert_rowid()});
 }
 
 Status insert_telemetry_chunk(Database& db, const TelemetryChunkRecord& c) {
@@ -23,7 +26,8 @@ Status insert_telemetry_chunk(Database& db, const TelemetryChunkRecord& c) {
       .bind(6, c.dropped_count)
       .bind(7, c.format)
       .bind_blob(8, c.data);
-  return ins->get().run();
+  HERITAGE_TRY(ins->get().run());
+  return chain_row(db, "telemetry_chunk", {db.last_insert_rowid()});
 }
 
 Result<int> next_telemetry_chunk_index(Database& db, std::int64_t trial_id) {

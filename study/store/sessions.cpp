@@ -1,5 +1,7 @@
 #include "study/store/sessions.hpp"
 
+#include "study/store/row_chain.hpp"
+
 namespace heritage::study::store {
 
 Result<std::int64_t> insert_session(Database& db, std::int64_t participant_id, const std::string& at_utc) {
@@ -8,7 +10,9 @@ Result<std::int64_t> insert_session(Database& db, std::int64_t participant_id, c
   HERITAGE_TRY(ins);
   ins->bind(1, participant_id).bind(2, at_utc);
   HERITAGE_TRY(ins->run());
-  return db.last_insert_rowid();
+  const std::int64_t id = db.last_insert_rowid();
+  HERITAGE_TRY(chain_row(db, "session", {id}));
+  return id;
 }
 
 Result<std::optional<SessionRecord>> read_session(Database& db, std::int64_t session_id) {
@@ -24,7 +28,8 @@ Status update_session(Database& db, std::int64_t session_id, const SessionRecord
   auto up = db.prepare_cached("UPDATE session SET state = ?1, step_index = ?2, updated_utc = ?3 WHERE id = ?4");
   HERITAGE_TRY(up);
   up->get().bind(1, to.state).bind(2, to.step_index).bind(3, at_utc).bind(4, session_id);
-  return up->get().run();
+  HERITAGE_TRY(up->get().run());
+  return chain_row(db, "session", {session_id});
 }
 
 Result<std::optional<std::int64_t>> session_of(Database& db, const std::string& code) {
@@ -42,14 +47,16 @@ Status insert_session_transition(Database& db, const TransitionRecord& t) {
       "VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
   HERITAGE_TRY(ins);
   ins->get().bind(1, t.session_id).bind(2, t.from_state).bind(3, t.to_state).bind(4, t.step_index).bind(5, t.at_utc).bind(6, t.note);
-  return ins->get().run();
+  HERITAGE_TRY(ins->get().run());
+  return chain_row(db, "session_transition", {db.last_insert_rowid()});
 }
 
 Status insert_withdrawal(Database& db, std::int64_t participant_id, const std::string& reason, const std::string& at_utc) {
   auto ins = db.prepare("INSERT INTO withdrawal (participant_id, reason, at_utc) VALUES (?1, ?2, ?3)");
   HERITAGE_TRY(ins);
   ins->bind(1, participant_id).bind(2, reason).bind(3, at_utc);
-  return ins->run();
+  HERITAGE_TRY(ins->run());
+  return chain_row(db, "withdrawal", {db.last_insert_rowid()});
 }
 
 Result<std::optional<std::string>> withdrawal_reason(Database& db, std::int64_t participant_id) {
@@ -65,7 +72,8 @@ Status insert_practice_skip(Database& db, std::int64_t session_id, const std::st
   auto ins = db.prepare_cached("INSERT INTO practice_skip (session_id, task, at_utc) VALUES (?1, ?2, ?3)");
   HERITAGE_TRY(ins);
   ins->get().bind(1, session_id).bind(2, task).bind(3, at_utc);
-  return ins->get().run();
+  HERITAGE_TRY(ins->get().run());
+  return chain_row(db, "practice_skip", {session_id, task});
 }
 
 Result<bool> practice_skipped(Database& db, std::int64_t session_id, const std::string& task) {
@@ -90,7 +98,8 @@ Status insert_task_abort(Database& db, const TaskAbortRecord& a) {
       "INSERT INTO task_abort (session_id, task, reason, aborted_trial_id, at_utc) VALUES (?1, ?2, ?3, ?4, ?5)");
   HERITAGE_TRY(ins);
   ins->bind(1, a.session_id).bind(2, a.task).bind(3, a.reason).bind(4, a.aborted_trial_id).bind(5, a.at_utc);
-  return ins->run();
+  HERITAGE_TRY(ins->run());
+  return chain_row(db, "task_abort", {a.session_id, a.task});
 }
 
 Result<bool> task_aborted(Database& db, std::int64_t session_id, const std::string& task) {

@@ -1,5 +1,7 @@
 #include "study/store/study_record.hpp"
 
+#include "study/store/row_chain.hpp"
+
 namespace heritage::study::store {
 
 Status insert_study(Database& db, const StudyRecord& s) {
@@ -7,7 +9,8 @@ Status insert_study(Database& db, const StudyRecord& s) {
       "INSERT INTO study (id, protocol_id, title, seed, created_utc, tool_version) VALUES (1, ?1, ?2, ?3, ?4, ?5)");
   HERITAGE_TRY(ins);
   ins->bind(1, s.protocol_id).bind(2, s.title).bind(3, static_cast<std::int64_t>(s.seed)).bind(4, s.created_utc).bind(5, s.tool_version);
-  return ins->run();
+  HERITAGE_TRY(ins->run());
+  return chain_row(db, "study", {std::int64_t{1}});
 }
 
 Result<StudyRecord> read_study(Database& db) {

@@ -1,12 +1,15 @@
 #include "study/store/trial_metrics.hpp"
 
+#include "study/store/row_chain.hpp"
+
 namespace heritage::study::store {
 
 Status insert_trial_metric(Database& db, std::int64_t trial_id, const MetricRecord& m) {
   auto ins = db.prepare_cached("INSERT INTO trial_metric (trial_id, name, value, unit) VALUES (?1, ?2, ?3, ?4)");
   HERITAGE_TRY(ins);
   ins->get().bind(1, trial_id).bind(2, m.name).bind(3, m.value).bind(4, m.unit);
-  return ins->get().run();
+  HERITAGE_TRY(ins->get().run());
+  return chain_row(db, "trial_metric", {trial_id, m.name});
 }
 
 Result<std::vector<MetricRecord>> trial_metrics(Database& db, std::int64_t trial_id) {

@@ -1,5 +1,7 @@
 #include "study/store/trials.hpp"
 
+#include "study/store/row_chain.hpp"
+
 namespace heritage::study::store {
 
 Result<std::int64_t> insert_trial(Database& db, const TrialRecord& t) {
@@ -17,7 +19,9 @@ Result<std::int64_t> insert_trial(Database& db, const TrialRecord& t) {
       .bind(7, t.condition_json)
       .bind(8, t.started_utc);
   HERITAGE_TRY(ins->get().run());
-  return db.last_insert_rowid();
+  const std::int64_t id = db.last_insert_rowid();
+  HERITAGE_TRY(chain_row(db, "trial", {id}));
+  return id;
 }
 
 Result<int> last_attempt(Database& db, std::int64_t session_id, const std::string& task, int trial_index) {
@@ -58,15 +62,15 @@ Status end_trial_row(Database& db, std::int64_t trial_id, const std::string& sta
   auto up = db.prepare_cached("UPDATE trial SET status = ?1, ended_utc = ?2 WHERE id = ?3 AND status = 'running'");
   HERITAGE_TRY(up);
   up->get().bind(1, status).bind(2, at_utc).bind(3, trial_id);
-  return up->get().run();
+  HERITAGE_TRY(up->get().run());
+  return db.changes() > 0 ? chain_row(db, "trial", {trial_id}) : Status{};
 }
 
 Result<int> abort_running_trials(Database& db, std::int64_t session_id, const std::string& at_utc) {
-  auto up = db.prepare("UPDATE trial SET status = 'aborted', ended_utc = ?1 WHERE session_id = ?2 AND status = 'running'");
-  HERITAGE_TRY(up);
-  up->bind(1, at_utc).bind(2, session_id);
-  HERITAGE_TRY(up->run());
-  return db.changes();
+  auto running = running_trials(db, session_id);
+  HERITAGE_TRY(running);
+  for (const auto& t : *running) HERITAGE_TRY(end_trial_row(db, t.id, "aborted", at_utc));
+  return static_cast<int>(running->size());
 }
 
 Result<std::set<int>> done_trial_indices(Database& db, std::int64_t session_id, const std::string& task, bool count_interrupted) {

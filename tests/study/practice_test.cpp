@@ -12,32 +12,10 @@
 #include "study/store/audit.hpp"
 #include "study/store/migrations.hpp"
 #include "tests/study/study_protocol_fixture.hpp"
+#include "tests/study/tlx_test_data.hpp"
 
 namespace heritage::study {
 namespace {
-
-// A presentation of the 15 pairs: position k shows pair (7k mod 15), sides
-// swapped at odd positions; the choice at k is the left side unless k % 3 == 0.
-TlxPresentationRecord presentation_for_test() {
-  TlxPresentationRecord r;
-  r.order_seed = 0xfedcba9876543210ULL;  // above INT64_MAX: stored as decimal text
-  const auto pairs = tlx_pairs();
-  for (int k = 0; k < kTlxPairs; ++k) {
-    const int i = (7 * k) % kTlxPairs;
-    const auto& [a, b] = pairs[static_cast<std::size_t>(i)];
-    const bool swap = k % 2 == 1;
-    r.pairs[static_cast<std::size_t>(k)] = {i, swap ? b : a, swap ? a : b};
-    r.chosen[static_cast<std::size_t>(k)] = k % 3 ? r.pairs[static_cast<std::size_t>(k)].left : r.pairs[static_cast<std::size_t>(k)].right;
-  }
-  return r;
-}
-
-TlxResponse response_for(const TlxPresentationRecord& r) {
-  TlxResponse t;
-  t.ratings = {50, 35, 70, 20, 55, 10};
-  t.weights = *tlx_weights_from_choices(canonical_choices(r));
-  return t;
-}
 
 class PracticeTest : public testing::StudyDbTest {
  protected:
@@ -359,7 +337,8 @@ TEST_F(PracticeTest, AVersion1StudyIsMigratedOnOpenAndKeepsItsData) {
     // Take the study back to schema v1 (as written by the previous release).
     auto raw = store::Database::open(db_path_, store::OpenOptions{});
     ASSERT_TRUE(raw.ok()) << raw.error().message();
-    ASSERT_TRUE(raw->exec("DROP TABLE task_abort; DROP TABLE practice_skip; DROP TABLE tlx_presentation; DELETE FROM schema_version WHERE version >= 2").ok());
+    ASSERT_TRUE(raw->exec("DROP TABLE row_chain; DROP TABLE session_environment; DROP TABLE task_abort; DROP TABLE practice_skip; "
+                          "DROP TABLE tlx_presentation; DELETE FROM schema_version WHERE version >= 2").ok());
     EXPECT_EQ(*store::schema_version(*raw), 1);
   }
   auto db = store::open_study(db_path_);
