@@ -16,6 +16,9 @@ add_library(heritage_models STATIC
   ordinal.cpp
   ordinal_frame.cpp
   ordinal_report.cpp
+  glmm.cpp
+  glmm_frame.cpp
+  glmm_report.cpp
 )
 target_include_directories(heritage_models PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(heritage_models

@@ -1,15 +1,17 @@
 // Registers `heritage model` (issue 16): a mixed model of a long-format CSV
 // from an lme4 formula. The gaussian family is a linear mixed model (REML or
-// ML) with Satterthwaite or Kenward-Roger tests; the other families are
-// named here so that they route to their models as those are built, and
-// until then are refused with exit code 2. Output is written only after the
-// whole analysis succeeded, so bad input writes nothing.
+// ML) with Satterthwaite or Kenward-Roger tests; binomial and poisson are
+// GLMMs as lme4::glmer (Laplace or --nagq K); ordinal is a CLM/CLMM.
+// Output is written only after the whole analysis succeeded, so bad input writes nothing.
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "analysis/csv.hpp"
 #include "analysis/models/formula.hpp"
+#include "analysis/models/glmm.hpp"
+#include "analysis/models/glmm_frame.hpp"
+#include "analysis/models/glmm_report.hpp"
 #include "analysis/models/lmm.hpp"
 #include "analysis/models/lmm_report.hpp"
 #include "analysis/models/lmm_tests.hpp"
@@ -29,7 +31,36 @@ struct ModelOptions {
   std::string csv, formula, family = "gaussian", link, df = "satterthwaite", transform, format = "text";
   std::vector<std::string> factors;
   bool reml = false, ml = false, r_script = false;
+  int nagq = 1;
 };
+
+// The binomial (logit) and Poisson (log) GLMMs, as lme4::glmer.
+int run_glmm(Context& ctx, const ModelOptions& o) {
+  const auto format = parse_format(o.format);
+  const Family family = o.family == "binomial" ? Family::binomial : Family::poisson;
+  const std::string link = family == Family::binomial ? "logit" : "log";
+  if (!o.link.empty() && o.link != link)
+    return ctx.fail(common::bad_input("--link", "", "the " + o.family + " family has the " + link + " link only, not '" + o.link + "'"));
+  if (o.reml) return ctx.fail(common::bad_input("--reml", "", "a GLMM is fitted by maximum likelihood, not REML"));
+  if (!o.transform.empty() && o.transform != "none")
+    return ctx.fail(common::bad_input("--transform", "", "the " + o.family + " family takes the response untransformed"));
+  auto table = read_csv(o.csv);
+  if (!table) return ctx.fail(table.error());
+  auto g = glmm_frame(o.formula, *table, o.factors, family == Family::binomial);
+  if (!g) return ctx.fail(g.error());
+  GlmmOptions go;
+  go.nagq = o.nagq;
+  go.weights = g->weights;
+  if (o.r_script) {
+    if (go.nagq < 1 || go.nagq > 25) return ctx.fail(common::bad_input("--nagq", "", "nAGQ must be 1 to 25"));
+    ctx.out << glmm_r_script({o.csv, g->lme4_formula, o.factors, family, o.nagq});
+    return 0;
+  }
+  auto fit = fit_glmm(g->frame, family, go);
+  if (!fit) return ctx.fail(fit.error());
+  write_glmm(ctx.out, *fit, g->lme4_formula, *format);
+  return 0;
+}
 
 int run_model(Context& ctx, const ModelOptions& o) {
   auto format = parse_format(o.format);
@@ -40,10 +71,12 @@ int run_model(Context& ctx, const ModelOptions& o) {
   if (o.df == "kenward-roger" || o.df == "kr") df = DfMethod::kenward_roger;
   else if (o.df != "satterthwaite")
     return ctx.fail(common::bad_input("--df", "", "unknown df method '" + o.df + "' (satterthwaite, kenward-roger)"));
-  if (o.family == "ordinal") return run_ordinal_model(ctx, {o.csv, o.formula, o.link, o.factors, o.format, o.r_script});
-  if (o.family == "binomial" || o.family == "poisson")
-    return ctx.fail(common::bad_input("--family", "", "the " + o.family +
-                                                          " family is not available in this build of heritage (gaussian only)"));
+  if (o.family == "ordinal") {
+    std::string factors;  // the ordinal command takes them comma-joined
+    for (const auto& f : o.factors) factors += (factors.empty() ? "" : ",") + f;
+    return run_ordinal_model(ctx, {o.csv, o.formula, o.link, factors, o.format, o.r_script});
+  }
+  if (o.family == "binomial" || o.family == "poisson") return run_glmm(ctx, o);
   if (o.family != "gaussian")
     return ctx.fail(common::bad_input("--family", "", "unknown family '" + o.family + "' (gaussian, binomial, poisson, ordinal)"));
   if (!o.link.empty() && o.link != "identity")
@@ -94,6 +127,7 @@ void add_model_commands(CLI::App& app, Context& ctx) {
   model->add_option("--transform", o->transform, "transform the response: log or none");
   model->add_option("--factor", o->factors, "numeric columns to treat as factors: A or A,B (as R's factor())")
       ->delimiter(',');
+  model->add_option("--nagq", o->nagq, "binomial/poisson: 1 = Laplace (default), K > 1 = adaptive Gauss-Hermite points (one scalar random effect)");
   model->add_option("--format", o->format, "text, json, markdown or latex");
   model->add_flag("--r-script", o->r_script, "print the equivalent lme4/lmerTest R script instead of fitting");
   model->callback([&ctx, o] { run_model(ctx, *o); });

@@ -12,3 +12,5 @@ heritage_add_test_suite(heritage_models_ordinal_art_tests
     ordinal_test.cpp
     ordinal_art_r_crosscheck_test.cpp
   LIBS heritage_models)
+# Binomial and Poisson GLMMs (helper glmm).
+heritage_add_test_suite(heritage_models_glmm_tests SOURCES glmm_test.cpp LIBS heritage_models)

@@ -90,7 +90,7 @@ TEST(ModelCli, BadInputIsOneLineAndExitTwo) {
                         Case{csv + " --formula 'Reaction ~ Days + # Subject'", "'#' at column 19"},
                         Case{csv + " --formula 'Reaction ~ Dayz + (1 | Subject)'", "'Dayz'"},
                         Case{csv + " --formula 'Reaction ~ Days'", "random-effects term"},
-                        Case{csv + " --formula 'Reaction ~ Days + (1 | Subject)' --family binomial", "--family"},
+                        Case{csv + " --formula 'Reaction ~ Days + (1 | Subject)' --family binomial", "binomial response"},
                         Case{csv + " --formula 'Reaction ~ Days + (1 | Subject)' --family weibull", "unknown family"},
                         Case{csv + " --formula 'Reaction ~ Days + (1 | Subject)' --df bogus", "--df"},
                         Case{csv + " --formula 'Reaction ~ Days + (1 | Subject)' --ml --df kenward-roger", "REML"},
