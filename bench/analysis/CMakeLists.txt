@@ -14,3 +14,7 @@ endif()
 if(TARGET heritage_models)
   heritage_add_benchmark(heritage_bench_ordinal_art SOURCES ordinal_art_bench.cpp LIBS heritage_models)
 endif()
+# Binomial GLMMs against lme4::glmer (issue 16 item 2).
+if(TARGET heritage_models)
+  heritage_add_benchmark(heritage_bench_glmm SOURCES glmm_bench.cpp LIBS heritage_models)
+endif()
