@@ -19,7 +19,7 @@ function(heritage_add_test_suite name)
     PROPERTIES ENVIRONMENT "HERITAGE_BIN=$<TARGET_FILE:heritage>")
 endfunction()
 
-foreach(dir layering common study analysis analysis/models engine/haptics engine/scene engine/physics engine/tasks engine/render cli schema app app_ui)
+foreach(dir layering common study analysis analysis/models engine/haptics engine/scene engine/physics engine/tasks engine/render schema app app_ui)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -11,7 +11,7 @@
 #include <sstream>
 
 #include "study/session/trial_metrics.hpp"
-#include "tests/study/study_protocol_fixture.hpp"
+#include "tests/study/support/study_protocol_fixture.hpp"
 
 namespace heritage::testing {
 namespace {

@@ -19,8 +19,8 @@ cd "$root" || exit 2
 
 # file -> why it may use SQLite directly
 declare -A ALLOWED=(
-  [tests/study/study_protocol_fixture.hpp]="raw_sql() tampers with a study file behind the store's back (audit and record-check tests)"
-  [tests/study/crash_safety_test.cpp]="a progress handler kills the process inside a transaction (crash-safety test)"
+  [tests/study/support/study_protocol_fixture.hpp]="raw_sql() tampers with a study file behind the store's back (audit and record-check tests)"
+  [tests/study/store/crash_safety_test.cpp]="a progress handler kills the process inside a transaction (crash-safety test)"
 )
 
 if git -C "$root" rev-parse --is-inside-work-tree >/dev/null 2>&1; then

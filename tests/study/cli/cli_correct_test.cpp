@@ -7,8 +7,8 @@
 #include <sstream>
 
 #include "study/session/correction.hpp"
-#include "tests/study/scripted_participant.hpp"
-#include "tests/study/study_protocol_fixture.hpp"
+#include "tests/study/support/scripted_participant.hpp"
+#include "tests/study/support/study_protocol_fixture.hpp"
 
 namespace heritage {
 namespace {

@@ -6,7 +6,7 @@
 #include <regex>
 
 #include "study/session/session.hpp"
-#include "tests/study/study_protocol_fixture.hpp"
+#include "tests/study/support/study_protocol_fixture.hpp"
 
 namespace heritage {
 namespace {

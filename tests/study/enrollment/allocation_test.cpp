@@ -11,7 +11,7 @@
 #include "study/enrollment/enrollment.hpp"
 #include "study/session/session.hpp"
 #include "study/store/audit.hpp"
-#include "tests/study/study_protocol_fixture.hpp"
+#include "tests/study/support/study_protocol_fixture.hpp"
 
 namespace heritage::study {
 namespace {

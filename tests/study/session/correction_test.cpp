@@ -8,8 +8,8 @@
 #include "study/export/export.hpp"
 #include "study/session/correction.hpp"
 #include "study/store/audit.hpp"
-#include "tests/study/scripted_participant.hpp"
-#include "tests/study/study_protocol_fixture.hpp"
+#include "tests/study/support/scripted_participant.hpp"
+#include "tests/study/support/study_protocol_fixture.hpp"
 
 namespace heritage::study {
 namespace {

@@ -11,7 +11,7 @@
 #include "study/session/session.hpp"
 #include "study/store/audit.hpp"
 #include "study/store/migrations.hpp"
-#include "tests/study/study_protocol_fixture.hpp"
+#include "tests/study/support/study_protocol_fixture.hpp"
 
 namespace heritage::study {
 namespace {

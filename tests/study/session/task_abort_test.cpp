@@ -10,7 +10,7 @@
 #include "study/session/record_check.hpp"
 #include "study/session/session.hpp"
 #include "study/store/audit.hpp"
-#include "tests/study/study_protocol_fixture.hpp"
+#include "tests/study/support/study_protocol_fixture.hpp"
 
 namespace heritage::study {
 namespace {

@@ -5,8 +5,8 @@
 // open to hold a checkpoint back).
 #include "study/session/session.hpp"
 #include "study/store/audit.hpp"
-#include "tests/study/scripted_participant.hpp"
-#include "tests/study/study_protocol_fixture.hpp"
+#include "tests/study/support/scripted_participant.hpp"
+#include "tests/study/support/study_protocol_fixture.hpp"
 
 namespace heritage::study {
 namespace {
