@@ -1,4 +1,5 @@
 # heritage_study_dataset: a study database -> analysis::Dataset (the one edge
 # from the study layer into analysis; analysis/ itself never sees the study).
-add_library(heritage_study_dataset STATIC study_dataset.cpp)
-target_link_libraries(heritage_study_dataset PUBLIC heritage_study heritage_analysis)
+heritage_study_module(dataset SOURCES study_dataset.cpp
+  PUBLIC heritage_analysis
+  PRIVATE heritage_study_store nlohmann_json::nlohmann_json)

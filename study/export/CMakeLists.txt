@@ -1,1 +1,3 @@
-target_sources(heritage_study PRIVATE export.cpp sav.cpp)
+heritage_study_module(export SOURCES export.cpp sav.cpp
+  PUBLIC heritage_study_enrollment heritage_study_session heritage_study_store
+  PRIVATE heritage_study_questionnaire heritage_readstat nlohmann_json::nlohmann_json)

@@ -1,1 +1,3 @@
-target_sources(heritage_study PRIVATE telemetry.cpp logger.cpp)
+heritage_study_module(logger SOURCES telemetry.cpp logger.cpp
+  PUBLIC heritage_study_store heritage_engine glm::glm Threads::Threads
+  PRIVATE nlohmann_json::nlohmann_json)

@@ -1,1 +1,2 @@
-target_sources(heritage_study PRIVATE loader.cpp scene_overrides.cpp)
+heritage_study_module(protocol SOURCES loader.cpp scene_overrides.cpp
+  PUBLIC heritage_study_questionnaire heritage_engine nlohmann_json::nlohmann_json)

@@ -1,1 +1,1 @@
-target_sources(heritage_study PRIVATE nasa_tlx.cpp tlx_presentation.cpp)
+heritage_study_module(questionnaire SOURCES nasa_tlx.cpp tlx_presentation.cpp)

@@ -1,1 +1,3 @@
-target_sources(heritage_study PRIVATE condition.cpp correction.cpp record_check.cpp session.cpp trial_metrics.cpp)
+heritage_study_module(session SOURCES condition.cpp correction.cpp record_check.cpp session.cpp trial_metrics.cpp
+  PUBLIC heritage_study_enrollment heritage_study_protocol heritage_study_questionnaire heritage_study_store heritage_engine
+  PRIVATE nlohmann_json::nlohmann_json)

@@ -4,7 +4,8 @@ include(${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake)
 heritage_embed_text(GLOB ${PROJECT_SOURCE_DIR}/data_schema/sqlite/*.sql DELIMITER heritage_sql
                     TEMPLATE migrations_embedded.cpp.in OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/migrations_embedded.cpp
                     VARIABLE heritage_migration_entries)
-target_sources(heritage_study PRIVATE
+find_package(OpenSSL REQUIRED)
+heritage_study_module(store SOURCES
   database.cpp
   migrations.cpp
   audit.cpp
@@ -21,6 +22,5 @@ target_sources(heritage_study PRIVATE
   corrections.cpp
   effective_values.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/migrations_embedded.cpp
-)
-find_package(OpenSSL REQUIRED)
-target_link_libraries(heritage_study PRIVATE OpenSSL::Crypto)
+  PUBLIC heritage_study_protocol SQLite::SQLite3
+  PRIVATE OpenSSL::Crypto nlohmann_json::nlohmann_json)
