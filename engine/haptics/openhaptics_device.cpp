@@ -4,7 +4,9 @@
 #include <time.h>
 
 #include <cstdio>
+#include <type_traits>
 
+#include "engine/haptics/detail/hd_api.hpp"
 #include "engine/haptics/servo_loop.hpp"
 
 namespace heritage::engine::haptics {
@@ -83,7 +85,15 @@ std::string error_message(HDerror code, int internal_code) {
 
 }  // namespace hd
 
+static_assert(std::is_same_v<HdErrorCode, hd::HDerror> && hd::kSuccess == 0, "HdErrorCode is the runtime's HDerror");
+
+std::string_view hd_error_name(HdErrorCode code) noexcept { return hd::error_name(code); }
+
 struct OpenHapticsDevice::Api {
+  static hd::HDCallbackCode servo_callback(void* self) noexcept;
+
+  hd::HHD handle = hd::kInvalidHandle;
+  hd::HDSchedulerHandle scheduled = 0;
   hd::hdInitDevice_t hdInitDevice = nullptr;
   hd::hdDisableDevice_t hdDisableDevice = nullptr;
   hd::hdEnable_t hdEnable = nullptr;
@@ -185,12 +195,12 @@ common::Result<std::unique_ptr<OpenHapticsDevice>> OpenHapticsDevice::open(const
     if (e.errorCode == hd::kSuccess) return {};
     return common::failure(d->library_path_, call, hd::error_message(e.errorCode, e.internalErrorCode));
   };
-  d->handle_ = a.hdInitDevice(options.device_name.empty() ? nullptr : options.device_name.c_str());
+  d->api_->handle = a.hdInitDevice(options.device_name.empty() ? nullptr : options.device_name.c_str());
   if (auto s = check("hdInitDevice"); !s.ok()) {
-    d->handle_ = hd::kInvalidHandle;
+    d->api_->handle = hd::kInvalidHandle;
     return s.error();
   }
-  if (d->handle_ == hd::kInvalidHandle)
+  if (d->api_->handle == hd::kInvalidHandle)
     return common::failure(d->library_path_, "hdInitDevice", "the runtime returned no device handle; " + next_step());
 
   DeviceLimits limits = touch_limits();
@@ -217,7 +227,7 @@ common::Result<std::unique_ptr<OpenHapticsDevice>> OpenHapticsDevice::open(const
 
 OpenHapticsDevice::~OpenHapticsDevice() {
   stop();
-  if (handle_ != hd::kInvalidHandle && api_->hdDisableDevice) api_->hdDisableDevice(handle_);
+  if (api_->handle != hd::kInvalidHandle && api_->hdDisableDevice) api_->hdDisableDevice(api_->handle);
   if (library_) dlclose(library_);
 }
 
@@ -226,15 +236,15 @@ common::Status OpenHapticsDevice::start(ServoCore& core) {
   core_ = &core;
   stop_requested_.store(false, std::memory_order_release);
   start_ns_ = monotonic_ns();
-  const Api& a = *api_;
-  scheduled_ = a.hdScheduleAsynchronous(&OpenHapticsDevice::servo_callback, this, hd::kMaxSchedulerPriority);
+  Api& a = *api_;
+  a.scheduled = a.hdScheduleAsynchronous(&Api::servo_callback, this, hd::kMaxSchedulerPriority);
   hd::HDErrorInfo e = a.hdGetError();
   if (e.errorCode != hd::kSuccess)
     return common::failure(library_path_, "hdScheduleAsynchronous", hd::error_message(e.errorCode, e.internalErrorCode));
   a.hdStartScheduler();
   e = a.hdGetError();
   if (e.errorCode != hd::kSuccess) {
-    a.hdUnschedule(scheduled_);
+    a.hdUnschedule(a.scheduled);
     return common::failure(library_path_, "hdStartScheduler", hd::error_message(e.errorCode, e.internalErrorCode));
   }
   scheduler_running_ = true;
@@ -245,11 +255,11 @@ void OpenHapticsDevice::stop() {
   if (!scheduler_running_) return;
   stop_requested_.store(true, std::memory_order_release);
   api_->hdStopScheduler();
-  api_->hdUnschedule(scheduled_);
+  api_->hdUnschedule(api_->scheduled);
   scheduler_running_ = false;
 }
 
-hd::HDCallbackCode OpenHapticsDevice::servo_callback(void* self_ptr) noexcept {
+hd::HDCallbackCode OpenHapticsDevice::Api::servo_callback(void* self_ptr) noexcept {
   auto* self = static_cast<OpenHapticsDevice*>(self_ptr);
   if (self->stop_requested_.load(std::memory_order_acquire)) return hd::kCallbackDone;
   self->core_->tick(static_cast<double>(monotonic_ns() - self->start_ns_) * 1e-9);
@@ -272,7 +282,7 @@ void OpenHapticsDevice::note_frame_error() noexcept {
 engine::DeviceSample OpenHapticsDevice::begin_tick() noexcept {
   const Api& a = *api_;
   frame_error_ = false;
-  a.hdBeginFrame(handle_);
+  a.hdBeginFrame(a.handle);
   double p_mm[3] = {0, 0, 0}, v_mm[3] = {0, 0, 0};
   int buttons = 0;
   a.hdGetDoublev(hd::kCurrentPosition, p_mm);
@@ -299,7 +309,7 @@ void OpenHapticsDevice::end_tick(const engine::ForceCommand& command) noexcept {
   const bool lost = lost_.load(std::memory_order_relaxed);
   const double f[3] = {lost ? 0.0 : command.force_N.x, lost ? 0.0 : command.force_N.y, lost ? 0.0 : command.force_N.z};
   a.hdSetDoublev(hd::kCurrentForce, f);
-  a.hdEndFrame(handle_);
+  a.hdEndFrame(a.handle);
   note_frame_error();
   clean_frames_ = frame_error_ ? 0 : clean_frames_ + 1;
   if (lost && clean_frames_ >= kRecoveryFrames) lost_.store(false, std::memory_order_release);

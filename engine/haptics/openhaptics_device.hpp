@@ -12,15 +12,20 @@
 // begin_tick() repeats the last good position at rest; it is found again
 // after kRecoveryFrames error-free frames. lost() is what the other threads
 // (and LiveEngine, on the servo thread) read.
+//
+// The vendor's types (engine/haptics/detail/hd_api.hpp) stay behind the
+// implementation: callers see an HD error as an HdErrorCode and name it with
+// hd_error_name().
 #pragma once
 
 #include <atomic>
+#include <cstdint>
 #include <memory>
 #include <string>
+#include <string_view>
 
 #include "common/result.hpp"
 #include "engine/haptics/device.hpp"
-#include "engine/haptics/hd_api.hpp"
 
 namespace heritage::engine::haptics {
 
@@ -38,6 +43,11 @@ struct HdRuntimeProbe {
   std::string detail;  // dlerror() or the missing entry point, when not
 };
 HdRuntimeProbe probe_hd_runtime(const std::string& library_path);
+
+// An HD error code as the runtime reports it (HDerror; 0 is HD_SUCCESS).
+using HdErrorCode = std::uint32_t;
+// The code's HD symbol name ("HD_COMM_ERROR"); empty for a code HD does not define.
+std::string_view hd_error_name(HdErrorCode code) noexcept;
 
 class OpenHapticsDevice final : public Device {
  public:
@@ -60,36 +70,33 @@ class OpenHapticsDevice final : public Device {
 
   const std::string& library_path() const noexcept { return library_path_; }
   std::uint64_t servo_errors() const noexcept { return servo_errors_.load(std::memory_order_relaxed); }
-  hd::HDerror last_servo_error() const noexcept { return last_servo_error_.load(std::memory_order_relaxed); }
+  HdErrorCode last_servo_error() const noexcept { return last_servo_error_.load(std::memory_order_relaxed); }
   std::uint64_t callbacks() const noexcept { return callbacks_.load(std::memory_order_relaxed); }
   // Device loss (any thread).
   bool lost() const noexcept { return lost_.load(std::memory_order_acquire); }
   std::uint64_t losses() const noexcept { return losses_.load(std::memory_order_relaxed); }  // times it went lost
-  hd::HDerror loss_error() const noexcept { return loss_error_.load(std::memory_order_relaxed); }
+  HdErrorCode loss_error() const noexcept { return loss_error_.load(std::memory_order_relaxed); }
   static constexpr std::uint64_t kRecoveryFrames = 250;  // error-free frames before a lost device counts as back
 
-  struct Api;  // the resolved entry points
+  struct Api;  // the resolved entry points, the device and scheduler handles, the scheduler callback
 
  private:
   OpenHapticsDevice();
-  static hd::HDCallbackCode servo_callback(void* self) noexcept;
   void note_frame_error() noexcept;  // servo thread: reads hdGetError and counts it
 
   std::unique_ptr<Api> api_;
   void* library_ = nullptr;
   std::string library_path_;
-  hd::HHD handle_ = hd::kInvalidHandle;
   DeviceLimits limits_{};
   ServoCore* core_ = nullptr;
-  hd::HDSchedulerHandle scheduled_ = 0;
   bool scheduler_running_ = false;
   std::atomic<bool> stop_requested_{false};
   std::atomic<std::uint64_t> servo_errors_{0};
-  std::atomic<hd::HDerror> last_servo_error_{hd::kSuccess};
+  std::atomic<HdErrorCode> last_servo_error_{0};
   std::atomic<std::uint64_t> callbacks_{0};
   std::atomic<bool> lost_{false};
   std::atomic<std::uint64_t> losses_{0};
-  std::atomic<hd::HDerror> loss_error_{hd::kSuccess};
+  std::atomic<HdErrorCode> loss_error_{0};
   std::int64_t start_ns_ = 0;
   std::uint64_t tick_ = 0;
   // Servo thread only.

@@ -92,7 +92,7 @@ DeviceLink::Change DeviceLink::watch(bool in_trial) {
   if (lost == lost_) return Change::none;
   lost_ = lost;
   if (!lost) return Change::back;
-  loss_detail_ = stalled ? "no servo callbacks for 0.5 s" : std::string(hx::hd::error_name(openhaptics_->loss_error()));
+  loss_detail_ = stalled ? "no servo callbacks for 0.5 s" : std::string(hx::hd_error_name(openhaptics_->loss_error()));
   return Change::lost;
 }
 

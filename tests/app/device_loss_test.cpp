@@ -160,7 +160,7 @@ TEST_F(DeviceLossTest, OpenHapticsDeviceSendsNoForceWhileTheRuntimeReportsItLost
   std::ofstream(fault) << "unplugged\n";
   ASSERT_TRUE(wait_for([&] { return dev.lost(); }, 5.0));
   EXPECT_EQ(dev.losses(), 1u);
-  EXPECT_EQ(dev.loss_error(), hx::hd::kCommError);
+  EXPECT_EQ(hx::hd_error_name(dev.loss_error()), "HD_COMM_ERROR");
   const std::uint64_t callbacks = dev.callbacks();
   ASSERT_TRUE(wait_for([&] { return dev.callbacks() > callbacks + 100; }, 5.0)) << "the scheduler goes on";
   EXPECT_TRUE(dev.lost());

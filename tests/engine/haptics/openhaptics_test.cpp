@@ -8,6 +8,7 @@
 
 #include <dlfcn.h>
 
+#include "engine/haptics/detail/hd_api.hpp"  // the HD codes, to check their messages
 #include "engine/haptics/servo_loop.hpp"
 #include "tests/support/fixture.hpp"
 

@@ -29,7 +29,7 @@
 #include <thread>
 #include <vector>
 
-#include "engine/haptics/hd_api.hpp"
+#include "engine/haptics/detail/hd_api.hpp"
 
 using namespace heritage::engine::haptics::hd;
 
