@@ -25,8 +25,10 @@ class AnalysisCliTest : public testing::HeritageTest {
     std::string csv = "participant,mode,material,tct_s\n";
     for (int i = 0; i < 8; ++i) {
       const std::string arm = i < 4 ? "visual_only" : "multimodal";
-      csv += "P" + std::to_string(i) + "," + arm + ",ceramic," + std::to_string(45 - (i / 4) * 3 + (i % 3)) + ".5\n";
-      csv += "P" + std::to_string(i) + "," + arm + ",embroidery," + std::to_string(88 - (i / 4) * 20 + (i % 4)) + ".25\n";
+      csv += "P";  // appends: GCC 12 -O3 flags "x" + std::string&& as -Wrestrict (a false positive)
+      csv += std::to_string(i) + "," + arm + ",ceramic," + std::to_string(45 - (i / 4) * 3 + (i % 3)) + ".5\n";
+      csv += "P";
+      csv += std::to_string(i) + "," + arm + ",embroidery," + std::to_string(88 - (i / 4) * 20 + (i % 4)) + ".25\n";
     }
     return write("mixed.csv", csv);
   }

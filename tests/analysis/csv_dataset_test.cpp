@@ -145,8 +145,9 @@ TEST_F(CsvTest, SubjectIdsAreCodedByFirstAppearanceWhateverTheirForm) {
   EXPECT_EQ(sparse.codes, (std::vector<std::uint32_t>{0, 1, 0}));
   // Many string ids (past the linear scan, through table growth).
   std::vector<std::string> many;
-  for (int i = 0; i < 5000; ++i) many.push_back("s" + std::to_string(i * 7919 % 5000) + "x");
-  for (int i = 0; i < 5000; ++i) many.push_back("s" + std::to_string(i) + "x");
+  // appends: GCC 12 -O3 flags "x" + std::string&& as -Wrestrict (a false positive)
+  for (int i = 0; i < 5000; ++i) many.push_back(std::string("s").append(std::to_string(i * 7919 % 5000)).append("x"));
+  for (int i = 0; i < 5000; ++i) many.push_back(std::string("s").append(std::to_string(i)).append("x"));
   const Factor hashed = codes_of(many);
   ASSERT_EQ(hashed.levels.size(), 5000u);
   for (size_t i = 0; i < many.size(); ++i) ASSERT_EQ(hashed.levels[hashed.codes[i]], many[i]) << i;

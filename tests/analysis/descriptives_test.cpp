@@ -93,10 +93,14 @@ TEST_F(DescriptivesTest, SimpleEffectsAndArmTaskTable) {
   std::string csv = "participant,mode,material,y\n";
   const double a_x[] = {10, 12, 11, 13}, b_x[] = {9, 10, 11, 10}, a_z[] = {20, 22, 24, 26}, b_z[] = {10, 11, 12, 13};
   for (int i = 0; i < 4; ++i) {
-    csv += "a" + std::to_string(i) + ",desk,x," + std::to_string(a_x[i]) + "\n";
-    csv += "a" + std::to_string(i) + ",desk,z," + std::to_string(a_z[i]) + "\n";
-    csv += "b" + std::to_string(i) + ",vr,x," + std::to_string(b_x[i]) + "\n";
-    csv += "b" + std::to_string(i) + ",vr,z," + std::to_string(b_z[i]) + "\n";
+    csv += "a";  // appends: GCC 12 -O3 flags "x" + std::string&& as -Wrestrict (a false positive)
+    csv += std::to_string(i) + ",desk,x," + std::to_string(a_x[i]) + "\n";
+    csv += "a";
+    csv += std::to_string(i) + ",desk,z," + std::to_string(a_z[i]) + "\n";
+    csv += "b";
+    csv += std::to_string(i) + ",vr,x," + std::to_string(b_x[i]) + "\n";
+    csv += "b";
+    csv += std::to_string(i) + ",vr,z," + std::to_string(b_z[i]) + "\n";
   }
   auto t = parse_csv(csv, "s.csv");
   ASSERT_TRUE(t.ok());

@@ -212,7 +212,8 @@ TEST_F(RCrossCheckTest, BetweenTypesOneTwoThreeMatchCarAndAnovaLm) {
   Diffs d;
   for (int type : {1, 2, 3}) {
     const json t = heritage_json(between_csv_, "--between mode,material", type);
-    const std::string p = "t" + std::to_string(type) + ".";
+    // appends: GCC 12 -O3 flags "x" + std::string&& as -Wrestrict (a false positive)
+    const std::string p = std::string("t").append(std::to_string(type)).append(".");
     for (const std::string name : {"mode", "material", "mode:material"}) {
       const json& e = effect(t, name);
       d.add("SS", p + name, e["ss"].get<double>(), r(p + name + ".ss"));
@@ -327,8 +328,8 @@ class RandomDesignCrossCheckTest : public testing::HeritageTest {
     std::uniform_int_distribution<int> size(d.min_per_cell, d.max_per_cell);
     between.clear();
     within.clear();
-    for (size_t i = 0; i < d.between_levels.size(); ++i) between.push_back("b" + std::to_string(i));
-    for (size_t i = 0; i < d.within_levels.size(); ++i) within.push_back("w" + std::to_string(i));
+    for (size_t i = 0; i < d.between_levels.size(); ++i) between.push_back(std::string("b").append(std::to_string(i)));
+    for (size_t i = 0; i < d.within_levels.size(); ++i) within.push_back(std::string("w").append(std::to_string(i)));
     size_t n_between = 1, n_within = 1;
     for (int l : d.between_levels) n_between *= static_cast<size_t>(l);
     for (int l : d.within_levels) n_within *= static_cast<size_t>(l);

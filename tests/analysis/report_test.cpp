@@ -20,8 +20,10 @@ class ReportTest : public testing::HeritageTest {
     std::string csv = "participant,mode,material,tct_s\n";
     for (int i = 0; i < 6; ++i) {
       const std::string arm = i < 3 ? "desktop" : "vr";
-      csv += "p" + std::to_string(i) + "," + arm + ",ceramic," + std::to_string(40 + i * 1.5 + (i % 2)) + "\n";
-      csv += "p" + std::to_string(i) + "," + arm + ",embroidery," + std::to_string(80 - i * 4.0 + (i % 3)) + "\n";
+      csv += "p";  // appends: GCC 12 -O3 flags "x" + std::string&& as -Wrestrict (a false positive)
+      csv += std::to_string(i) + "," + arm + ",ceramic," + std::to_string(40 + i * 1.5 + (i % 2)) + "\n";
+      csv += "p";
+      csv += std::to_string(i) + "," + arm + ",embroidery," + std::to_string(80 - i * 4.0 + (i % 3)) + "\n";
     }
     auto t = parse_csv(csv, "r.csv");
     EXPECT_TRUE(t.ok());

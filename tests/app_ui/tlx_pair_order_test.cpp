@@ -74,7 +74,9 @@ TEST_F(TlxPairOrderTest, NoPositionOrSideBias) {
   std::array<int, 15> first{};
   int lower_left = 0;
   for (int s = 0; s < kSeeds; ++s) {
-    const TlxPresentation p = tlx_presentation(tlx_order_seed(20261212, "P" + std::to_string(s), "embroidery"));
+    // appends: GCC 12 -O3 flags "x" + std::string&& as -Wrestrict (a false positive)
+    const std::string code = std::string("P").append(std::to_string(s));
+    const TlxPresentation p = tlx_presentation(tlx_order_seed(20261212, code, "embroidery"));
     ++first[static_cast<std::size_t>(p[0].pair_index)];
     for (const auto& shown : p) lower_left += shown.left < shown.right ? 1 : 0;
   }

@@ -21,7 +21,9 @@ class AllocationTest : public testing::HeritageTest {
   Protocol protocol(const std::function<void(nlohmann::json&)>& change = {}) {
     auto j = testing::replication_json();
     if (change) change(j);
-    return testing::load_or_die(testing::write_protocol(scratch() / ("p" + std::to_string(counter_++)), j));
+    // appends: GCC 12 -O3 flags "x" + std::string&& as -Wrestrict (a false positive)
+    const std::string name = std::string("p").append(std::to_string(counter_++));
+    return testing::load_or_die(testing::write_protocol(scratch() / name, j));
   }
   int counter_ = 0;
 };

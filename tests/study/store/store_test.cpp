@@ -175,7 +175,8 @@ TEST_F(StoreTest, AuditChainVerifiesAndDetectsTampering) {
   ASSERT_TRUE(migrate(db).ok());
   for (int i = 0; i < 5; ++i) {
     auto seq = append_audit(db, {"2026-01-01T00:00:0" + std::to_string(i) + "Z", "test", "enroll",
-                                 "P" + std::to_string(i), "{\"i\":" + std::to_string(i) + "}"});
+                                 // appends: GCC 12 -O3 flags "x" + std::string&& as -Wrestrict (a false positive)
+                                 std::string("P").append(std::to_string(i)), "{\"i\":" + std::to_string(i) + "}"});
     ASSERT_TRUE(seq.ok());
     EXPECT_EQ(*seq, i + 1);
   }
