@@ -1,6 +1,5 @@
 #include "study/cli/ordinal_model.hpp"
 
-#include <sstream>
 #include <vector>
 
 #include "analysis/csv.hpp"
@@ -25,10 +24,7 @@ int run_ordinal_model(Context& ctx, const OrdinalModelOptions& o) {
     return ctx.fail(common::bad_input("--link", "", "the ordinal family has the logit and probit links, not '" + o.link + "'"));
   auto formula = parse_formula(o.formula);
   if (!formula) return ctx.fail(formula.error());
-  std::vector<std::string> factors;
-  std::stringstream in(o.factors);
-  for (std::string f; std::getline(in, f, ',');)
-    if (!f.empty()) factors.push_back(f);
+  const std::vector<std::string>& factors = o.factors;
   if (o.r_script) {
     ctx.out << "d <- read.csv(\"" << o.csv << "\")\n";
     ctx.out << "d$" << formula->response << " <- factor(d$" << formula->response << ", ordered = TRUE)\n";

@@ -5,13 +5,16 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "study/cli/commands.hpp"
 
 namespace heritage::cli {
 
 struct OrdinalModelOptions {
-  std::string csv, formula, link, factors, format;
+  std::string csv, formula, link;
+  std::vector<std::string> factors;  // columns to treat as factors (--factor, split by CLI11)
+  std::string format;
   bool r_script = false;  // print the equivalent ordinal call instead of fitting
 };
 
