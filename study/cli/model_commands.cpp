@@ -71,11 +71,7 @@ int run_model(Context& ctx, const ModelOptions& o) {
   if (o.df == "kenward-roger" || o.df == "kr") df = DfMethod::kenward_roger;
   else if (o.df != "satterthwaite")
     return ctx.fail(common::bad_input("--df", "", "unknown df method '" + o.df + "' (satterthwaite, kenward-roger)"));
-  if (o.family == "ordinal") {
-    std::string factors;  // the ordinal command takes them comma-joined
-    for (const auto& f : o.factors) factors += (factors.empty() ? "" : ",") + f;
-    return run_ordinal_model(ctx, {o.csv, o.formula, o.link, factors, o.format, o.r_script});
-  }
+  if (o.family == "ordinal") return run_ordinal_model(ctx, {o.csv, o.formula, o.link, o.factors, o.format, o.r_script});
   if (o.family == "binomial" || o.family == "poisson") return run_glmm(ctx, o);
   if (o.family != "gaussian")
     return ctx.fail(common::bad_input("--family", "", "unknown family '" + o.family + "' (gaussian, binomial, poisson, ordinal)"));

@@ -1,1 +1,3 @@
-target_sources(heritage_study PRIVATE export.cpp sav.cpp telemetry_export.cpp trial_trace.cpp)
+heritage_study_module(export SOURCES export.cpp sav.cpp telemetry_export.cpp trial_trace.cpp
+  PUBLIC heritage_study_enrollment heritage_study_logger heritage_study_session heritage_study_store
+  PRIVATE heritage_study_questionnaire heritage_readstat nlohmann_json::nlohmann_json)

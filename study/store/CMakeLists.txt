@@ -20,7 +20,8 @@ if(GIT_FOUND)
   endif()
 endif()
 configure_file(build_info.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp @ONLY)
-target_sources(heritage_study PRIVATE
+find_package(OpenSSL REQUIRED)
+heritage_study_module(store SOURCES
   database.cpp
   row_chain.cpp
   provenance.cpp
@@ -42,6 +43,5 @@ target_sources(heritage_study PRIVATE
   corrections.cpp
   effective_values.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/migrations_embedded.cpp
-)
-find_package(OpenSSL REQUIRED)
-target_link_libraries(heritage_study PRIVATE OpenSSL::Crypto)
+  PUBLIC heritage_study_protocol SQLite::SQLite3
+  PRIVATE OpenSSL::Crypto nlohmann_json::nlohmann_json)

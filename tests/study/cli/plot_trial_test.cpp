@@ -11,7 +11,7 @@
 #include "study/export/trial_trace.hpp"
 #include "study/store/recordings.hpp"
 #include "study/store/study_store.hpp"
-#include "tests/study/simulated_pilot.hpp"
+#include "tests/study/support/simulated_pilot.hpp"
 
 namespace heritage::study {
 namespace {

@@ -14,7 +14,7 @@
 #include "study/store/audit.hpp"
 #include "study/store/recordings.hpp"
 #include "study/store/study_store.hpp"
-#include "tests/study/simulated_pilot.hpp"
+#include "tests/study/support/simulated_pilot.hpp"
 
 namespace heritage::study {
 namespace {

@@ -16,8 +16,8 @@
 #include "study/store/provenance.hpp"
 #include "study/store/recordings.hpp"
 #include "study/store/row_chain.hpp"
-#include "tests/study/study_protocol_fixture.hpp"
-#include "tests/study/tlx_test_data.hpp"
+#include "tests/study/support/study_protocol_fixture.hpp"
+#include "tests/study/support/tlx_test_data.hpp"
 
 namespace heritage::study {
 namespace {

@@ -11,8 +11,8 @@
 #include "study/session/session.hpp"
 #include "study/store/audit.hpp"
 #include "study/store/migrations.hpp"
-#include "tests/study/study_protocol_fixture.hpp"
-#include "tests/study/tlx_test_data.hpp"
+#include "tests/study/support/study_protocol_fixture.hpp"
+#include "tests/study/support/tlx_test_data.hpp"
 
 namespace heritage::study {
 namespace {
