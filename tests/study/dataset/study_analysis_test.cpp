@@ -249,9 +249,12 @@ TEST_F(SimulatedStudyTest, ExportWritesOnlyWhatItIsNamed) {
   const auto out = scratch() / "study.csv";
   auto e = testing::run_command(heritage("study export --db " + db().string() + " --format csv --out " + out.string()));
   ASSERT_EQ(e.exit_code, 0) << e.output;
-  size_t files = 0;
-  for (const auto& f : std::filesystem::directory_iterator(scratch())) files += f.is_regular_file() ? 1 : 0;
-  EXPECT_EQ(files, 1u) << "only the CSV";
+  // The CSV and its provenance sidecar (issue 17: an export carries its
+  // provenance beside it, so the export's bytes stay a function of the data).
+  std::set<std::string> files;
+  for (const auto& f : std::filesystem::directory_iterator(scratch()))
+    if (f.is_regular_file()) files.insert(f.path().filename().string());
+  EXPECT_EQ(files, (std::set<std::string>{"study.csv", "study.csv.provenance.json"})) << "only the CSV and its provenance";
   auto again = testing::run_command(heritage("study export --db " + db().string() + " --format csv --out " + out.string()));
   EXPECT_EQ(again.exit_code, 2) << again.output;
   EXPECT_NE(again.output.find("--force"), std::string::npos);
