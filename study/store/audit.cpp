@@ -1,10 +1,8 @@
 #include "study/store/audit.hpp"
 
 #include "study/store/row_chain.hpp"
+#include "study/store/sha256_stream.hpp"
 
-#include <openssl/evp.h>
-
-#include <array>
 
 namespace heritage::study::store {
 
@@ -28,17 +26,9 @@ std::string row_hash(const std::string& prev_hash, std::int64_t seq, const Audit
 }  // namespace
 
 std::string sha256_hex(std::string_view bytes) {
-  std::array<unsigned char, EVP_MAX_MD_SIZE> digest{};
-  unsigned int length = 0;
-  CHECK_EQ(EVP_Digest(bytes.data(), bytes.size(), digest.data(), &length, EVP_sha256(), nullptr), 1);
-  static const char* hex = "0123456789abcdef";
-  std::string out;
-  out.reserve(2 * length);
-  for (unsigned int i = 0; i < length; ++i) {
-    out.push_back(hex[digest[i] >> 4]);
-    out.push_back(hex[digest[i] & 0xf]);
-  }
-  return out;
+  Sha256Stream sha;
+  sha.update(bytes);
+  return sha.hex_final();
 }
 
 Result<std::int64_t> append_audit(Database& db, const AuditEntry& entry) {

@@ -1,7 +1,5 @@
 #include "study/store/row_chain.hpp"
 
-#include <openssl/evp.h>
-
 #include <array>
 #include <cstdio>
 #include <cstring>
@@ -11,6 +9,7 @@
 #include "common/check.hpp"
 #include "study/store/audit.hpp"
 #include "study/store/migrations.hpp"
+#include "study/store/sha256_stream.hpp"
 
 namespace heritage::study::store {
 
@@ -91,12 +90,9 @@ void put_lp(std::string& out, std::string_view bytes) {
 }
 
 std::array<unsigned char, 32> sha256_raw(std::span<const std::byte> bytes) {
-  std::array<unsigned char, 32> digest{};
-  unsigned int length = 0;
-  CHECK_EQ(EVP_Digest(bytes.empty() ? "" : static_cast<const void*>(bytes.data()), bytes.size(), digest.data(), &length, EVP_sha256(),
-                      nullptr),
-           1);
-  return digest;
+  Sha256Stream sha;
+  sha.update(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+  return sha.digest_final();
 }
 
 // A column's value as its record bytes: tag then value.

@@ -22,13 +22,20 @@ Sha256Stream::~Sha256Stream() = default;
 
 void Sha256Stream::update(std::string_view bytes) { CHECK_EQ(EVP_DigestUpdate(ctx_->md, bytes.data(), bytes.size()), 1); }
 
-std::string Sha256Stream::hex_final() {
-  std::array<unsigned char, EVP_MAX_MD_SIZE> digest{};
+std::array<unsigned char, 32> Sha256Stream::digest_final() {
+  std::array<unsigned char, 32> digest{};
   unsigned int length = 0;
   CHECK_EQ(EVP_DigestFinal_ex(ctx_->md, digest.data(), &length), 1);
+  CHECK_EQ(length, 32u);
+  return digest;
+}
+
+std::string Sha256Stream::hex_final() {
+  const auto digest = digest_final();
   static constexpr char kHex[] = "0123456789abcdef";
   std::string out;
-  for (unsigned int i = 0; i < length; ++i) {
+  out.reserve(2 * digest.size());
+  for (std::size_t i = 0; i < digest.size(); ++i) {
     out += kHex[digest[i] >> 4];
     out += kHex[digest[i] & 15];
   }
