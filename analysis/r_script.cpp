@@ -2,10 +2,7 @@
 
 namespace heritage::analysis {
 
-namespace {
-
-// An R string literal.
-std::string q(const std::string& s) {
+std::string r_string_literal(const std::string& s) {
   std::string out = "\"";
   for (char c : s) {
     if (c == '"' || c == '\\') out += '\\';
@@ -14,6 +11,9 @@ std::string q(const std::string& s) {
   return out + "\"";
 }
 
+namespace {
+
+std::string q(const std::string& s) { return r_string_literal(s); }
 std::string r_vector(const std::vector<std::string>& v) {
   std::string s = "c(";
   for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + q(v[i]);

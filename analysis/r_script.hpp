@@ -27,4 +27,7 @@ struct RScriptSpec {
 
 void write_r_script(std::ostream& os, const RScriptSpec& spec);
 
+// `s` as an R string literal (quoted, with \" and \\ escaped); every R script writer uses it.
+std::string r_string_literal(const std::string& s);
+
 }  // namespace heritage::analysis

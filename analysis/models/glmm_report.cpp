@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "analysis/distributions.hpp"
+#include "analysis/r_script.hpp"
 
 namespace heritage::analysis::models {
 
@@ -36,14 +37,7 @@ std::string fixed4(double v, const char* f = "%.4f") {
   return buf;
 }
 
-std::string quoted(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\';
-    o += c;
-  }
-  return o + "\"";
-}
+std::string quoted(const std::string& s) { return r_string_literal(s); }
 
 const char* link_name(Family f) { return f == Family::binomial ? "logit" : "log"; }
 

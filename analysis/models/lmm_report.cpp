@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <sstream>
 
+#include "analysis/r_script.hpp"
+
 namespace heritage::analysis::models {
 
 namespace {
@@ -47,14 +49,7 @@ double corr(const RandomTermFit& r, size_t i, size_t j) {
   return d > 0 ? r.covariance(a, b) / d : std::nan("");
 }
 
-std::string r_string(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\';
-    o += c;
-  }
-  return o + "\"";
-}
+std::string r_string(const std::string& s) { return r_string_literal(s); }
 
 }  // namespace
 
