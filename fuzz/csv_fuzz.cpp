@@ -35,7 +35,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     spec.subject = header.front();
     spec.dv = header.back();
     if (header.size() >= 3) spec.between.push_back(header[1]);
-    if (header.size() >= 4) spec.within = header[2];
+    if (header.size() >= 4) spec.within.push_back(header[2]);
     auto dataset = analysis::dataset_from_csv(*table, spec);
     if (!dataset.ok()) fuzz::expect_bad_input(dataset.error(), kFile);
   }

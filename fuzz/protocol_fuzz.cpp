@@ -23,7 +23,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     auto scene = study::scene_for_task(*protocol, task, std::nullopt);
     if (!scene.ok()) fuzz::expect_clean_refusal(scene.error());
     for (const auto& ov : protocol->overrides) {
-      auto overridden = study::scene_for_task(*protocol, task, ov.shader);
+      const std::optional<std::string> shader =
+          ov.shader ? std::optional<std::string>(engine::to_string(*ov.shader)) : std::nullopt;
+      auto overridden = study::scene_for_task(*protocol, task, shader);
       if (!overridden.ok()) fuzz::expect_clean_refusal(overridden.error());
     }
   }
