@@ -133,7 +133,6 @@ void BM_Session(benchmark::State& state, const std::string& arm, const std::stri
     }
     state.SetIterationTime(seconds);
   }
-  const std::string task = first == "ceramic" ? "glazing" : first;
   if (render) {
     const auto& tasks = j.at("tasks");
     for (const auto& [name, t] : tasks.items()) {
@@ -153,7 +152,7 @@ void BM_Session(benchmark::State& state, const std::string& arm, const std::stri
     state.counters["realtime"] = s.at("realtime").get<bool>() ? 1 : 0;
   }
   state.counters["software_rasterizer"] = j.value("software_rasterizer", false) ? 1 : 0;
-  state.SetLabel(arm + " " + task + (render ? " rendering" : " not rendering") + " " + j.value("gl_renderer", ""));
+  state.SetLabel(arm + " " + first + " first" + (render ? " rendering" : " not rendering") + " " + j.value("gl_renderer", ""));
 }
 
 void register_all() {

@@ -121,9 +121,10 @@ void ParticipantView::step_changed() {
     instructions_ = std::make_unique<ui::InstructionsScreen>(label, task.spec->instructions, next.practice);
   } else if (phase == Phase::questionnaire) {
     const auto& [task_id, instrument] = next.pending.front();
-    std::string within = task_id;
+    std::string material = "material";
     for (const auto& t : controller_.tasks())
-      if (t.condition.task_id == task_id) within = t.condition.within_level;
+      if (t.condition.task_id == task_id)
+        if (const auto kind = t.scene.task_kind()) material = ui::realism_material_for(*kind);
     const Protocol& protocol = controller_.protocol();
     if (instrument == Questionnaire::nasa_tlx) {
       tlx_ = std::make_unique<ui::TlxScreen>(task_label(task_id),
@@ -132,7 +133,7 @@ void ParticipantView::step_changed() {
       realism_.reset();
     } else {
       realism_ = std::make_unique<ui::RealismScreen>(task_label(task_id),
-                                                     ui::realism_question(ui::realism_material_for(within)));
+                                                     ui::realism_question(material));
       tlx_.reset();
     }
   }

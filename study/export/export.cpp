@@ -9,6 +9,7 @@
 #include <fstream>
 #include <set>
 
+#include "engine/scene/shading_model.hpp"
 #include "study/questionnaire/nasa_tlx.hpp"
 #include "study/store/audit.hpp"
 #include "study/store/effective_values.hpp"
@@ -314,7 +315,8 @@ ExportTable long_table(const ExportData& d) {
   t.columns.push_back({d.within_factor, "Within-subjects factor " + d.within_factor, Type::category, d.within_levels});
   t.columns.push_back({"task_position", "Place of the task in the participant's order (1-based)", Type::number, {}});
   t.columns.push_back({"trial_index", "Trial within the task (0-based, practice excluded)", Type::number, {}});
-  t.columns.push_back({"shader_override", "Shader set by the override", Type::category, {"cook_torrance", "kajiya_kay", "blinn_phong"}});
+  t.columns.push_back({"shader_override", "Shader set by the override", Type::category,
+                       {engine::kShadingModelNames.begin(), engine::kShadingModelNames.end()}});
   for (const auto& [name, unit] : d.metric_units) t.columns.push_back({name, metric_label(name, unit), Type::number, {}});
   for (const auto& s : score_columns()) t.columns.push_back({s.suffix, s.label, Type::number, {}});
   t.columns.push_back(corrected_column());

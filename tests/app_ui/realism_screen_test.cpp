@@ -70,10 +70,9 @@ TEST_F(RealismScreenTest, MouseChoosesAndSubmits) {
 }
 
 TEST_F(RealismScreenTest, ShowsTheSeedsQuestionAndTheAnchors) {
-  EXPECT_EQ(realism_material_for("ceramic"), "porcelain");
-  EXPECT_EQ(realism_material_for("embroidery"), "silk");
-  EXPECT_EQ(realism_material_for("wood"), "wood");
-  RealismScreen s("Embroidery", realism_question(realism_material_for("embroidery")));
+  EXPECT_STREQ(realism_material_for(engine::TaskKind::glazing), "porcelain");
+  EXPECT_STREQ(realism_material_for(engine::TaskKind::embroidery), "silk");
+  RealismScreen s("Embroidery", realism_question(realism_material_for(engine::TaskKind::embroidery)));
   UiDriver ui([&] { s.draw(); });
   const std::string text = ui.frame_text();
   EXPECT_NE(text.find("How closely did the digital material resemble real silk?"), std::string::npos) << text;

@@ -14,10 +14,12 @@ std::string realism_question(std::string_view material) {
   return "How closely did the digital material resemble real " + std::string(material) + "?";
 }
 
-std::string realism_material_for(std::string_view within_level) {
-  if (within_level == "ceramic") return "porcelain";
-  if (within_level == "embroidery") return "silk";
-  return std::string(within_level);
+const char* realism_material_for(engine::TaskKind kind) {
+  switch (kind) {
+    case engine::TaskKind::glazing: return "porcelain";
+    case engine::TaskKind::embroidery: return "silk";
+  }
+  return "material";  // unreachable: every TaskKind is named above
 }
 
 RealismScreen::RealismScreen(std::string task_label, std::string question)

@@ -15,6 +15,7 @@
 #include <string>
 #include <string_view>
 
+#include "engine/scene/scene.hpp"
 #include "study/app/ui/screen.hpp"
 
 namespace heritage::study::ui {
@@ -22,9 +23,9 @@ namespace heritage::study::ui {
 // The seed's wording: "How closely did the digital material resemble real
 // <material>?" with material e.g. "porcelain" or "silk".
 std::string realism_question(std::string_view material);
-// The material the seed names for a task's within level ("ceramic" ->
-// "porcelain", "embroidery" -> "silk"); other levels are used as written.
-std::string realism_material_for(std::string_view within_level);
+// The material the seed names for a task of this kind: glazing -> "porcelain",
+// embroidery -> "silk".
+const char* realism_material_for(engine::TaskKind kind);
 
 struct RealismLayout {
   std::array<UiRect, 7> options{};  // [k] = the box of rating k + 1
