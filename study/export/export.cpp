@@ -1,7 +1,5 @@
 #include "study/export/export.hpp"
 
-#include <unistd.h>
-
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -9,6 +7,7 @@
 #include <fstream>
 #include <set>
 
+#include "common/output_file.hpp"
 #include "engine/scene/shading_model.hpp"
 #include "study/questionnaire/nasa_tlx.hpp"
 #include "study/store/audit.hpp"
@@ -517,10 +516,7 @@ common::Result<std::string> export_study(Database& db, ExportFormat format, cons
   }
   const std::string file = out.string();
   std::error_code ec;
-  if (!replace && std::filesystem::exists(out, ec))
-    return common::bad_input(file, "--out", "the file exists; pass --force to replace it");
-  const auto parent = out.has_parent_path() ? out.parent_path() : std::filesystem::path(".");
-  if (!std::filesystem::is_directory(parent, ec)) return common::bad_input("--out", "", "folder '" + parent.string() + "' does not exist");
+  HERITAGE_TRY(common::check_output_path(out, replace, "--out"));
   // The provenance goes beside the export (OUT.provenance.json), so the
   // export's own bytes stay a function of the data alone.
   auto provenance = store::read_provenance(db);
@@ -531,24 +527,17 @@ common::Result<std::string> export_study(Database& db, ExportFormat format, cons
                   {"provenance", store::provenance_json(*provenance)}};
   const std::string sidecar_bytes = sidecar.dump(2) + "\n";
   const auto sidecar_out = std::filesystem::path(file + ".provenance.json");
-  const auto tmp_of = [&](const std::filesystem::path& p) {
-    return parent / ("." + p.filename().string() + ".writing-" + std::to_string(::getpid()));
-  };
-  const auto tmp = tmp_of(out), sidecar_tmp = tmp_of(sidecar_out);
+  const auto tmp = common::temporary_sibling(out), sidecar_tmp = common::temporary_sibling(sidecar_out);
   auto discard = [&] {
     std::filesystem::remove(tmp, ec);
     std::filesystem::remove(sidecar_tmp, ec);
   };
   using Pending = std::pair<std::filesystem::path, const std::string*>;
-  for (const auto& [path, content] : {Pending{tmp, &bytes}, Pending{sidecar_tmp, &sidecar_bytes}}) {
-    std::ofstream f(path, std::ios::binary | std::ios::trunc);
-    f.write(content->data(), static_cast<std::streamsize>(content->size()));
-    f.flush();
-    if (!f) {
+  for (const auto& [path, content] : {Pending{tmp, &bytes}, Pending{sidecar_tmp, &sidecar_bytes}})
+    if (auto w = common::write_temporary(path, *content, out); !w.ok()) {
       discard();
-      return failure(file, "", "cannot write the export");
+      return w.error();
     }
-  }
   // Audit first: if the audit row cannot be written, no file appears.
   Json details = {{"format", to_string(format)}, {"file", file}, {"sha256", digest},
                   {"bytes", bytes.size()}, {"rows", rows}, {"participants", data->participants.size()},

@@ -1,12 +1,12 @@
 #include "study/export/telemetry_export.hpp"
 
-#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
 #include <charconv>
 #include <fstream>
 
+#include "common/output_file.hpp"
 #include "study/logger/telemetry.hpp"
 #include "study/store/audit.hpp"
 #include "study/store/recordings.hpp"
@@ -60,16 +60,13 @@ struct Sink {
 common::Result<TelemetryExportSummary> export_telemetry_csv(store::Database& db, const TelemetryExportOptions& o) {
   const std::string file = o.out.string();
   std::error_code ec;
-  const auto parent = o.out.has_parent_path() ? o.out.parent_path() : std::filesystem::path(".");
-  if (!std::filesystem::is_directory(parent, ec)) return common::bad_input("--out", "", "folder '" + parent.string() + "' does not exist");
-  if (!o.replace_existing && std::filesystem::exists(o.out, ec))
-    return common::bad_input("--out", "", "'" + file + "' exists; it is not replaced");
+  HERITAGE_TRY(common::check_output_path(o.out, o.replace_existing, "--out"));
   auto trials = store::telemetry_trials(db);
   HERITAGE_TRY(trials);
   auto stored = store::stored_telemetry_samples(db);
   HERITAGE_TRY(stored);
 
-  const auto tmp = parent / ("." + o.out.filename().string() + ".writing-" + std::to_string(::getpid()));
+  const auto tmp = common::temporary_sibling(o.out);
   auto fail = [&](common::Error e) -> common::Error {
     std::filesystem::remove(tmp, ec);
     return e;

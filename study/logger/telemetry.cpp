@@ -52,8 +52,9 @@ common::Result<TelemetryRecords> decode_telemetry(std::string_view format, std::
                                                   std::int64_t sample_count) {
   const bool v1 = format == kTelemetryFormatV1;
   if (!v1 && format != kTelemetryFormat)
-    return common::failure("telemetry_chunk", "format", "'" + std::string(format) + "' is not one of " + kTelemetryFormatV1 +
-                                                            ", " + kTelemetryFormat);
+    return common::failure("telemetry_chunk", "format",
+                           std::string("'").append(format).append("' is not one of ") + kTelemetryFormatV1 + ", " +
+                               kTelemetryFormat);
   if (sample_count < 0) return common::failure("telemetry_chunk", "sample_count", "is negative");
   const std::size_t n = static_cast<std::size_t>(sample_count);
   const std::size_t record = v1 ? kTelemetryV1RecordBytes : kTelemetryRecordBytes;
