@@ -118,11 +118,12 @@ void write_glmm(std::ostream& os, const GlmmFit& fit, const std::string& formula
   }
 }
 
-std::string glmm_r_script(const GlmmRScriptSpec& s) {
+std::string glmm_r_script(const GlmmRScriptSpec& s, const std::vector<std::string>& data_steps) {
   std::ostringstream os;
   os << "# The same model in R (lme4::glmer)\n"
-     << "library(lme4)\n"
-     << "d <- read.csv(" << quoted(s.csv) << ")\n";
+     << "library(lme4)\n";
+  if (data_steps.empty()) os << "d <- read.csv(" << quoted(s.csv) << ")\n";
+  for (const auto& step : data_steps) os << step << "\n";
   for (const auto& f : s.factors) os << "d[[" << quoted(f) << "]] <- factor(d[[" << quoted(f) << "]])\n";
   os << "m <- glmer(" << s.formula << ", data = d, family = " << family_name(s.family) << "(link = \""
      << link_name(s.family) << "\"), nAGQ = " << s.nagq << ",\n"

@@ -24,6 +24,7 @@ struct GlmmRScriptSpec {
   Family family = Family::binomial;
   int nagq = 1;
 };
-std::string glmm_r_script(const GlmmRScriptSpec& spec);
+// data_steps: as lmm_r_script's, statements that make `d` in place of read.csv(spec.csv).
+std::string glmm_r_script(const GlmmRScriptSpec& spec, const std::vector<std::string>& data_steps = {});
 
 }  // namespace heritage::analysis::models

@@ -155,11 +155,12 @@ void write_lmm(std::ostream& os, const LmmFit& fit, const LmmTests& tests, const
   }
 }
 
-std::string lmm_r_script(const RScriptSpec& s) {
+std::string lmm_r_script(const RScriptSpec& s, const std::vector<std::string>& data_steps) {
   std::ostringstream os;
   os << "# The same model in R (lme4 + lmerTest" << (s.df == DfMethod::kenward_roger ? " + pbkrtest" : "") << ")\n"
-     << "library(lmerTest)\n"
-     << "d <- read.csv(" << r_string(s.csv) << ")\n";
+     << "library(lmerTest)\n";
+  if (data_steps.empty()) os << "d <- read.csv(" << r_string(s.csv) << ")\n";
+  for (const auto& step : data_steps) os << step << "\n";
   for (const auto& f : s.factors) os << "d[[" << r_string(f) << "]] <- factor(d[[" << r_string(f) << "]])\n";
   const char* ddf = s.df == DfMethod::kenward_roger ? "Kenward-Roger" : "Satterthwaite";
   os << "m <- lmer(" << s.formula << ", data = d, REML = " << (s.reml ? "TRUE" : "FALSE") << ")\n"

@@ -25,6 +25,8 @@ struct RScriptSpec {
   bool reml = true;
   DfMethod df = DfMethod::satterthwaite;
 };
-std::string lmm_r_script(const RScriptSpec& spec);
+// data_steps: R statements that make the data frame `d` in place of
+// read.csv(spec.csv) (a caller whose data need subsetting or derived columns).
+std::string lmm_r_script(const RScriptSpec& spec, const std::vector<std::string>& data_steps = {});
 
 }  // namespace heritage::analysis::models

@@ -1,5 +1,5 @@
 # heritage_study_dataset: a study database -> analysis::Dataset (the one edge
 # from the study layer into analysis; analysis/ itself never sees the study).
-heritage_study_module(dataset SOURCES study_dataset.cpp study_analysis.cpp replication.cpp
+heritage_study_module(dataset SOURCES study_dataset.cpp study_analysis.cpp replication.cpp study_models.cpp
   PUBLIC heritage_analysis
-  PRIVATE heritage_study_store nlohmann_json::nlohmann_json)
+  PRIVATE heritage_study_store heritage_models nlohmann_json::nlohmann_json)

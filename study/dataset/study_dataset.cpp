@@ -140,6 +140,11 @@ common::Result<StudyData> load_study_data(const std::filesystem::path& path) {
     sum += value->value;
     ++count;
     if (value->corrected) ++out.rows.back().corrected_trials;
+    StudyRow trial = out.rows.back();
+    trial.trial_index = row.trial_index;
+    trial.value = value->value;
+    trial.corrected_trials = value->corrected ? 1 : 0;
+    out.trials.push_back(std::move(trial));
   }
   close_group();
   HERITAGE_TRY(add_questionnaire_rows(*db, *effective, out, metrics));

@@ -46,6 +46,7 @@ struct StudyRow {
   std::string between_level;
   std::string within_level;
   std::string task;
+  int trial_index = 0;                 // in `trials`; 0 in `rows`
   std::optional<std::string> sub_arm;  // the override subset the participant's slot belongs to
   std::string metric;
   double value = 0.0;  // mean over the participant's completed trials of that level
@@ -58,6 +59,9 @@ struct StudyData {
   StudyDesign design;
   std::vector<std::string> metrics;  // measure names present (trial metrics and questionnaire scores), sorted
   std::vector<StudyRow> rows;
+  // The trial metrics unaveraged: one row per completed counted trial and
+  // metric (effective values), in `rows`' order: the mixed models' observations.
+  std::vector<StudyRow> trials;
   int corrected_values = 0;  // trial metric values taken from corrections, all metrics
 };
 
