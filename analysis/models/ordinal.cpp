@@ -357,11 +357,36 @@ struct Laplace {
   }
 };
 
+// BOBYQA searches over the first threshold and the logs of the gaps
+// between consecutive thresholds, so that every point it tries has ordered
+// thresholds (crossed thresholds have no likelihood, and the 1e300 that
+// stood for them stopped BOBYQA early where two categories are close).
+struct OrderedSearch {
+  const Laplace& lp;
+  size_t thresholds = 0;
+  Eigen::VectorXd to_par(const Eigen::VectorXd& z) const {
+    Eigen::VectorXd par = z;
+    for (size_t j = 1; j < thresholds; ++j) {
+      const auto k = static_cast<Eigen::Index>(j);
+      par[k] = par[k - 1] + std::exp(z[k]);
+    }
+    return par;
+  }
+  Eigen::VectorXd from_par(const Eigen::VectorXd& par) const {
+    Eigen::VectorXd z = par;
+    for (size_t j = 1; j < thresholds; ++j) {
+      const auto k = static_cast<Eigen::Index>(j);
+      z[k] = std::log(std::max(par[k] - par[k - 1], 1e-12));
+    }
+    return z;
+  }
+};
+
 double nlopt_objective(unsigned n, const double* x, double* grad, void* data) {
   (void)grad;  // BOBYQA is derivative-free
-  const auto* lp = static_cast<const Laplace*>(data);
-  const Eigen::VectorXd par = Eigen::Map<const Eigen::VectorXd>(x, static_cast<Eigen::Index>(n));
-  const double v = lp->nll(par);
+  const auto* search = static_cast<const OrderedSearch*>(data);
+  const Eigen::VectorXd z = Eigen::Map<const Eigen::VectorXd>(x, static_cast<Eigen::Index>(n));
+  const double v = search->lp.nll(search->to_par(z));
   return std::isfinite(v) ? v : 1e300;
 }
 
@@ -457,7 +482,8 @@ common::Result<OrdinalFit> fit_clmm(const OrdinalData& data, Link link, const Or
              control.max_iterations};
 
   nlopt_opt opt = nlopt_create(NLOPT_LN_BOBYQA, static_cast<unsigned>(q + 1));
-  nlopt_set_min_objective(opt, nlopt_objective, &lp);
+  const OrderedSearch search{lp, pr.nth()};
+  nlopt_set_min_objective(opt, nlopt_objective, const_cast<OrderedSearch*>(&search));
   nlopt_set_xtol_rel(opt, control.relative_x_tolerance);
   nlopt_set_ftol_rel(opt, 1e-15);
   nlopt_set_maxeval(opt, control.max_evaluations);
@@ -468,7 +494,8 @@ common::Result<OrdinalFit> fit_clmm(const OrdinalData& data, Link link, const Or
   nlopt_set_upper_bounds(opt, ub.data());
   std::vector<double> step(q + 1, 0.5);
   nlopt_set_initial_step(opt, step.data());
-  std::vector<double> x(par.data(), par.data() + par.size());
+  const Eigen::VectorXd z0 = search.from_par(par);
+  std::vector<double> x(z0.data(), z0.data() + z0.size());
   double fmin = 0.0;
   const nlopt_result rc = nlopt_optimize(opt, x.data(), &fmin);
   nlopt_destroy(opt);
@@ -484,7 +511,7 @@ common::Result<OrdinalFit> fit_clmm(const OrdinalData& data, Link link, const Or
   } else if (rc == NLOPT_MAXEVAL_REACHED) {
     fit.warnings.push_back("BOBYQA reached its evaluation limit before converging");
   }
-  par = Eigen::Map<Eigen::VectorXd>(x.data(), static_cast<Eigen::Index>(x.size()));
+  par = search.to_par(Eigen::Map<Eigen::VectorXd>(x.data(), static_cast<Eigen::Index>(x.size())));
   // Polish with Newton steps on the numerical derivatives, then take the
   // Hessian for the standard errors at the final estimate.
   // The Hessian is taken again only if the polish moved the estimate.

@@ -70,10 +70,10 @@ common::Result<OrdinalData> ordinal_data(const Formula& formula, const DataFrame
   return d;
 }
 
-std::string ordinal_r_call(const Formula& formula, Link link) {
+std::string ordinal_r_call(const Formula& formula, Link link, const std::string& extra) {
   const bool mixed = !formula.random.empty();
   return std::string(mixed ? "ordinal::clmm(" : "ordinal::clm(") + formula.lme4_text() +
-         ", data = d, link = \"" + link_name(link) + "\")";
+         ", data = d, link = \"" + link_name(link) + "\"" + (extra.empty() ? "" : ", " + extra) + ")";
 }
 
 }  // namespace heritage::analysis::models

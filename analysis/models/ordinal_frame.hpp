@@ -17,7 +17,8 @@ namespace heritage::analysis::models {
 
 common::Result<OrdinalData> ordinal_data(const Formula& formula, const DataFrame& data);
 
-// The R (ordinal) call that fits the same model: clm or clmm.
-std::string ordinal_r_call(const Formula& formula, Link link);
+// The R (ordinal) call that fits the same model: clm or clmm; `extra`, when
+// given, is appended to its arguments (a control list, say).
+std::string ordinal_r_call(const Formula& formula, Link link, const std::string& extra = "");
 
 }  // namespace heritage::analysis::models

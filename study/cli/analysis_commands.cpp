@@ -3,6 +3,7 @@
 // and check-summary (reported mean +- SD against reported p). Outputs are
 // written only after the analysis succeeded, so bad input writes nothing.
 #include <cmath>
+#include <filesystem>
 #include <cstdio>
 #include <fstream>
 #include <memory>
@@ -26,6 +27,7 @@
 #include "study/dataset/replication.hpp"
 #include "study/dataset/study_analysis.hpp"
 #include "study/dataset/study_dataset.hpp"
+#include "study/dataset/study_models.hpp"
 
 namespace heritage::cli {
 
@@ -124,8 +126,9 @@ int run_anova_command(Context& ctx, const AnovaCommandOptions& o) {
 }
 
 struct AnalyzeOptions {
-  std::string db, dv, format = "text", svg_dir, replication;
+  std::string db, dv, format = "text", svg_dir, replication, r_script;
   int ss_type = 3;
+  bool models = false;  // also the model each measure calls for (study/dataset/study_models.hpp)
 };
 
 // Opens the study database and reads what the analyses need (one place, so
@@ -206,6 +209,15 @@ int run_analyze_command(Context& ctx, const AnalyzeOptions& o) {
   if (!result) return ctx.fail(result.error());
   std::vector<study::ReplicationRow> replication;
   if (claims) replication = study::replicate(*data, *claims);
+  if (!o.r_script.empty() && !o.models)
+    return ctx.fail(common::bad_input("--r-script", "", "writes the R script of the models: add --models"));
+  auto models = o.models ? study::fit_study_models(*data, o.dv.empty() ? std::nullopt : std::optional<std::string>(o.dv))
+                         : common::Result<std::vector<study::MeasureModelFit>>(std::vector<study::MeasureModelFit>{});
+  if (!models) return ctx.fail(models.error());
+  if (!o.r_script.empty()) {
+    const std::string csv = std::filesystem::path(o.db).filename().replace_extension(".csv").string();
+    if (auto w = write_file(o.r_script, study::models_r_script(*models, csv)); !w) return ctx.fail(w.error());
+  }
 
   std::vector<std::pair<std::string, std::string>> svgs;  // path, text
   if (!o.svg_dir.empty())
@@ -230,6 +242,10 @@ int run_analyze_command(Context& ctx, const AnalyzeOptions& o) {
                      {"corrected_values", data->corrected_values},
                      {"analyses", analyses},
                      {"comparisons", comparisons}};
+    if (o.models) {
+      j["models"] = nlohmann::json::array();
+      for (const auto& m : *models) j["models"].push_back(study::to_json(m));
+    }
     if (claims) {
       nlohmann::json rows = nlohmann::json::array();
       for (const auto& r : replication) rows.push_back(study::to_json(r));
@@ -241,6 +257,13 @@ int run_analyze_command(Context& ctx, const AnalyzeOptions& o) {
   for (size_t i = 0; i < result->analyses.size(); ++i) {
     if (i) ctx.out << '\n';
     write_measure(ctx.out, result->analyses[i], *format);
+    const std::string& dv = result->analyses[i].dv;
+    if (i + 1 == result->analyses.size() || result->analyses[i + 1].dv != dv)  // after the measure's last ANOVA
+      for (const auto& m : *models)
+        if (m.dv == dv && *format != Format::csv) {
+          ctx.out << '\n';
+          study::write_measure_model(ctx.out, m, *format);
+        }
   }
   if (!result->comparisons.empty() && *format != Format::csv) {
     ctx.out << '\n';
@@ -365,6 +388,11 @@ void add_analysis_commands(CLI::App& app, Context& ctx) {
   analyze->add_option("--svg-dir", analyze_opts->svg_dir, "also write one interaction plot per mixed analysis into this folder");
   analyze->add_option("--replication", analyze_opts->replication,
                       "the seed's reported claims (protocols/reported/paper-replication.json): print them beside the study");
+  analyze->add_flag("--models", analyze_opts->models,
+                    "also fit the model each measure calls for on the trials (LMM on log time, binomial GLMM of "
+                    "stitch errors, CLMM of the rating, Poisson GLMM of counts, else LMM)");
+  analyze->add_option("--r-script", analyze_opts->r_script,
+                      "with --models: write the same models as an R script (lme4, lmerTest, ordinal) on the long CSV export");
   analyze->callback([&ctx, analyze_opts] { run_analyze_command(ctx, *analyze_opts); });
 
   auto power_opts = std::make_shared<PowerOptions>();

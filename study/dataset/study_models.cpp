@@ -73,14 +73,17 @@ struct Scope {
   bool crossed = false;
 };
 
-std::vector<Scope> scopes_of(const StudyData& data, const std::vector<const StudyRow*>& obs) {
+// per_task: one scope per task even where the measure is taken in every
+// within level (the binomial model: only some tasks have stitches).
+std::vector<Scope> scopes_of(const StudyData& data, const std::vector<const StudyRow*>& obs, bool per_task) {
   std::set<std::string> study_levels, measure_levels, tasks;
   for (const auto& r : data.rows) study_levels.insert(r.within_level);
   for (const StudyRow* r : obs) {
     measure_levels.insert(r->within_level);
     tasks.insert(r->task);
   }
-  if (data.design.within && measure_levels.size() >= 2 && measure_levels == study_levels) return {Scope{"all", {}, true}};
+  if (!per_task && data.design.within && measure_levels.size() >= 2 && measure_levels == study_levels)
+    return {Scope{"all", {}, true}};
   std::vector<Scope> out;
   for (const auto& task : data.design.tasks)
     if (tasks.erase(task.first)) out.push_back(Scope{task.first, task.first, false});
@@ -166,6 +169,11 @@ std::optional<std::string> unfittable(const ModelRows& rows, const StudyDesign& 
       return std::string("no variance: ") + (*hi > 0 ? "every stitch missed" : "no stitch missed the tolerance");
     return "no variance: every value is " + analysis::number_text(*hi, "%g");
   }
+  const std::set<std::string> people(rows.participant.begin(), rows.participant.end());
+  if (people.size() >= rows.y.size())
+    return "one observation per participant (" + std::to_string(people.size()) +
+           "): the random intercept (1 | participant) cannot be told from the residual (lme4 refuses such a model); "
+           "the ANOVA is the analysis of this measure";
   if (model == MeasureModel::lmm_log && *lo <= 0)
     return "a value <= 0 (" + analysis::number_text(*lo, "%g") + "): no log scale";
   return std::nullopt;
@@ -281,7 +289,12 @@ MeasureModelFit fit_scope(const StudyData& data, const std::string& dv, MeasureM
     std::string r = "# The same model in R (ordinal::clmm)\nlibrary(ordinal)\n";
     for (const auto& s : steps) r += s + "\n";
     r += "d[[" + r_string_literal(dv) + "]] <- factor(d[[" + r_string_literal(dv) + "]], ordered = TRUE)\n";
-    r += "print(summary(" + am::ordinal_r_call(*formula, am::Link::logit) + "))\n";
+    // clmm's default (nlminb) can stop on the flat likelihood short of the
+    // optimum that Heritage's BOBYQA reaches; ucminf with a tight gradient
+    // tolerance reaches it.
+    r += "m <- " +
+         am::ordinal_r_call(*formula, am::Link::logit, "control = ordinal::clmm.control(method = \"ucminf\", gradTol = 1e-10)") +
+         "\nprint(summary(m))\n";
     out.r_call = std::move(r);
   } else {
     auto frame = am::build_model_frame(*formula, frame_data);
@@ -373,7 +386,20 @@ common::Result<std::vector<MeasureModelFit>> fit_measure_model(const StudyData& 
                                                              "heritage art), not a trial-level model");
   const auto obs = observations_of(data, dv);
   std::vector<MeasureModelFit> out;
-  for (const Scope& scope : scopes_of(data, obs)) out.push_back(fit_scope(data, dv, model, scope, obs));
+  for (const Scope& scope : scopes_of(data, obs, model == MeasureModel::glmm_binomial))
+    out.push_back(fit_scope(data, dv, model, scope, obs));
+  return out;
+}
+
+common::Result<std::vector<MeasureModelFit>> fit_study_models(const StudyData& data, const std::optional<std::string>& dv) {
+  std::vector<MeasureModelFit> out;
+  for (const auto& measure : data.metrics) {
+    if (dv && measure != *dv) continue;
+    auto fits = fit_measure_model(data, measure, default_model_for(data, measure));
+    HERITAGE_TRY(fits);
+    for (auto& f : *fits) out.push_back(std::move(f));
+  }
+  if (dv && out.empty()) return fit_measure_model(data, *dv, MeasureModel::lmm);  // the unknown-measure error
   return out;
 }
 
@@ -409,14 +435,17 @@ std::string models_r_script(const std::vector<MeasureModelFit>& fits, const std:
      << "# long CSV of the study (heritage study export --db DB --format csv --out " << csv << ").\n"
      << "# Usage: Rscript THIS_FILE [CSV]\n"
      << "args <- commandArgs(trailingOnly = TRUE)\n"
-     << "study <- read.csv(if (length(args) > 0) args[1] else " << r_string_literal(csv) << ")\n";
+     << "study <- read.csv(if (length(args) > 0) args[1] else " << r_string_literal(csv) << ")\n"
+     << "fits <- list()  # every model, by \"dv scope\"\n";
   for (const auto& f : fits) {
     os << "\n# " << f.dv << " (" << (f.scope == "all" ? "all tasks" : "task " + f.scope) << "): " << to_string(f.model);
     if (f.not_fitted) {
       os << ": not fitted in Heritage (" << *f.not_fitted << ")\n";
       continue;
     }
-    os << "\ncat(\"\\n==== " << f.dv << " " << f.scope << " " << to_string(f.model) << "\\n\")\n" << f.r_call;
+    const std::string key = f.dv + " " + f.scope;
+    os << "\ncat(\"\\n==== \", " << r_string_literal(key) << ", \" " << to_string(f.model) << "\\n\", sep = \"\")\n"
+       << f.r_call << "fits[[" << r_string_literal(key) << "]] <- m\n";
   }
   return os.str();
 }

@@ -64,6 +64,11 @@ struct MeasureModelFit {
 common::Result<std::vector<MeasureModelFit>> fit_measure_model(const StudyData& data, const std::string& dv,
                                                                MeasureModel model);
 
+// Every measure (or only `dv`) with the model default_model_for picks, in
+// data.metrics order. Bad input for a dv that is not one of data.metrics.
+common::Result<std::vector<MeasureModelFit>> fit_study_models(const StudyData& data,
+                                                              const std::optional<std::string>& dv = std::nullopt);
+
 nlohmann::json to_json(const MeasureModelFit& fit);
 // A heading naming dv, scope, model and formula, then the fit's tables (or
 // the reason it was not fitted). Nothing for the csv and json formats.
