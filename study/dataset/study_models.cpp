@@ -289,11 +289,10 @@ MeasureModelFit fit_scope(const StudyData& data, const std::string& dv, MeasureM
     std::string r = "# The same model in R (ordinal::clmm)\nlibrary(ordinal)\n";
     for (const auto& s : steps) r += s + "\n";
     r += "d[[" + r_string_literal(dv) + "]] <- factor(d[[" + r_string_literal(dv) + "]], ordered = TRUE)\n";
-    // clmm's default (nlminb) can stop on the flat likelihood short of the
-    // optimum that Heritage's BOBYQA reaches; ucminf with a tight gradient
-    // tolerance reaches it.
-    r += "m <- " +
-         am::ordinal_r_call(*formula, am::Link::logit, "control = ordinal::clmm.control(method = \"ucminf\", gradTol = 1e-10)") +
+    // At its default gradient tolerance (1e-4) clmm's nlminb can stop on a
+    // flat likelihood well short of the optimum Heritage's BOBYQA reaches
+    // (1e-2 in log likelihood on simulated studies); at 1e-10 it gets there.
+    r += "m <- " + am::ordinal_r_call(*formula, am::Link::logit, "control = ordinal::clmm.control(gradTol = 1e-10)") +
          "\nprint(summary(m))\n";
     out.r_call = std::move(r);
   } else {

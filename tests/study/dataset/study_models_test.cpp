@@ -236,8 +236,7 @@ TEST(StudyModelsReasons, OneArmIsAReason) {
 
 bool have_r() {
   return testing::run_command(
-             "Rscript -e 'suppressPackageStartupMessages({library(lme4); library(lmerTest); library(ordinal); "
-             "library(ucminf)})'")
+             "Rscript -e 'suppressPackageStartupMessages({library(lme4); library(lmerTest); library(ordinal)})'")
              .exit_code == 0;
 }
 
@@ -258,14 +257,14 @@ for (k in names(fits)) {
 )R";
 
 // R's optimizers stop at their own tolerances (lmer's and glmer's BOBYQA,
-// clmm's ucminf); Heritage's are tighter. The LMM and the binomial GLMM agree
+// clmm's nlminb); Heritage's are tighter. The LMM and the binomial GLMM agree
 // to 1e-4 relative in the estimates and 1e-3 in the SEs. The CLMM of 12
-// participants has a flat likelihood (a large participant sd): ucminf stops
-// with a gradient of ~1e-7 where Heritage's is ~1e-10, 2e-6 lower in log
+// participants has a flat likelihood (a large participant sd): nlminb stops
+// with a gradient of ~5e-6 where Heritage's is ~1e-10, 2e-6 lower in log
 // likelihood and up to 2e-4 away in the estimates, so there the estimates
 // are held to 1e-3 and Heritage's log likelihood must be at least R's.
 TEST_F(StudyModelsTest, AgreesWithROnTheExportedCsv) {
-  if (!have_r()) GTEST_SKIP() << "Rscript with lme4, lmerTest, ordinal and ucminf not found";
+  if (!have_r()) GTEST_SKIP() << "Rscript with lme4, lmerTest and ordinal not found";
   const auto csv = scratch() / "study.csv";
   const auto script = scratch() / "models.R";
   auto r = testing::run_command(testing::heritage_bin().string() + " study export --db " + db_.string() +
