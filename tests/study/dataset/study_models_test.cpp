@@ -246,11 +246,12 @@ constexpr const char* kREpilogue = R"R(
 for (k in names(fits)) {
   m <- fits[[k]]
   if (inherits(m, "clmm")) {
-    b <- m$beta; s <- sqrt(diag(vcov(m)))[names(b)]; th <- m$alpha
+    b <- m$beta; th <- m$alpha
+    s <- tryCatch(sqrt(diag(vcov(m)))[names(b)], error = function(e) setNames(rep(NA, length(b)), names(b)))
   } else {
     b <- lme4::fixef(m); s <- sqrt(diag(as.matrix(vcov(m)))); th <- NULL
   }
-  for (n in names(b)) cat(sprintf("R\t%s\t%s\t%.17g\t%.17g\n", k, n, b[[n]], s[[n]]))
+  for (n in names(b)) cat(sprintf("R\t%s\t%s\t%.17g\t%s\n", k, n, b[[n]], format(s[[n]], digits = 17)))
   for (n in names(th)) cat(sprintf("R\t%s\t%s\t%.17g\tNA\n", k, n, th[[n]]))
   cat(sprintf("R\t%s\tlogLik\t%.17g\tNA\n", k, as.numeric(logLik(m))))
 }
