@@ -5,6 +5,7 @@
 #include <Eigen/SparseCholesky>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 namespace heritage::analysis::models {
 
@@ -38,6 +39,10 @@ struct Glmm {
   VectorXd gh_z, gh_w;
   std::vector<std::uint32_t> group;  // AGQ: each row's level of the one scalar term
   int evaluations = 0;
+  // The symbolic factorisation of A'WA + I: its pattern is that of Z'Z
+  // under Lambda's pattern, so it is analysed once per pattern, not per step.
+  mutable Eigen::SimplicialLLT<SpMat> llt;
+  mutable std::vector<int> analysed_outer, analysed_inner;  // the pattern analysed
 
   // Log-likelihood of row i at eta, without its constant, and the working quantities.
   double loglik_row(Eigen::Index i, double eta, double& resid, double& weight) const {
@@ -79,13 +84,22 @@ struct Glmm {
     s.ll = eval_rows(s, s.u, s.resid, s.weight);
     SpMat I(q, q);
     I.setIdentity();
-    Eigen::SimplicialLLT<SpMat> llt;
     bool converged = false;
     VectorXd r2(n), w2(n);
-    for (int it = 0; it < 60; ++it) {
+    const auto factorize = [&] {
       const SpMat M = SpMat(s.A.transpose() * s.weight.asDiagonal() * s.A) + I;
-      llt.compute(M);
-      if (llt.info() != Eigen::Success) return false;
+      const std::vector<int> outer(M.outerIndexPtr(), M.outerIndexPtr() + M.outerSize() + 1);
+      const std::vector<int> inner(M.innerIndexPtr(), M.innerIndexPtr() + M.nonZeros());
+      if (outer != analysed_outer || inner != analysed_inner) {
+        llt.analyzePattern(M);
+        analysed_outer = outer;
+        analysed_inner = inner;
+      }
+      llt.factorize(M);
+      return llt.info() == Eigen::Success;
+    };
+    for (int it = 0; it < 60; ++it) {
+      if (!factorize()) return false;
       const VectorXd grad = s.A.transpose() * s.resid - s.u;
       const VectorXd delta = llt.solve(grad);
       const double decrement = grad.dot(delta);
@@ -113,9 +127,7 @@ struct Glmm {
         break;
       }
     }
-    const SpMat M = SpMat(s.A.transpose() * s.weight.asDiagonal() * s.A) + I;
-    llt.compute(M);
-    if (llt.info() != Eigen::Success) return false;
+    if (!factorize()) return false;
     s.ldL2 = 2 * SpMat(llt.matrixL()).diagonal().array().log().sum();
     return converged;
   }
@@ -236,7 +248,7 @@ common::Result<GlmmFit> fit_glmm(const ModelFrame& frame, Family family, const G
   auto problem = LmmProblem::create(frame);
   if (!problem) return problem.error();
 
-  Glmm m{*problem, family, frame.y, VectorXd::Ones(n), VectorXd::Zero(n), VectorXd::Zero(n), options.nagq, {}, {}, {}, 0};
+  Glmm m{*problem, family, frame.y, VectorXd::Ones(n), VectorXd::Zero(n), VectorXd::Zero(n), options.nagq, {}, {}, {}, 0, {}, {}, {}};
   if (!options.weights.empty()) m.wt = Eigen::Map<const VectorXd>(options.weights.data(), n);
   for (Eigen::Index i = 0; i < n; ++i) {
     const double y = m.y(i), w = m.wt(i);
