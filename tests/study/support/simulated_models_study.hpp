@@ -7,7 +7,7 @@
 // test in its own process, so the study is simulated once per build of the
 // heritage executable and kept in the temporary folder under a name made of
 // the executable's path and write time (moved into place whole, so parallel
-// tests never see half a study).
+// tests never see half a study; studies of earlier builds go after a day).
 #pragma once
 
 #include <gtest/gtest.h>
@@ -35,6 +35,13 @@ inline std::filesystem::path models_study_db() {
   const std::string key = std::to_string(std::hash<std::string>{}(bin.string() + "@" + std::to_string(stamp)));
   const fs::path dir = fs::temp_directory_path() / ("heritage-models-study-" + key);
   if (fs::exists(dir / "study.db")) return dir / "study.db";
+  // Studies of earlier builds: removed once a day old (a parallel test of
+  // another checkout may still be reading a younger one).
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(fs::temp_directory_path(), ec))
+    if (e.path().filename().string().rfind("heritage-models-study-", 0) == 0 &&
+        fs::last_write_time(e.path(), ec) < fs::file_time_type::clock::now() - std::chrono::hours(24))
+      fs::remove_all(e.path(), ec);
   const fs::path tmp = dir.string() + ".tmp" + std::to_string(::getpid());
   fs::remove_all(tmp);
   fs::create_directories(tmp);
@@ -50,7 +57,6 @@ inline std::filesystem::path models_study_db() {
                              std::to_string(kModelsStudyParticipants) + " --jobs 2");
   EXPECT_EQ(r.exit_code, 0) << r.output;
   if (r.exit_code != 0) return {};
-  std::error_code ec;
   fs::rename(tmp, dir, ec);  // fails when a parallel test got there first: use its study
   if (ec) fs::remove_all(tmp);
   return dir / "study.db";
