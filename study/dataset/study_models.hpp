@@ -2,9 +2,12 @@
 // on the trial-level data next to the ANOVA on participant means:
 //   - times (tct_s and other durations, unit s): a linear mixed model on log
 //     time, trials as observations, (1 | participant); a random slope for the
-//     within factor, (1 + material | participant), only where every
-//     participant has at least two trials in every within level (otherwise
-//     the slope is confounded with the residual);
+//     within factor, (1 + material | participant) (lme4 prints it
+//     `(material | participant)`), only where every participant has at least
+//     two trials in every within level (otherwise the slope is confounded
+//     with the residual; the seed's protocol has one trial per task). The
+//     same rule holds for the raw-scale LMM and the Poisson GLMM; the CLMM
+//     and the per-stitch binomial GLMM keep the random intercept;
 //   - per-stitch errors (embroidery's error_rate_percent): a binomial GLMM
 //     (logit) on cbind(errors, stitched - errors) per trial, errors =
 //     error_rate_percent * stitched / 100 (the per-stitch Bernoulli
