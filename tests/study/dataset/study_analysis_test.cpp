@@ -1,8 +1,9 @@
 // Every analysis `heritage analyze` makes of a simulated paper-replication
 // study, the override comparison, the replication table and the JSON
-// contract. The study is simulated once per test binary (N = 40, not the
-// seed's 120: ASan builds simulate ~1.4 participants/s on two cores; the
-// analyses are the same code at any N, and bench/study times N = 120).
+// contract, on the seed's N = 120. The study is simulated once per build of
+// the heritage executable and shared by the tests' processes
+// (tests/support/simulated_study.hpp); each process works on its own copy,
+// because an export appends an audit row.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -18,11 +19,12 @@
 #include "study/dataset/study_analysis.hpp"
 #include "study/dataset/study_dataset.hpp"
 #include "tests/support/fixture.hpp"
+#include "tests/support/simulated_study.hpp"
 
 namespace heritage::study {
 namespace {
 
-constexpr int kParticipants = 40;
+constexpr int kParticipants = 120;
 
 class SimulatedStudyTest : public testing::HeritageTest {
  protected:
@@ -32,11 +34,9 @@ class SimulatedStudyTest : public testing::HeritageTest {
                                       "-" + std::to_string(std::hash<std::string>{}(std::filesystem::current_path().string()))));
     std::filesystem::remove_all(*dir_);
     std::filesystem::create_directories(*dir_);
-    const auto r = testing::run_command(testing::heritage_bin().string() + " simulate --protocol " +
-                                        (testing::source_dir() / "protocols/paper-replication.json").string() + " --db " +
-                                        db().string() + " --participants " + std::to_string(kParticipants) + " --jobs 2");
-    simulated_ = r.exit_code == 0;
-    if (!simulated_) std::fprintf(stderr, "%s\n", r.output.c_str());
+    const auto cached = testing::simulated_study_db({"paper-replication-n120", kParticipants, {}});
+    simulated_ = !cached.empty();
+    if (simulated_) testing::copy_simulated_study(cached, *dir_);
   }
   static void TearDownTestSuite() {
     std::filesystem::remove_all(*dir_);

@@ -268,7 +268,8 @@ TEST_F(StudyModelsTest, AgreesWithROnTheExportedCsv) {
   if (!have_r()) GTEST_SKIP() << "Rscript with lme4, lmerTest and ordinal not found";
   const auto csv = scratch() / "study.csv";
   const auto script = scratch() / "models.R";
-  auto r = testing::run_command(testing::heritage_bin().string() + " study export --db " + db_.string() +
+  const auto db = testing::copy_simulated_study(db_, scratch() / "db");  // an export writes its audit row
+  auto r = testing::run_command(testing::heritage_bin().string() + " study export --db " + db.string() +
                                 " --format csv --out " + csv.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   r = testing::run_command(testing::heritage_bin().string() + " analyze --db " + db_.string() +
