@@ -183,6 +183,27 @@ std::vector<double> holm(std::span<const double> p) {
   return adj;
 }
 
+std::vector<double> bonferroni(std::span<const double> p) {
+  std::vector<double> adj;
+  for (double v : p) adj.push_back(std::min(1.0, static_cast<double>(p.size()) * v));
+  return adj;
+}
+
+std::vector<double> benjamini_hochberg(std::span<const double> p) {
+  const size_t m = p.size();
+  std::vector<size_t> order(m);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return p[a] > p[b]; });  // largest first
+  std::vector<double> adj(m);
+  double running = 1.0;
+  for (size_t i = 0; i < m; ++i) {
+    const double rank = static_cast<double>(m - i);  // rank of p[order[i]] in ascending order
+    running = std::min(running, static_cast<double>(m) / rank * p[order[i]]);
+    adj[order[i]] = running;
+  }
+  return adj;
+}
+
 BrownForsythe brown_forsythe(const std::vector<std::vector<double>>& groups) {
   std::vector<std::vector<double>> z;
   double n = 0.0;

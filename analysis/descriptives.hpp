@@ -63,6 +63,11 @@ TTest student_t_test(double n1, double mean1, double sd1, double n2, double mean
 
 // Holm-adjusted p-values, in the input order.
 std::vector<double> holm(std::span<const double> p);
+// Bonferroni-adjusted p-values (m p, capped at 1), in the input order.
+std::vector<double> bonferroni(std::span<const double> p);
+// Benjamini-Hochberg (false discovery rate) adjusted p-values, in the input
+// order, as R's p.adjust(p, "BH").
+std::vector<double> benjamini_hochberg(std::span<const double> p);
 
 struct BrownForsythe {
   double F = 0.0;

@@ -111,6 +111,7 @@ Status SessionController::begin_trial() {
   world_ = std::make_unique<TrialWorld>(*task().model);
   hooks_->trial_starting(static_cast<std::size_t>(task_position_));
   camera_checks_ = 0;
+  overruns_at_start_ = link_->status().overruns;
   EngineCommand start;
   start.kind = EngineCommand::Kind::start_trial;
   start.world = world_.get();
@@ -158,6 +159,8 @@ Status SessionController::finish_trial(bool ended_by_experimenter) {
   // The servo thread has let go of the world (acknowledged): its state is ours now.
   std::vector<Metric> metrics = trial_metrics(*task().model, world_->state, {camera_checks_, status.retries});
   if (ended_by_experimenter) metrics.push_back({"ended_by_experimenter", 1.0, "1"});
+  // The servo ticks of this trial that overran (an analysis plan's exclusion rule reads it).
+  metrics.push_back({"servo_overruns", static_cast<double>(status.overruns - overruns_at_start_), "1"});
   HERITAGE_TRY(session_->end_trial(*trial_, metrics, now(), [this] { return link_->flush(); }));
   ++trials_done_;
   std::string summary;

@@ -137,6 +137,7 @@ class SessionController {
   std::optional<TrialRef> trial_;
   std::unique_ptr<TrialWorld> world_;
   int camera_checks_ = 0;
+  std::uint64_t overruns_at_start_ = 0;  // LiveStatus::overruns when the trial began
   std::int64_t trial_started_ns_ = 0;
   int trials_total_ = 0, trials_done_ = 0;
 };

@@ -23,9 +23,13 @@
 #include "analysis/report.hpp"
 #include "analysis/svg_plot.hpp"
 #include "study/cli/commands.hpp"
+#include "study/cli/plan_report.hpp"
+#include "study/dataset/planned_analysis.hpp"
 #include "study/dataset/replication.hpp"
 #include "study/dataset/study_analysis.hpp"
 #include "study/dataset/study_dataset.hpp"
+#include "study/store/provenance.hpp"
+#include "study/store/study_store.hpp"
 
 namespace heritage::cli {
 
@@ -128,9 +132,11 @@ struct AnalyzeOptions {
   int ss_type = 3;
 };
 
-// Opens the study database and reads what the analyses need (one place, so
-// that an integrity check on open goes here).
-common::Result<study::StudyData> open_study_data(const std::string& db) { return study::load_study_data(db); }
+common::Result<study::store::Provenance> read_analysis_provenance(const std::string& db) {
+  auto opened = study::store::open_study(db, /*read_only=*/true);
+  HERITAGE_TRY(opened);
+  return study::store::read_provenance(*opened);
+}
 
 std::string fmt_num(double v, const char* f = "%.3g") { return number_text(v, f); }
 
@@ -179,6 +185,17 @@ void write_measure(std::ostream& os, const study::MeasureAnalysis& m, Format for
   }
 }
 
+// The planned/exploratory label and what an analysis is, for the text formats.
+std::string what_of(const study::PlannedStudyAnalysis& a, const study::MeasureAnalysis& m) {
+  std::string what = m.dv + (m.scope == "all" ? "" : " in task " + m.scope) + ", " +
+                     (m.design.empty() ? std::string("ANOVA") : m.design + " ANOVA");
+  if (a.plan)
+    if (const auto* pm = a.plan->plan.find_measure(m.dv))
+      what += std::string("; the plan: ") + (pm->primary ? "primary" : "secondary") + " measure, model " +
+              std::string(study::to_string(pm->model));
+  return what;
+}
+
 int run_analyze_command(Context& ctx, const AnalyzeOptions& o) {
   auto format = format_of(o.format);
   if (!format) return ctx.fail(format.error());
@@ -194,18 +211,25 @@ int run_analyze_command(Context& ctx, const AnalyzeOptions& o) {
     if (!c) return ctx.fail(c.error());
     claims = std::move(*c);
   }
-  auto data = open_study_data(o.db);
-  if (!data) return ctx.fail(data.error());
-  if (data->rows.empty())
+  // The sealed plan (when the protocol has one): its exclusions, every
+  // analysis labelled planned or exploratory, the hypotheses tested.
+  auto planned = study::analyse_with_plan(o.db, *type, o.dv.empty() ? std::nullopt : std::optional<std::string>(o.dv));
+  if (!planned) return ctx.fail(planned.error());
+  if (planned->data.rows.empty())
     return ctx.fail(common::failure(o.db, "trial_metric",
                                     "the study has no completed trials with metrics yet: nothing to analyse"));
-  if (data->corrected_values > 0)
-    ctx.err << o.db << ": " << data->corrected_values
+  auto provenance = read_analysis_provenance(o.db);
+  if (!provenance) return ctx.fail(provenance.error());
+  if (planned->data.corrected_values > 0)
+    ctx.err << o.db << ": " << planned->data.corrected_values
             << " stored value(s) taken from corrections (heritage study correct); originals stay stored\n";
-  auto result = study::analyse_study(*data, *type, o.dv.empty() ? std::nullopt : std::optional<std::string>(o.dv));
-  if (!result) return ctx.fail(result.error());
+  if (planned->exclusions.excluded_trials > 0 || !planned->exclusions.data.participants.empty())
+    ctx.err << o.db << ": the sealed plan's exclusion rules leave out " << planned->exclusions.excluded_trials << " counted trial(s) ("
+            << planned->exclusions.data.participants.size() << " participant(s) whole)\n";
+  const study::StudyAnalysis* result = &planned->analysis;
+  const std::string exploratory = study::exploratory_label(*planned);
   std::vector<study::ReplicationRow> replication;
-  if (claims) replication = study::replicate(*data, *claims);
+  if (claims) replication = study::replicate(planned->data, *claims);
 
   std::vector<std::pair<std::string, std::string>> svgs;  // path, text
   if (!o.svg_dir.empty())
@@ -221,35 +245,62 @@ int run_analyze_command(Context& ctx, const AnalyzeOptions& o) {
   for (const auto& [path, text] : svgs)
     if (auto w = write_file(path, text); !w) return ctx.fail(w.error());
 
+  // Planned analyses first, then the exploratory ones (protocol order within each).
+  std::vector<const study::MeasureAnalysis*> ordered;
+  for (const auto& m : result->analyses)
+    if (study::label_of(*planned, m) == study::kPlannedLabel) ordered.push_back(&m);
+  for (const auto& m : result->analyses)
+    if (study::label_of(*planned, m) != study::kPlannedLabel) ordered.push_back(&m);
+
   if (*format == Format::json) {
     nlohmann::json analyses = nlohmann::json::array(), comparisons = nlohmann::json::array();
-    for (const auto& m : result->analyses) analyses.push_back(study::to_json(m));
-    for (const auto& c : result->comparisons) comparisons.push_back(study::to_json(c));
+    for (const auto* m : ordered) {
+      analyses.push_back(study::to_json(*m));
+      if (planned->plan) analyses.back()["label"] = study::label_of(*planned, *m);
+    }
+    for (const auto& c : result->comparisons) {
+      comparisons.push_back(study::to_json(c));
+      if (planned->plan) comparisons.back()["label"] = exploratory;
+    }
     nlohmann::json j{{"db", o.db},
-                     {"protocol_id", data->design.protocol_id},
-                     {"corrected_values", data->corrected_values},
+                     {"protocol_id", planned->data.design.protocol_id},
+                     {"corrected_values", planned->data.corrected_values},
+                     {"analysis_plan", study::plan_json(*planned)},
                      {"analyses", analyses},
-                     {"comparisons", comparisons}};
+                     {"comparisons", comparisons},
+                     {"provenance", study::store::provenance_json(*provenance)}};
     if (claims) {
       nlohmann::json rows = nlohmann::json::array();
-      for (const auto& r : replication) rows.push_back(study::to_json(r));
+      for (const auto& r : replication) {
+        rows.push_back(study::to_json(r));
+        if (planned->plan) rows.back()["label"] = exploratory;
+      }
       j["replication"] = rows;
     }
     ctx.out << j.dump(2) << '\n';
     return 0;
   }
-  for (size_t i = 0; i < result->analyses.size(); ++i) {
+  if (planned->plan) {
+    write_plan_summary(ctx.out, *planned, *format);
+    ctx.out << '\n';
+  }
+  for (size_t i = 0; i < ordered.size(); ++i) {
     if (i) ctx.out << '\n';
-    write_measure(ctx.out, result->analyses[i], *format);
+    write_label(ctx.out, study::label_of(*planned, *ordered[i]), what_of(*planned, *ordered[i]), *format);
+    write_measure(ctx.out, *ordered[i], *format);
   }
   if (!result->comparisons.empty() && *format != Format::csv) {
     ctx.out << '\n';
+    write_label(ctx.out, exploratory, "the comparisons the protocol's condition overrides declare", *format);
     write_comparisons(ctx.out, result->comparisons, *format);
   }
   if (claims && *format != Format::csv) {
     ctx.out << '\n';
+    write_label(ctx.out, exploratory, "the replication of the seed's reported claims", *format);
     write_replication(ctx.out, replication, *format);
   }
+  ctx.out << '\n';
+  write_provenance_block(ctx.out, *provenance, *format);
   return 0;
 }
 

@@ -22,6 +22,7 @@ struct Context {
 };
 
 void add_study_commands(CLI::App& app, Context& ctx);     // study init|enroll|status|...
+void add_preregistration_command(CLI::App& study, Context& ctx);  // study preregistration (under `study`)
 void add_analysis_commands(CLI::App& app, Context& ctx);  // anova, analyze, power, check-summary
 void add_art_commands(CLI::App& app, Context& ctx);       // art
 void add_haptics_commands(CLI::App& app, Context& ctx);   // devices, haptics wall

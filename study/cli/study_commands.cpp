@@ -79,6 +79,15 @@ struct ExportArgs {
   bool force = false;    // replace existing files
 };
 
+// One line on the analysis plan's seal, for status and verify.
+std::string describe_plan_seal(const study::store::PlanSeal& seal) {
+  if (!seal.ok()) return "BROKEN: " + *seal.problem;
+  if (!seal.plan_sha256) return "none (the protocol declares no analysis plan)";
+  if (!seal.seal_table)
+    return "sha256 " + *seal.plan_sha256 + ", NOT sealed (the schema predates the seal; a command that writes to the study migrates it)";
+  return "sealed, sha256 " + *seal.sealed_sha256 + " (at " + seal.sealed_utc + ")";
+}
+
 int run_init(const InitArgs& args, Context& ctx) {
   auto protocol = study::load_protocol(args.protocol);
   if (!protocol.ok()) return ctx.fail(protocol.error());
@@ -104,6 +113,11 @@ int run_init(const InitArgs& args, Context& ctx) {
   ctx.out << "), stratified permuted blocks of sizes";
   for (int b : protocol->stratification.block_sizes) ctx.out << ' ' << b;
   ctx.out << ", seed " << protocol->seed << "\n";
+  if (protocol->analysis_plan) {
+    const auto plan_sha = study::store::analysis_plan_sha256(protocol->source_text);
+    ctx.out << "sealed analysis plan: " << protocol->analysis_plan->hypotheses.size() << " hypotheses, "
+            << protocol->analysis_plan->measures.size() << " planned measures, sha256 " << plan_sha.value_or("?") << "\n";
+  }
   if (!wall.ok())
     ctx.out << "note: " << wall.explanation << "; the protocol "
             << (protocol->haptics.passivity_control ? "enables passivity control" : "overrides the device limit")
@@ -213,6 +227,9 @@ int run_status(const DbArgs& args, Context& ctx) {
   if (!head.ok()) return ctx.fail(head.error());
   ctx.out << "\nchain head: " << study::store::describe_head(*head)
           << "\n(note it, e.g. in the lab book; `study verify --expect-head` checks the data still pass through it)\n";
+  auto seal = study::store::read_plan_seal(*db);
+  if (!seal.ok()) return ctx.fail(seal.error());
+  ctx.out << "analysis plan: " << describe_plan_seal(*seal) << "\n";
   return 0;
 }
 
@@ -314,6 +331,10 @@ int run_verify(const VerifyArgs& args, Context& ctx) {
               << "; edited, or from another database)\n";
     }
   }
+  auto seal = study::store::read_plan_seal(*db);
+  if (!seal.ok()) return ctx.fail(seal.error());
+  if (!seal->ok()) ok = false;
+  ctx.out << "analysis plan: " << describe_plan_seal(*seal) << "\n";
   auto corrections = study::verify_corrections(*db);
   if (!corrections.ok()) return ctx.fail(corrections.error());
   if (corrections->ok()) {
@@ -388,6 +409,8 @@ int run_export(const ExportArgs& args, Context& ctx) {
     spec.filter_column = "analysable";
     spec.filter_value = "1";
     std::ofstream f(script, std::ios::binary | std::ios::trunc);
+    f << "# Provenance of the data this script analyses (heritage study export):\n";
+    study::store::write_provenance_lines(f, *provenance, "# ");
     analysis::write_r_script(f, spec);
     f.close();
     if (!f) return ctx.fail(common::failure(args.r_script, "", "cannot write the R script"));
@@ -465,6 +488,8 @@ void add_study_commands(CLI::App& app, Context& ctx) {
                   "also write an R (afex/car) script reproducing the tct_s ANOVA from the CSV (--format csv)");
   exp->add_flag("--force", export_args->force, "replace existing output files");
   exp->callback([export_args, &ctx] { run_export(*export_args, ctx); });
+
+  add_preregistration_command(*study, ctx);
 }
 
 }  // namespace heritage::cli

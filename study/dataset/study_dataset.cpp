@@ -47,11 +47,12 @@ common::Result<std::string> between_level_of(const std::string& file, const std:
 
 // One row per participant x task x questionnaire score, after the trial rows.
 common::Status add_questionnaire_rows(store::Database& db, const store::EffectiveValues& effective, StudyData& out,
-                                      std::set<std::string>& measures) {
+                                      std::set<std::string>& measures, const std::set<std::string>& excluded) {
   auto enrolled = store::enrolled_participants(db);
   HERITAGE_TRY(enrolled);
   std::map<std::string, std::string> level_of_task(out.design.tasks.begin(), out.design.tasks.end());
   for (const auto& p : *enrolled) {
+    if (excluded.count(p.participant.code)) continue;
     auto items = store::questionnaire_items(db, p.session_id);
     HERITAGE_TRY(items);
     if (items->empty()) continue;
@@ -83,7 +84,7 @@ common::Status add_questionnaire_rows(store::Database& db, const store::Effectiv
 
 }  // namespace
 
-common::Result<StudyData> load_study_data(const std::filesystem::path& path) {
+common::Result<StudyData> load_study_data(const std::filesystem::path& path, const DataExclusions& exclusions) {
   const std::string file = path.string();
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) return common::failure(file, "", "no such database");
@@ -116,6 +117,7 @@ common::Result<StudyData> load_study_data(const std::filesystem::path& path) {
     count = 0;
   };
   for (const auto& row : *rows) {
+    if (exclusions.participants.count(row.code) || exclusions.trials.count({row.code, row.task, row.trial_index})) continue;
     auto value = effective->trial_metric(row.code, row.task, row.trial_index, row.metric.name, row.metric.value);
     HERITAGE_TRY(value);
     if (value->corrected) ++out.corrected_values;
@@ -142,7 +144,7 @@ common::Result<StudyData> load_study_data(const std::filesystem::path& path) {
     if (value->corrected) ++out.rows.back().corrected_trials;
   }
   close_group();
-  HERITAGE_TRY(add_questionnaire_rows(*db, *effective, out, metrics));
+  HERITAGE_TRY(add_questionnaire_rows(*db, *effective, out, metrics, exclusions.participants));
   out.metrics.assign(metrics.begin(), metrics.end());
   return out;
 }

@@ -18,7 +18,9 @@
 
 #include <filesystem>
 #include <optional>
+#include <set>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "analysis/dataset.hpp"
@@ -61,9 +63,17 @@ struct StudyData {
   int corrected_values = 0;  // trial metric values taken from corrections, all metrics
 };
 
+// Trials and participants left out (an analysis plan's exclusion rules,
+// planned_analysis.hpp): an excluded trial's metrics do not enter its
+// participant's means; an excluded participant contributes no row at all.
+struct DataExclusions {
+  std::set<std::tuple<std::string, std::string, int>> trials;  // participant code, task, trial index
+  std::set<std::string> participants;                          // codes
+};
+
 // Failure (exit 1) when the database cannot be opened or has no protocol;
 // an empty `rows` when no trial has been completed yet (the caller says so).
-common::Result<StudyData> load_study_data(const std::filesystem::path& db);
+common::Result<StudyData> load_study_data(const std::filesystem::path& db, const DataExclusions& exclusions = {});
 
 // The dataset of one metric: dv = metric, subject = participant, between and
 // within as the design declares. Bad input when the metric is not present.

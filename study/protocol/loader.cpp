@@ -105,6 +105,12 @@ class Parser {
       HERITAGE_TRY(sim);
       p.simulation = root.raw("simulation");
     }
+    if (root.has("analysis_plan")) {
+      root.ignore("analysis_plan");
+      auto plan = parse_analysis_plan(root.raw("analysis_plan"), file_, p.plan_design());
+      HERITAGE_TRY(plan);
+      p.analysis_plan = std::move(*plan);
+    }
     return root.no_unknown_keys();
   }
 
@@ -465,6 +471,13 @@ const Modality* Protocol::find_modality(const std::string& level) const {
   for (const auto& m : modalities)
     if (m.level == level) return &m;
   return nullptr;
+}
+
+PlanDesign Protocol::plan_design() const {
+  PlanDesign d;
+  for (const auto& f : between) d.factors.emplace_back(f.name, f.levels);
+  for (const auto& f : within) d.factors.emplace_back(f.name, f.levels);
+  return d;
 }
 
 Result<Protocol> parse_protocol(const std::string& text, const std::string& file, const std::filesystem::path& base_dir) {

@@ -20,6 +20,7 @@
 #include "engine/haptics/device_limits.hpp"
 #include "engine/scene/physics_params.hpp"
 #include "engine/scene/shading_model.hpp"
+#include "study/protocol/analysis_plan.hpp"
 #include "study/questionnaire/instrument.hpp"  // Questionnaire
 
 namespace heritage::study {
@@ -124,12 +125,15 @@ struct Protocol {
   double telemetry_rate_Hz = 100;
   InterruptedTrialPolicy interrupted_trial_policy = InterruptedTrialPolicy::rerun;
   nlohmann::json simulation;  // population model for simulated participants (study/participants)
+  std::optional<AnalysisPlan> analysis_plan;  // the sealed analysis plan (analysis_plan.hpp); empty when none is declared
 
   std::filesystem::path source_path;
   std::string source_text;  // the exact bytes loaded, stored as the protocol snapshot
 
   const Task* find_task(const std::string& id) const;
   const Modality* find_modality(const std::string& level) const;
+  // The factors (between, then within) with their levels, as a plan names them.
+  PlanDesign plan_design() const;
 };
 
 }  // namespace heritage::study

@@ -32,6 +32,7 @@ heritage_study_module(store SOURCES
   study_store.cpp
   study_record.cpp
   protocol_snapshot.cpp
+  trial_quality.cpp
   participants.cpp
   allocation_slots.cpp
   sessions.cpp

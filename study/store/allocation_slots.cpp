@@ -1,5 +1,6 @@
 #include "study/store/allocation_slots.hpp"
 
+#include "study/store/audit.hpp"
 #include "study/store/row_chain.hpp"
 
 namespace heritage::study::store {
@@ -61,6 +62,20 @@ Result<std::map<std::string, int>> slots_per_stratum(Database& db) {
   std::map<std::string, int> out;
   HERITAGE_TRY(for_each_row(*q, [&](Statement& r) { out[r.column_text(0)] = static_cast<int>(r.column_int(1)); }));
   return out;
+}
+
+Result<std::string> sealed_sequence_sha256(Database& db) {
+  auto q = db.prepare("SELECT slot, stratum, stratum_position, block_index, block_size, arm, sub_arm, within_order FROM allocation "
+                      "ORDER BY slot");
+  HERITAGE_TRY(q);
+  std::string lines;
+  HERITAGE_TRY(for_each_row(*q, [&](Statement& r) {
+    const AllocationSlot s = read_allocation_slot(r, 0);
+    lines += std::to_string(s.slot) + "|" + s.stratum + "|" + std::to_string(s.stratum_position) + "|" +
+             std::to_string(s.block_index) + "|" + std::to_string(s.block_size) + "|" + s.arm_json + "|" +
+             s.sub_arm.value_or("") + "|" + s.within_order_json + "\n";
+  }));
+  return sha256_hex(lines);
 }
 
 }  // namespace heritage::study::store

@@ -33,6 +33,13 @@ Status reveal_slot(Database& db, int slot, std::int64_t participant_id, const st
 // Slots per stratum, sealed and revealed together.
 Result<std::map<std::string, int>> slots_per_stratum(Database& db);
 
+// The SHA-256 of the sealed sequence: every slot's sealed columns (slot ..
+// within_order, not who it was revealed to), one line per slot in slot
+// order, fields joined by '|' (sub_arm '' when none). It commits to the
+// sequence without disclosing it (the preregistration prints it); it does
+// not change as slots are revealed.
+Result<std::string> sealed_sequence_sha256(Database& db);
+
 // Reads the 8 allocation columns (slot .. within_order) starting at first_col.
 AllocationSlot read_allocation_slot(Statement& row, int first_col);
 

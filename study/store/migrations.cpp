@@ -7,6 +7,7 @@
 
 #include "common/clock.hpp"
 #include "study/store/audit.hpp"
+#include "study/store/protocol_snapshot.hpp"
 #include "study/store/row_chain.hpp"
 
 namespace heritage::study::store {
@@ -28,7 +29,22 @@ namespace {
 // Migration row_chain needs SHA-256, which SQL lacks: after its tables exist
 // it chains the rows the database already has, and an upgraded study says so
 // in its audit log (a new, empty database has nothing to chain).
+// Migration analysis_plan_seal seals the plan an existing study's snapshot
+// declares (SHA-256 again), and says so in the audit log.
 Status after_migration(Database& db, const Migration& m) {
+  if (m.name == "analysis_plan_seal") {
+    const std::string now = common::system_utc_now();
+    auto sealed = seal_existing_plans(db, now);
+    HERITAGE_TRY(sealed);
+    if (*sealed == 0) return {};
+    const nlohmann::json details = {
+        {"schema_version", m.version},
+        {"plans_sealed", *sealed},
+        {"note", "the analysis plan was sealed by this migration, after the study was created: it is the plan the protocol "
+                 "snapshot held then, and only as trustworthy as the file was before it"}};
+    HERITAGE_TRY(append_audit(db, {now, "migration", "analysis_plan_seal", "", details.dump()}));
+    return {};
+  }
   if (m.name != "row_chain") return {};
   auto chained = chain_existing_rows(db);
   HERITAGE_TRY(chained);

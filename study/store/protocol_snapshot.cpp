@@ -6,7 +6,10 @@
 
 #include <filesystem>
 
+#include "study/protocol/analysis_plan.hpp"
 #include "study/protocol/loader.hpp"
+#include "study/store/audit.hpp"
+#include "study/store/migrations.hpp"
 
 namespace heritage::study::store {
 
@@ -26,6 +29,15 @@ std::vector<std::string> level_names(const Json& levels) {
   return out;
 }
 
+// The one INSERT of a seal row, chained.
+Status insert_plan_seal(Database& db, std::int64_t snapshot_id, const std::string& sha256, const std::string& at_utc) {
+  auto ins = db.prepare("INSERT INTO analysis_plan_seal (snapshot_id, sha256, sealed_utc) VALUES (?1, ?2, ?3)");
+  HERITAGE_TRY(ins);
+  ins->bind(1, snapshot_id).bind(2, sha256).bind(3, at_utc);
+  HERITAGE_TRY(ins->run());
+  return chain_row(db, "analysis_plan_seal", {snapshot_id});
+}
+
 }  // namespace
 
 Status insert_protocol_snapshot(Database& db, const ProtocolSnapshot& s) {
@@ -33,8 +45,67 @@ Status insert_protocol_snapshot(Database& db, const ProtocolSnapshot& s) {
   HERITAGE_TRY(ins);
   ins->bind(1, s.sha256).bind(2, s.source_path).bind(3, s.json).bind(4, s.loaded_utc);
   HERITAGE_TRY(ins->run());
-  return chain_row(db, "protocol_snapshot", {db.last_insert_rowid()});
+  const std::int64_t id = db.last_insert_rowid();
+  HERITAGE_TRY(chain_row(db, "protocol_snapshot", {id}));
+  if (const auto plan = analysis_plan_sha256(s.json)) return insert_plan_seal(db, id, *plan, s.loaded_utc);
+  return {};
 }
+
+std::optional<std::string> analysis_plan_sha256(const std::string& protocol_json) {
+  const auto protocol = Json::parse(protocol_json, nullptr, /*allow_exceptions=*/false);
+  if (!protocol.is_object() || !protocol.contains("analysis_plan")) return std::nullopt;
+  return sha256_hex(plan_canonical_json(protocol.at("analysis_plan")));
+}
+
+Result<PlanSeal> read_plan_seal(Database& db) {
+  PlanSeal seal;
+  std::int64_t snapshot_id = 0;
+  {
+    auto q = db.prepare("SELECT id, json FROM protocol_snapshot ORDER BY id LIMIT 1");
+    HERITAGE_TRY(q);
+    auto found = read_one_row(*q, [&](Statement& r) {
+      snapshot_id = r.column_int(0);
+      seal.plan_sha256 = analysis_plan_sha256(r.column_text(1));
+    });
+    HERITAGE_TRY(found);
+    if (!*found) return common::bad_input(db.path(), "protocol_snapshot", "has no protocol snapshot");
+  }
+  auto has = has_table(db, "analysis_plan_seal");
+  HERITAGE_TRY(has);
+  seal.seal_table = *has;
+  if (!*has) return seal;
+  auto q = db.prepare("SELECT sha256, sealed_utc FROM analysis_plan_seal WHERE snapshot_id = ?1");
+  HERITAGE_TRY(q);
+  q->bind(1, snapshot_id);
+  HERITAGE_TRY(read_one_row(*q, [&](Statement& r) {
+    seal.sealed_sha256 = r.column_text(0);
+    seal.sealed_utc = r.column_text(1);
+  }));
+  const std::string key = "key snapshot_id=" + std::to_string(snapshot_id);
+  if (seal.plan_sha256 && !seal.sealed_sha256)
+    seal.problem = "table analysis_plan_seal, " + key + ": missing (the snapshot declares an analysis plan that has no seal)";
+  else if (!seal.plan_sha256 && seal.sealed_sha256)
+    seal.problem = "table protocol_snapshot, " + key.substr(4) + ", column json: has no analysis_plan, but analysis_plan_seal seals one (" +
+                   *seal.sealed_sha256 + ")";
+  else if (seal.plan_sha256 && *seal.plan_sha256 != *seal.sealed_sha256)
+    seal.problem = "table analysis_plan_seal, " + key + ", column sha256: sealed " + *seal.sealed_sha256 +
+                   ", but the analysis_plan in protocol_snapshot.json hashes to " + *seal.plan_sha256 +
+                   " (the plan or its seal was changed after study init)";
+  return seal;
+}
+
+Result<int> seal_existing_plans(Database& db, const std::string& at_utc) {
+  std::vector<std::pair<std::int64_t, std::string>> unsealed;
+  auto q = db.prepare(
+      "SELECT id, json FROM protocol_snapshot WHERE id NOT IN (SELECT snapshot_id FROM analysis_plan_seal) ORDER BY id");
+  HERITAGE_TRY(q);
+  HERITAGE_TRY(for_each_row(*q, [&](Statement& r) {
+    if (auto plan = analysis_plan_sha256(r.column_text(1))) unsealed.emplace_back(r.column_int(0), *plan);
+  }));
+  for (const auto& [id, sha] : unsealed) HERITAGE_TRY(insert_plan_seal(db, id, sha, at_utc));
+  return static_cast<int>(unsealed.size());
+}
+
 
 Result<ProtocolSnapshot> read_protocol_snapshot(Database& db) {
   auto q = db.prepare("SELECT sha256, source_path, json, loaded_utc FROM protocol_snapshot ORDER BY id LIMIT 1");

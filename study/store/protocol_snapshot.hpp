@@ -27,7 +27,8 @@ struct ProtocolSnapshot {
   std::string loaded_utc;
 };
 
-// The one INSERT of a snapshot row (study creation).
+// The one INSERT of a snapshot row (study creation); a protocol with an
+// analysis plan gets its seal row in the same transaction (below).
 Status insert_protocol_snapshot(Database& db, const ProtocolSnapshot& snapshot);
 // The study's snapshot (the first row); bad input when there is none.
 Result<ProtocolSnapshot> read_protocol_snapshot(Database& db);
@@ -55,5 +56,28 @@ struct SnapshotDesign {
 Result<SnapshotDesign> read_snapshot_design(Database& db);
 
 Result<Protocol> study_protocol(Database& db);
+
+// The analysis plan's seal (table analysis_plan_seal, schema version 5): the
+// SHA-256 of the plan's canonical text (study/protocol/analysis_plan.hpp),
+// stored with the snapshot at `study init` and chained with it.
+//
+// The one owner of that hash: of the "analysis_plan" of a protocol's JSON
+// text; empty when the protocol declares none (or the text is not JSON).
+std::optional<std::string> analysis_plan_sha256(const std::string& protocol_json);
+
+struct PlanSeal {
+  std::optional<std::string> plan_sha256;    // of the snapshot's plan as stored now; empty: it declares none
+  std::optional<std::string> sealed_sha256;  // the seal row's; empty: no seal row
+  std::string sealed_utc;
+  bool seal_table = true;                    // false: the schema predates the seal
+  std::optional<std::string> problem;        // the seal and the snapshot disagree: names table, key and column
+  bool ok() const { return !problem.has_value(); }
+};
+// Reads the study's seal and checks it against its snapshot.
+Result<PlanSeal> read_plan_seal(Database& db);
+
+// Seals the plan of every snapshot that has one and no seal yet (the
+// migration that introduces the seal). Returns how many it sealed.
+Result<int> seal_existing_plans(Database& db, const std::string& at_utc);
 
 }  // namespace heritage::study::store

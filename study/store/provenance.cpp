@@ -21,9 +21,7 @@ Result<Provenance> read_provenance(Database& db) {
   auto snapshot = read_protocol_snapshot(db);
   HERITAGE_TRY(snapshot);
   p.protocol_sha256 = snapshot->sha256;
-  const auto protocol = nlohmann::json::parse(snapshot->json, nullptr, /*allow_exceptions=*/false);
-  if (protocol.is_object() && protocol.contains("analysis_plan"))
-    p.analysis_plan_sha256 = sha256_hex(protocol.at("analysis_plan").dump());
+  p.analysis_plan_sha256 = analysis_plan_sha256(snapshot->json);
   auto head = chain_head(db);
   HERITAGE_TRY(head);
   p.chain_head = *head;

@@ -30,6 +30,7 @@ const std::vector<ChainedTable>& chained_tables() {
   static const std::vector<ChainedTable> all = {
       {"study", {"id"}, {"id", "protocol_id", "title", "seed", "created_utc", "tool_version"}},
       {"protocol_snapshot", {"id"}, {"id", "sha256", "source_path", "json", "loaded_utc"}},
+      {"analysis_plan_seal", {"snapshot_id"}, {"snapshot_id", "sha256", "sealed_utc"}},
       {"allocation", {"slot"},
        {"slot", "stratum", "stratum_position", "block_index", "block_size", "arm", "sub_arm", "within_order", "participant_id",
         "revealed_utc"}},

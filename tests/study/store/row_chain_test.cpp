@@ -297,7 +297,8 @@ TEST_F(RowChainTest, ADatabaseFromBeforeTheChainIsChainedByItsMigrationAndSaysSo
     // Take the study back to schema v3 (as written by the previous release).
     auto raw = store::Database::open(db_path_, store::OpenOptions{});
     ASSERT_TRUE(raw.ok()) << raw.error().message();
-    ASSERT_TRUE(raw->exec("DROP TABLE row_chain; DROP TABLE session_environment; DELETE FROM schema_version WHERE version >= 4").ok());
+    ASSERT_TRUE(raw->exec("DROP TABLE IF EXISTS analysis_plan_seal; DROP TABLE row_chain; DROP TABLE session_environment; "
+                          "DELETE FROM schema_version WHERE version >= 4").ok());
   }
   const std::string before = verify(db_path_);
   EXPECT_NE(before.find("row chain: none (schema version 3"), std::string::npos) << before;
