@@ -59,37 +59,38 @@ std::optional<std::string> analysis_plan_sha256(const std::string& protocol_json
 
 Result<PlanSeal> read_plan_seal(Database& db) {
   PlanSeal seal;
-  std::int64_t snapshot_id = 0;
+  std::optional<std::int64_t> snapshot_id, sealed_id;
   {
     auto q = db.prepare("SELECT id, json FROM protocol_snapshot ORDER BY id LIMIT 1");
     HERITAGE_TRY(q);
-    auto found = read_one_row(*q, [&](Statement& r) {
+    HERITAGE_TRY(read_one_row(*q, [&](Statement& r) {
       snapshot_id = r.column_int(0);
       seal.plan_sha256 = analysis_plan_sha256(r.column_text(1));
-    });
-    HERITAGE_TRY(found);
-    if (!*found) return common::bad_input(db.path(), "protocol_snapshot", "has no protocol snapshot");
+    }));
   }
   auto has = has_table(db, "analysis_plan_seal");
   HERITAGE_TRY(has);
   seal.seal_table = *has;
   if (!*has) return seal;
-  auto q = db.prepare("SELECT sha256, sealed_utc FROM analysis_plan_seal WHERE snapshot_id = ?1");
+  auto q = db.prepare("SELECT snapshot_id, sha256, sealed_utc FROM analysis_plan_seal ORDER BY snapshot_id LIMIT 1");
   HERITAGE_TRY(q);
-  q->bind(1, snapshot_id);
   HERITAGE_TRY(read_one_row(*q, [&](Statement& r) {
-    seal.sealed_sha256 = r.column_text(0);
-    seal.sealed_utc = r.column_text(1);
+    sealed_id = r.column_int(0);
+    seal.sealed_sha256 = r.column_text(1);
+    seal.sealed_utc = r.column_text(2);
   }));
-  const std::string key = "key snapshot_id=" + std::to_string(snapshot_id);
-  if (seal.plan_sha256 && !seal.sealed_sha256)
-    seal.problem = "table analysis_plan_seal, " + key + ": missing (the snapshot declares an analysis plan that has no seal)";
-  else if (!seal.plan_sha256 && seal.sealed_sha256)
-    seal.problem = "table protocol_snapshot, " + key.substr(4) + ", column json: has no analysis_plan, but analysis_plan_seal seals one (" +
-                   *seal.sealed_sha256 + ")";
-  else if (seal.plan_sha256 && *seal.plan_sha256 != *seal.sealed_sha256)
-    seal.problem = "table analysis_plan_seal, " + key + ", column sha256: sealed " + *seal.sealed_sha256 +
-                   ", but the analysis_plan in protocol_snapshot.json hashes to " + *seal.plan_sha256 +
+  if (seal.plan_sha256 && !sealed_id)
+    seal.problem = "table analysis_plan_seal, key snapshot_id=" + std::to_string(*snapshot_id) +
+                   ": missing (the snapshot declares an analysis plan that has no seal)";
+  else if (sealed_id && (!snapshot_id || *sealed_id != *snapshot_id))
+    seal.problem = "table analysis_plan_seal, key snapshot_id=" + std::to_string(*sealed_id) +
+                   ": seals a protocol snapshot the database does not have first";
+  else if (sealed_id && !seal.plan_sha256)
+    seal.problem = "table protocol_snapshot, key id=" + std::to_string(*snapshot_id) +
+                   ", column json: has no analysis_plan, but analysis_plan_seal seals one (" + *seal.sealed_sha256 + ")";
+  else if (sealed_id && *seal.plan_sha256 != *seal.sealed_sha256)
+    seal.problem = "table analysis_plan_seal, key snapshot_id=" + std::to_string(*sealed_id) + ", column sha256: sealed " +
+                   *seal.sealed_sha256 + ", but the analysis_plan in protocol_snapshot.json hashes to " + *seal.plan_sha256 +
                    " (the plan or its seal was changed after study init)";
   return seal;
 }

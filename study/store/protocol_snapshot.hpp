@@ -73,7 +73,8 @@ struct PlanSeal {
   std::optional<std::string> problem;        // the seal and the snapshot disagree: names table, key and column
   bool ok() const { return !problem.has_value(); }
 };
-// Reads the study's seal and checks it against its snapshot.
+// Reads the study's seal and checks it against its (first) snapshot; a
+// missing snapshot or seal row is a problem, not an error.
 Result<PlanSeal> read_plan_seal(Database& db);
 
 // Seals the plan of every snapshot that has one and no seal yet (the

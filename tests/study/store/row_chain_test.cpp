@@ -42,6 +42,9 @@ const std::vector<Tamper>& tampers() {
       {"protocol_snapshot", "UPDATE protocol_snapshot SET source_path = '/elsewhere.json'", "source_path", "DELETE FROM protocol_snapshot",
        "INSERT INTO protocol_snapshot (sha256, source_path, json, loaded_utc) SELECT 'f' || sha256, source_path, json, loaded_utc "
        "FROM protocol_snapshot"},
+      {"analysis_plan_seal", "UPDATE analysis_plan_seal SET sealed_utc = 'x'", "sealed_utc", "DELETE FROM analysis_plan_seal",
+       "INSERT INTO analysis_plan_seal (snapshot_id, sha256, sealed_utc) SELECT snapshot_id + 1, sha256, sealed_utc "
+       "FROM analysis_plan_seal"},
       {"allocation", "UPDATE allocation SET arm = '{}' WHERE slot = (SELECT max(slot) FROM allocation)", "arm",
        "DELETE FROM allocation WHERE slot = (SELECT max(slot) FROM allocation)",
        "INSERT INTO allocation (slot, stratum, stratum_position, block_index, block_size, arm, within_order) "
