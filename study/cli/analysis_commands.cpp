@@ -3,6 +3,7 @@
 // and check-summary (reported mean +- SD against reported p). Outputs are
 // written only after the analysis succeeded, so bad input writes nothing.
 #include <cmath>
+#include <filesystem>
 #include <cstdio>
 #include <fstream>
 #include <memory>
@@ -28,6 +29,7 @@
 #include "study/dataset/replication.hpp"
 #include "study/dataset/study_analysis.hpp"
 #include "study/dataset/study_dataset.hpp"
+#include "study/dataset/study_models.hpp"
 #include "study/store/provenance.hpp"
 #include "study/store/study_store.hpp"
 
@@ -128,8 +130,9 @@ int run_anova_command(Context& ctx, const AnovaCommandOptions& o) {
 }
 
 struct AnalyzeOptions {
-  std::string db, dv, format = "text", svg_dir, replication;
+  std::string db, dv, format = "text", svg_dir, replication, r_script;
   int ss_type = 3;
+  bool models = false;  // also the model each measure calls for (study/dataset/study_models.hpp)
 };
 
 common::Result<study::store::Provenance> read_analysis_provenance(const std::string& db) {
@@ -230,6 +233,28 @@ int run_analyze_command(Context& ctx, const AnalyzeOptions& o) {
   const std::string exploratory = study::exploratory_label(*planned);
   std::vector<study::ReplicationRow> replication;
   if (claims) replication = study::replicate(planned->data, *claims);
+  if (!o.r_script.empty() && !o.models)
+    return ctx.fail(common::bad_input("--r-script", "", "writes the R script of the models: add --models"));
+  auto fitted = o.models ? study::fit_study_models(planned->data, o.dv.empty() ? std::nullopt : std::optional<std::string>(o.dv))
+                         : common::Result<std::vector<study::MeasureModelFit>>(std::vector<study::MeasureModelFit>{});
+  if (!fitted) return ctx.fail(fitted.error());
+  // The plan's own models first (planned), then those --models adds (exploratory; one the plan has is not fitted twice).
+  std::vector<std::pair<const study::MeasureModelFit*, std::string>> models;  // fit, label
+  for (const auto& f : planned->fits) models.emplace_back(&f, study::kPlannedLabel);
+  for (const auto& f : *fitted) {
+    const auto* pm = planned->plan ? planned->plan->plan.find_measure(f.dv) : nullptr;
+    if (!(pm && pm->model == f.model)) models.emplace_back(&f, exploratory);
+  }
+  if (!o.r_script.empty()) {
+    const std::string csv = std::filesystem::path(o.db).filename().replace_extension(".csv").string();
+    std::vector<study::MeasureModelFit> all;
+    for (const auto& [f, label] : models) all.push_back(*f);
+    std::ostringstream script;
+    script << "# Provenance of the data these models are fitted on (heritage analyze):\n";
+    study::store::write_provenance_lines(script, *provenance, "# ");
+    script << study::models_r_script(all, csv);
+    if (auto w = write_file(o.r_script, script.str()); !w) return ctx.fail(w.error());
+  }
 
   std::vector<std::pair<std::string, std::string>> svgs;  // path, text
   if (!o.svg_dir.empty())
@@ -269,6 +294,13 @@ int run_analyze_command(Context& ctx, const AnalyzeOptions& o) {
                      {"analyses", analyses},
                      {"comparisons", comparisons},
                      {"provenance", study::store::provenance_json(*provenance)}};
+    if (o.models || !planned->fits.empty()) {
+      j["models"] = nlohmann::json::array();
+      for (const auto& [f, label] : models) {
+        j["models"].push_back(study::to_json(*f));
+        if (planned->plan) j["models"].back()["label"] = label;
+      }
+    }
     if (claims) {
       nlohmann::json rows = nlohmann::json::array();
       for (const auto& r : replication) {
@@ -288,6 +320,15 @@ int run_analyze_command(Context& ctx, const AnalyzeOptions& o) {
     if (i) ctx.out << '\n';
     write_label(ctx.out, study::label_of(*planned, *ordered[i]), what_of(*planned, *ordered[i]), *format);
     write_measure(ctx.out, *ordered[i], *format);
+    const std::string& dv = ordered[i]->dv;
+    if (i + 1 == ordered.size() || ordered[i + 1]->dv != dv)  // after the measure's last ANOVA
+      for (const auto& [f, label] : models)
+        if (f->dv == dv && *format != Format::csv) {
+          ctx.out << '\n';
+          write_label(ctx.out, label, f->dv + (f->scope == "all" ? "" : " in task " + f->scope) + ", model " + study::to_string(f->model),
+                      *format);
+          study::write_measure_model(ctx.out, *f, *format);
+        }
   }
   if (!result->comparisons.empty() && *format != Format::csv) {
     ctx.out << '\n';
@@ -416,6 +457,11 @@ void add_analysis_commands(CLI::App& app, Context& ctx) {
   analyze->add_option("--svg-dir", analyze_opts->svg_dir, "also write one interaction plot per mixed analysis into this folder");
   analyze->add_option("--replication", analyze_opts->replication,
                       "the seed's reported claims (protocols/reported/paper-replication.json): print them beside the study");
+  analyze->add_flag("--models", analyze_opts->models,
+                    "also fit the model each measure calls for on the trials (LMM on log time, binomial GLMM of "
+                    "stitch errors, CLMM of the rating, Poisson GLMM of counts, else LMM)");
+  analyze->add_option("--r-script", analyze_opts->r_script,
+                      "with --models: write the same models as an R script (lme4, lmerTest, ordinal) on the long CSV export");
   analyze->callback([&ctx, analyze_opts] { run_analyze_command(ctx, *analyze_opts); });
 
   auto power_opts = std::make_shared<PowerOptions>();

@@ -80,24 +80,24 @@ MeasureFacts facts_of(const study::Protocol& p, const std::string& measure) {
 }
 
 // The model's R call on the trial- or participant-level data frame `d`.
-std::string r_formula(const study::Protocol& p, const std::string& measure, study::PlanModel model, bool all_levels) {
+std::string r_formula(const study::Protocol& p, const std::string& measure, study::MeasureModel model, bool all_levels) {
   const std::string between = p.between.empty() ? "1" : p.between[0].name;
   const bool within = all_levels && !p.within.empty();
   const std::string fixed = within ? between + " * " + p.within[0].name : between;
   const std::string re = " + (1 | participant)";
   switch (model) {
-    case study::PlanModel::anova:
+    case study::MeasureModel::anova:
       return "afex::aov_ez(id = \"participant\", dv = \"" + measure + "\", data = d, between = \"" + between + "\"" +
              (within ? ", within = \"" + p.within[0].name + "\"" : "") + ", type = 3)";
-    case study::PlanModel::lmm: return "lmerTest::lmer(" + measure + " ~ " + fixed + re + ", data = d)";
-    case study::PlanModel::lmm_log: return "lmerTest::lmer(log(" + measure + ") ~ " + fixed + re + ", data = d)";
-    case study::PlanModel::glmm_binomial:
+    case study::MeasureModel::lmm: return "lmerTest::lmer(" + measure + " ~ " + fixed + re + ", data = d)";
+    case study::MeasureModel::lmm_log: return "lmerTest::lmer(log(" + measure + ") ~ " + fixed + re + ", data = d)";
+    case study::MeasureModel::glmm_binomial:
       return "lme4::glmer(cbind(errors, trials - errors) ~ " + fixed + re + ", family = binomial, data = d)  # " + measure +
              " as errors out of trials";
-    case study::PlanModel::glmm_poisson: return "lme4::glmer(" + measure + " ~ " + fixed + re + ", family = poisson, data = d)";
-    case study::PlanModel::clmm:
+    case study::MeasureModel::glmm_poisson: return "lme4::glmer(" + measure + " ~ " + fixed + re + ", family = poisson, data = d)";
+    case study::MeasureModel::clmm:
       return "ordinal::clmm(factor(" + measure + ", ordered = TRUE) ~ " + fixed + re + ", link = \"logit\", data = d)";
-    case study::PlanModel::art: return "ARTool::art(" + measure + " ~ " + fixed + " + (1 | participant), data = d)";
+    case study::MeasureModel::art: return "ARTool::art(" + measure + " ~ " + fixed + " + (1 | participant), data = d)";
   }
   return "";
 }

@@ -81,6 +81,58 @@ HypothesisTest test_in(const Hypothesis& h, const MeasureAnalysis& m) {
   return t;
 }
 
+// The effect's test in a mixed model's fit (study_models.hpp): the F test of
+// the term (LMM, Satterthwaite df), or for the GLMM and CLMM the Wald z of
+// its one coefficient where that coefficient is the effect (a model of the
+// between factor alone, or the highest-order term of a crossed model).
+HypothesisTest test_in_fit(const Hypothesis& h, const MeasureModelFit& fit, const StudyAnalysis& anovas) {
+  HypothesisTest t;
+  t.hypothesis = h;
+  t.scope = fit.scope;
+  t.model = to_string(fit.model);
+  if (fit.not_fitted) {
+    t.not_tested = "the model was not fitted: " + *fit.not_fitted;
+    return t;
+  }
+  const auto wanted = term_parts(h.effect);
+  const nlohmann::json& j = fit.json;
+  if (j.contains("anova")) {
+    for (const auto& row : j["anova"])
+      if (term_parts(row.value("effect", std::string())) == wanted && row["p"].is_number()) {
+        t.test = "F(" + fixed(row["df1"].get<double>(), "%.3g") + ", " + fixed(row["df2"].get<double>(), "%.3g") +
+                 ") = " + fixed(row["F"].get<double>(), "%.2f");
+        t.p = analysis::PValue{row["p"].get<double>(), row.value("p_underflow", false) ? analysis::PValue::Kind::underflow
+                                                                                       : analysis::PValue::Kind::value};
+      }
+  } else {
+    const size_t factors = j.contains("levels") ? j["levels"].size() : 0;
+    std::vector<const nlohmann::json*> rows;
+    for (const auto& row : j.value("fixed", nlohmann::json::array())) {
+      const auto parts = term_parts(row.value("term", std::string()));
+      if (parts.size() != wanted.size()) continue;
+      bool match = true;
+      for (const auto& part : parts)
+        match = match && std::any_of(wanted.begin(), wanted.end(), [&](const std::string& f) { return part.rfind(f, 0) == 0; });
+      if (match) rows.push_back(&row);
+    }
+    if (wanted.size() < factors)
+      t.not_tested = "in the crossed " + t.model + " a coefficient of " + h.effect +
+                     " is its simple effect at the reference level; its main effect needs a likelihood-ratio test, "
+                     "which this build does not compute";
+    else if (rows.size() != 1)
+      t.not_tested = "the " + t.model + " has " + std::to_string(rows.size()) + " coefficients of " + h.effect + " (1 needed for a Wald test)";
+    else if ((*rows[0])["p"].is_number()) {
+      t.test = "z = " + fixed((*rows[0]).value("z", std::nan("")), "%.2f");
+      t.p = analysis::PValue{(*rows[0])["p"].get<double>(), analysis::PValue::Kind::value};
+    }
+  }
+  if (!t.p && !t.not_tested) t.not_tested = "the " + t.model + " of " + fit.dv + " has no test of " + h.effect;
+  // The direction from the participant means, as for the ANOVA.
+  for (const auto& m : anovas.analyses)
+    if (m.dv == fit.dv && m.scope == fit.scope && m.output && wanted.size() == 1) t.observed = test_in(h, m).observed;
+  return t;
+}
+
 std::vector<double> adjusted(const std::vector<double>& p, Correction c) {
   switch (c) {
     case Correction::none: return p;
@@ -114,12 +166,22 @@ void test_hypotheses(PlannedStudyAnalysis& a, const std::optional<std::string>& 
   for (const auto& h : a.plan->plan.hypotheses) {
     if (dv && h.measure != *dv) continue;
     const PlannedMeasure* pm = a.plan->plan.find_measure(h.measure);
-    if (pm->model != PlanModel::anova) {
-      HypothesisTest t;
-      t.hypothesis = h;
-      t.model = std::string(to_string(pm->model));
-      t.not_tested = "model " + t.model + " is not fitted by this build's analyze (only anova is)";
-      a.hypotheses.push_back(std::move(t));
+    if (pm->model != MeasureModel::anova) {
+      bool any = false;
+      for (const auto& fit : a.fits)
+        if (fit.dv == h.measure) {
+          a.hypotheses.push_back(test_in_fit(h, fit, a.analysis));
+          any = true;
+        }
+      if (!any) {
+        HypothesisTest t;
+        t.hypothesis = h;
+        t.model = to_string(pm->model);
+        t.not_tested = pm->model == MeasureModel::art
+                           ? "this build runs the aligned rank transform on a CSV only (heritage art), not on a study"
+                           : "the database has no values of " + h.measure + " (after the exclusions)";
+        a.hypotheses.push_back(std::move(t));
+      }
       continue;
     }
     bool any = false;
@@ -255,14 +317,23 @@ common::Result<PlannedStudyAnalysis> analyse_with_plan(const std::filesystem::pa
   auto analysis = analyse_study(out.data, type, dv);
   HERITAGE_TRY(analysis);
   out.analysis = std::move(*analysis);
-  if (out.plan) test_hypotheses(out, dv);
+  if (out.plan) {
+    for (const auto& m : out.plan->plan.measures) {
+      if (m.model == MeasureModel::anova || m.model == MeasureModel::art || (dv && m.measure != *dv)) continue;
+      if (std::find(out.data.metrics.begin(), out.data.metrics.end(), m.measure) == out.data.metrics.end()) continue;
+      auto fits = fit_measure_model(out.data, m.measure, m.model);
+      HERITAGE_TRY(fits);
+      for (auto& f : *fits) out.fits.push_back(std::move(f));
+    }
+    test_hypotheses(out, dv);
+  }
   return out;
 }
 
 std::string label_of(const PlannedStudyAnalysis& a, const MeasureAnalysis& m) {
   if (!a.plan) return "";
   const PlannedMeasure* pm = a.plan->plan.find_measure(m.dv);
-  return pm && pm->model == PlanModel::anova ? kPlannedLabel : kExploratoryLabel;
+  return pm && pm->model == MeasureModel::anova ? kPlannedLabel : kExploratoryLabel;
 }
 
 std::string exploratory_label(const PlannedStudyAnalysis& a) { return a.plan ? kExploratoryLabel : ""; }

@@ -3,7 +3,8 @@
 // are applied to the data first, with a count of what each rule excluded and
 // why; then every analysis analyse_study() makes is run on what is left and
 // labelled: "planned" when the plan analyses that measure with the model
-// that produced it, else "exploratory (not in the sealed plan)" (every other
+// that produced it (the ANOVA here; a planned mixed model is fitted with
+// study_models.hpp and is planned too), else "exploratory (not in the sealed plan)" (every other
 // measure, the override comparisons, the replication table). The hypotheses
 // are tested in their measure's planned analysis, and the plan's
 // multiple-comparison correction is applied over that family of tests (one
@@ -22,6 +23,7 @@
 #include "common/result.hpp"
 #include "study/dataset/study_analysis.hpp"
 #include "study/dataset/study_dataset.hpp"
+#include "study/dataset/study_models.hpp"
 #include "study/protocol/analysis_plan.hpp"
 
 namespace heritage::study {
@@ -72,6 +74,7 @@ struct PlannedStudyAnalysis {
   PlanExclusions exclusions;           // empty without a plan
   StudyData data;                      // after the exclusions
   StudyAnalysis analysis;              // every analysis, on data
+  std::vector<MeasureModelFit> fits;   // the plan's mixed models (study_models.hpp), on the trials of data
   std::vector<HypothesisTest> hypotheses;  // the family the correction covers
   size_t family_size = 0;              // tests with a p-value
 };

@@ -14,14 +14,14 @@ using common::Status;
 
 namespace {
 
-constexpr std::array<std::pair<PlanModel, std::string_view>, 7> kModels{{
-    {PlanModel::anova, "anova"},
-    {PlanModel::lmm, "lmm"},
-    {PlanModel::lmm_log, "lmm_log"},
-    {PlanModel::glmm_binomial, "glmm_binomial"},
-    {PlanModel::glmm_poisson, "glmm_poisson"},
-    {PlanModel::clmm, "clmm"},
-    {PlanModel::art, "art"},
+constexpr std::array<std::pair<MeasureModel, std::string_view>, 7> kModels{{
+    {MeasureModel::anova, "anova"},
+    {MeasureModel::lmm, "lmm"},
+    {MeasureModel::lmm_log, "lmm_log"},
+    {MeasureModel::glmm_binomial, "glmm_binomial"},
+    {MeasureModel::glmm_poisson, "glmm_poisson"},
+    {MeasureModel::clmm, "clmm"},
+    {MeasureModel::art, "art"},
 }};
 
 constexpr std::array<std::pair<Correction, std::string_view>, 4> kCorrections{{
@@ -128,8 +128,8 @@ class PlanReader {
         return m.error_at("measure", "measure '" + pm.measure + "' is planned twice");
       auto model = m.string("model");
       HERITAGE_TRY(model);
-      const auto named = plan_model_named(*model);
-      if (!named) return m.error_at("model", "unknown model \"" + *model + "\"; expected one of " + joined(plan_model_names()));
+      const auto named = measure_model_named(*model);
+      if (!named) return m.error_at("model", "unknown model \"" + *model + "\"; expected one of " + joined(measure_model_names()));
       pm.model = *named;
       HERITAGE_TRY(m.no_unknown_keys());
       plan.measures.push_back(std::move(pm));
@@ -216,17 +216,17 @@ class PlanReader {
 
 }  // namespace
 
-std::string_view to_string(PlanModel m) { return name_of(kModels, m); }
+const char* to_string(MeasureModel m) { return name_of(kModels, m).data(); }
 std::string_view to_string(Correction c) { return name_of(kCorrections, c); }
 std::string_view to_string(ExclusionKind k) { return name_of(kRules, k); }
 
-std::optional<PlanModel> plan_model_named(std::string_view name) {
+std::optional<MeasureModel> measure_model_named(std::string_view name) {
   for (const auto& [m, n] : kModels)
     if (n == name) return m;
   return std::nullopt;
 }
 
-const std::vector<std::string>& plan_model_names() {
+const std::vector<std::string>& measure_model_names() {
   static const std::vector<std::string> names = names_of(kModels);
   return names;
 }

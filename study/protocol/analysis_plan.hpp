@@ -24,18 +24,20 @@
 
 namespace heritage::study {
 
-// The model a planned measure is analysed with (names as the plan spells them).
-enum class PlanModel { anova, lmm, lmm_log, glmm_binomial, glmm_poisson, clmm, art };
-std::string_view to_string(PlanModel m);
-std::optional<PlanModel> plan_model_named(std::string_view name);
-const std::vector<std::string>& plan_model_names();
+// The model a measure is analysed with, named as a plan names it (the
+// ANOVA of participant means, its aligned rank transform, and the mixed
+// models of study/dataset/study_models.hpp, fitted on the trials).
+enum class MeasureModel { anova, lmm, lmm_log, glmm_binomial, glmm_poisson, clmm, art };
+const char* to_string(MeasureModel m);  // "anova", "lmm", "lmm_log", "glmm_binomial", "glmm_poisson", "clmm", "art"
+std::optional<MeasureModel> measure_model_named(std::string_view name);
+const std::vector<std::string>& measure_model_names();
 
 enum class Correction { none, holm, bonferroni, fdr };  // fdr: Benjamini-Hochberg
 std::string_view to_string(Correction c);
 
 struct PlannedMeasure {
   std::string measure;  // as the export names its column: tct_s, glaze_cv, tlx_raw, realism, ...
-  PlanModel model = PlanModel::anova;
+  MeasureModel model = MeasureModel::anova;
   bool primary = true;
 };
 

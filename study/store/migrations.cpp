@@ -26,35 +26,34 @@ std::vector<Migration> known_migrations() {
 
 namespace {
 
-// Migration row_chain needs SHA-256, which SQL lacks: after its tables exist
-// it chains the rows the database already has, and an upgraded study says so
-// in its audit log (a new, empty database has nothing to chain).
-// Migration analysis_plan_seal seals the plan an existing study's snapshot
-// declares (SHA-256 again), and says so in the audit log.
+// Migrations row_chain and analysis_plan_seal need SHA-256, which SQL lacks:
+// after their tables exist, the first chains the rows the database already
+// has and the second seals the plan its protocol snapshot declares. An
+// upgraded study says so in its audit log (a new, empty database has
+// nothing to chain or seal).
 Status after_migration(Database& db, const Migration& m) {
-  if (m.name == "analysis_plan_seal") {
-    const std::string now = common::system_utc_now();
+  const std::string now = common::system_utc_now();
+  std::int64_t done = 0;
+  const char* count_key = nullptr;
+  const char* note = nullptr;
+  if (m.name == "row_chain") {
+    auto chained = chain_existing_rows(db);
+    HERITAGE_TRY(chained);
+    done = *chained;
+    count_key = "rows_chained";
+    note = "rows written before this migration were chained as the file held them; they are only as trustworthy as "
+           "the file was before it";
+  } else if (m.name == "analysis_plan_seal") {
     auto sealed = seal_existing_plans(db, now);
     HERITAGE_TRY(sealed);
-    if (*sealed == 0) return {};
-    const nlohmann::json details = {
-        {"schema_version", m.version},
-        {"plans_sealed", *sealed},
-        {"note", "the analysis plan was sealed by this migration, after the study was created: it is the plan the protocol "
-                 "snapshot held then, and only as trustworthy as the file was before it"}};
-    HERITAGE_TRY(append_audit(db, {now, "migration", "analysis_plan_seal", "", details.dump()}));
-    return {};
+    done = *sealed;
+    count_key = "plans_sealed";
+    note = "the analysis plan was sealed by this migration, after the study was created: it is the plan the protocol "
+           "snapshot held then, and only as trustworthy as the file was before it";
   }
-  if (m.name != "row_chain") return {};
-  auto chained = chain_existing_rows(db);
-  HERITAGE_TRY(chained);
-  if (*chained == 0) return {};
-  const nlohmann::json details = {
-      {"schema_version", m.version},
-      {"rows_chained", *chained},
-      {"note", "rows written before this migration were chained as the file held them; they are only as trustworthy as "
-               "the file was before it"}};
-  HERITAGE_TRY(append_audit(db, {common::system_utc_now(), "migration", "row_chain", "", details.dump()}));
+  if (done == 0) return {};
+  const nlohmann::json details = {{"schema_version", m.version}, {count_key, done}, {"note", note}};
+  HERITAGE_TRY(append_audit(db, {now, "migration", m.name, "", details.dump()}));
   return {};
 }
 

@@ -35,7 +35,7 @@ TEST_F(AnalysisPlanTest, TheReplicationPlanLoadsAsWritten) {
   EXPECT_EQ(plan.measures[0].measure, "tct_s");
   EXPECT_TRUE(plan.measures[0].primary);
   EXPECT_EQ(plan.measures[5].measure, "realism");
-  EXPECT_EQ(plan.measures[5].model, PlanModel::clmm);
+  EXPECT_EQ(plan.measures[5].model, MeasureModel::clmm);
   EXPECT_FALSE(plan.measures[5].primary);
   ASSERT_EQ(plan.hypotheses.size(), 7u);
   EXPECT_EQ(plan.hypotheses[0].effect, "mode");
@@ -66,7 +66,7 @@ TEST_F(AnalysisPlanTest, DefaultsAndTheOtherSpellingOfADirection) {
   EXPECT_TRUE(p->analysis_plan->exclusions.empty());
   EXPECT_FALSE(p->analysis_plan->power.has_value());
   EXPECT_EQ(p->analysis_plan->hypotheses[0].direction->lower, "multimodal");
-  EXPECT_EQ(p->analysis_plan->measures[0].model, PlanModel::lmm_log);
+  EXPECT_EQ(p->analysis_plan->measures[0].model, MeasureModel::lmm_log);
 }
 
 TEST_F(AnalysisPlanTest, AProtocolWithoutAPlanHasNone) {
@@ -78,12 +78,12 @@ TEST_F(AnalysisPlanTest, AProtocolWithoutAPlanHasNone) {
 }
 
 TEST_F(AnalysisPlanTest, EveryModelNameIsKnownAndRoundTrips) {
-  for (const auto& name : plan_model_names()) {
-    const auto m = plan_model_named(name);
+  for (const auto& name : measure_model_names()) {
+    const auto m = measure_model_named(name);
     ASSERT_TRUE(m.has_value()) << name;
     EXPECT_EQ(to_string(*m), name);
   }
-  EXPECT_FALSE(plan_model_named("lmer").has_value());
+  EXPECT_FALSE(measure_model_named("lmer").has_value());
 }
 
 TEST_F(AnalysisPlanTest, CanonicalTextSortsKeysAndDropsSpace) {
