@@ -90,12 +90,14 @@ class PlanReader {
       HERITAGE_TRY(h.expect_object());
       HERITAGE_TRY(read_hypothesis(h, plan));
     }
-    auto rules = o.array("exclusions", 0);
-    HERITAGE_TRY(rules);
-    for (size_t i = 0; i < (*rules)->size(); ++i) {
-      JsonObject r = o.element("exclusions", i);
-      HERITAGE_TRY(r.expect_object());
-      HERITAGE_TRY(read_rule(r, plan));
+    if (o.has("exclusions")) {
+      auto rules = o.array("exclusions", 0);
+      HERITAGE_TRY(rules);
+      for (size_t i = 0; i < (*rules)->size(); ++i) {
+        JsonObject r = o.element("exclusions", i);
+        HERITAGE_TRY(r.expect_object());
+        HERITAGE_TRY(read_rule(r, plan));
+      }
     }
     if (o.has("power")) {
       auto p = o.object("power");

@@ -67,7 +67,8 @@ class PlannedAnalysisTest : public testing::HeritageTest {
   static nlohmann::json analyze_json(const std::filesystem::path& file, const std::string& more = "") {
     auto r = heritage("analyze --db " + file.string() + " --format json" + more);
     EXPECT_EQ(r.exit_code, 0) << r.output;
-    return nlohmann::json::parse(r.output, nullptr, false);
+    const size_t start = r.output.find('{');  // after what analyze says on stderr (exclusions)
+    return nlohmann::json::parse(start == std::string::npos ? r.output : r.output.substr(start), nullptr, false);
   }
   // A copy of the planned study to tamper with.
   std::filesystem::path copy(const std::string& name) {
@@ -94,7 +95,9 @@ TEST_F(PlannedAnalysisTest, ThePlanIsRunAndEverythingElseIsLabelledExploratory) 
   for (const auto& a : j["analyses"]) {
     ASSERT_TRUE(a.contains("label")) << a["dv"];
     (a["label"] == kPlannedLabel ? planned : exploratory).insert(a["dv"].get<std::string>());
-    if (a["label"] != kPlannedLabel) EXPECT_EQ(a["label"], "exploratory (not in the sealed plan)");
+    if (a["label"] != kPlannedLabel) {
+      EXPECT_EQ(a["label"], "exploratory (not in the sealed plan)");
+    }
   }
   EXPECT_EQ(planned, kPlannedAnova);
   EXPECT_TRUE(exploratory.count("camera_checks"));
@@ -103,6 +106,20 @@ TEST_F(PlannedAnalysisTest, ThePlanIsRunAndEverythingElseIsLabelledExploratory) 
   for (const auto& c : j["comparisons"]) EXPECT_EQ(c["label"], "exploratory (not in the sealed plan)");
   // The planned analyses come first.
   EXPECT_EQ(j["analyses"][0]["label"], kPlannedLabel);
+  // realism's planned model is a CLMM on the ratings: fitted and labelled planned, without --models.
+  ASSERT_TRUE(j["models"].is_array()) << j.dump();
+  ASSERT_EQ(j["models"].size(), 1u);
+  EXPECT_EQ(j["models"][0]["dv"], "realism");
+  EXPECT_EQ(j["models"][0]["model"], "clmm");
+  EXPECT_EQ(j["models"][0]["label"], kPlannedLabel);
+  // With --models, the models the plan does not name are exploratory, and the planned one is not fitted twice.
+  const auto all = analyze_json(db("planned"), " --models");
+  int realism = 0;
+  for (const auto& m : all["models"]) {
+    if (m["dv"] == "realism") ++realism;
+    EXPECT_EQ(m["label"], m["dv"] == "realism" ? "planned" : "exploratory (not in the sealed plan)") << m["dv"];
+  }
+  EXPECT_EQ(realism, 1);
 }
 
 TEST_F(PlannedAnalysisTest, TheCorrectionCoversTheFamilyOfHypothesisTests) {
@@ -180,6 +197,7 @@ TEST_F(PlannedAnalysisTest, LabelsAndProvenanceInEveryFormat) {
   };
   const Case cases[] = {
       {"text", {"[planned] tct_s, mixed ANOVA; the plan: primary measure, model anova", "[exploratory (not in the sealed plan)] camera_checks",
+                "[planned] realism, model clmm", "[exploratory (not in the sealed plan)] realism, mixed ANOVA; the plan: secondary measure, model clmm",
                 "[exploratory (not in the sealed plan)] the comparisons", "Hypotheses of the sealed plan", "\nProvenance\n  heritage "}},
       {"markdown", {"**planned**: tct_s", "**exploratory (not in the sealed plan)**: camera_checks", "## Provenance", "- analysis plan sha256 "}},
       {"latex", {"\\textbf{planned}: tct\\_s", "\\textbf{exploratory (not in the sealed plan)}: camera\\_checks", "\\paragraph{Provenance}"}},
