@@ -37,6 +37,8 @@ class StudyDatasetTestBase : public testing::HeritageTest {
     store::Database& db = *opened;
     EXPECT_TRUE(store::migrate(db).ok());
     exec(db, "BEGIN");
+    // The study row every Heritage database has (analyze reads it for the provenance).
+    exec(db, "INSERT INTO study VALUES (1, 'paper-replication', 'x', 1, 't', 't')");
     exec(db, R"(INSERT INTO protocol_snapshot VALUES (1, 'x', 'p.json', '{"id": "paper-replication", "design": {"between": [{"name": "mode", "levels": ["visual_only", "multimodal"]}], "within": [{"name": "material", "levels": ["ceramic", "embroidery"]}]}}', 't'))");
     int trial = 0;
     for (int i = 0; i < 2 * per_arm; ++i) {

@@ -337,7 +337,8 @@ TEST_F(PracticeTest, AVersion1StudyIsMigratedOnOpenAndKeepsItsData) {
     // Take the study back to schema v1 (as written by the previous release).
     auto raw = store::Database::open(db_path_, store::OpenOptions{});
     ASSERT_TRUE(raw.ok()) << raw.error().message();
-    ASSERT_TRUE(raw->exec("DROP TABLE row_chain; DROP TABLE session_environment; DROP TABLE task_abort; DROP TABLE practice_skip; "
+    ASSERT_TRUE(raw->exec("DROP TABLE analysis_plan_seal; DROP TABLE row_chain; DROP TABLE session_environment; DROP TABLE task_abort; "
+                          "DROP TABLE practice_skip; "
                           "DROP TABLE tlx_presentation; DELETE FROM schema_version WHERE version >= 2").ok());
     EXPECT_EQ(*store::schema_version(*raw), 1);
   }

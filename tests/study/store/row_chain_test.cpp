@@ -271,7 +271,7 @@ TEST_F(RowChainTest, AnExportEditedByOneByteIsCaught) {
     const auto j = nlohmann::json::parse(in);
     for (const char* field : {"heritage_version", "git_commit", "protocol_sha256", "analysis_plan_sha256", "seed", "chain_head", "sessions"})
       EXPECT_TRUE(j["provenance"].contains(field)) << field;
-    EXPECT_TRUE(j["provenance"]["analysis_plan_sha256"].is_null());
+    EXPECT_EQ(j["provenance"]["analysis_plan_sha256"].get<std::string>().size(), 64u);  // the small protocol's plan
     ASSERT_EQ(j["provenance"]["sessions"].size(), 1u);
     EXPECT_EQ(j["provenance"]["sessions"][0]["gl_renderer"], "llvmpipe (test)");
   }
