@@ -161,7 +161,9 @@ TEST_F(SessionControllerTest, RunsEveryTrialAndQuestionnaireToComplete) {
                            std::string(m.name) + "'"),
                 m.unit)
           << task << " " << m.name;
-    EXPECT_EQ(query_int("SELECT count(*) FROM trial_metric WHERE trial_id = " + trial), table.size() + 1);
+    // The table's metrics, ended_by_experimenter and servo_overruns (the servo ticks of the trial that overran).
+    EXPECT_EQ(query_int("SELECT count(*) FROM trial_metric WHERE trial_id = " + trial), table.size() + 2);
+    EXPECT_EQ(query_text("SELECT unit FROM trial_metric WHERE trial_id = " + trial + " AND name = 'servo_overruns'"), "1");
     EXPECT_EQ(query_text("SELECT value FROM trial_metric WHERE trial_id = " + trial +
                          " AND name = 'ended_by_experimenter'"),
               "1.0");
