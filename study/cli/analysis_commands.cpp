@@ -24,10 +24,14 @@
 #include "analysis/report.hpp"
 #include "analysis/svg_plot.hpp"
 #include "study/cli/commands.hpp"
+#include "study/cli/plan_report.hpp"
+#include "study/dataset/planned_analysis.hpp"
 #include "study/dataset/replication.hpp"
 #include "study/dataset/study_analysis.hpp"
 #include "study/dataset/study_dataset.hpp"
 #include "study/dataset/study_models.hpp"
+#include "study/store/provenance.hpp"
+#include "study/store/study_store.hpp"
 
 namespace heritage::cli {
 
@@ -131,9 +135,11 @@ struct AnalyzeOptions {
   bool models = false;  // also the model each measure calls for (study/dataset/study_models.hpp)
 };
 
-// Opens the study database and reads what the analyses need (one place, so
-// that an integrity check on open goes here).
-common::Result<study::StudyData> open_study_data(const std::string& db) { return study::load_study_data(db); }
+common::Result<study::store::Provenance> read_analysis_provenance(const std::string& db) {
+  auto opened = study::store::open_study(db, /*read_only=*/true);
+  HERITAGE_TRY(opened);
+  return study::store::read_provenance(*opened);
+}
 
 std::string fmt_num(double v, const char* f = "%.3g") { return number_text(v, f); }
 
@@ -182,6 +188,17 @@ void write_measure(std::ostream& os, const study::MeasureAnalysis& m, Format for
   }
 }
 
+// The planned/exploratory label and what an analysis is, for the text formats.
+std::string what_of(const study::PlannedStudyAnalysis& a, const study::MeasureAnalysis& m) {
+  std::string what = m.dv + (m.scope == "all" ? "" : " in task " + m.scope) + ", " +
+                     (m.design.empty() ? std::string("ANOVA") : m.design + " ANOVA");
+  if (a.plan)
+    if (const auto* pm = a.plan->plan.find_measure(m.dv))
+      what += std::string("; the plan: ") + (pm->primary ? "primary" : "secondary") + " measure, model " +
+              std::string(study::to_string(pm->model));
+  return what;
+}
+
 int run_analyze_command(Context& ctx, const AnalyzeOptions& o) {
   auto format = format_of(o.format);
   if (!format) return ctx.fail(format.error());
@@ -197,26 +214,46 @@ int run_analyze_command(Context& ctx, const AnalyzeOptions& o) {
     if (!c) return ctx.fail(c.error());
     claims = std::move(*c);
   }
-  auto data = open_study_data(o.db);
-  if (!data) return ctx.fail(data.error());
-  if (data->rows.empty())
+  // The sealed plan (when the protocol has one): its exclusions, every
+  // analysis labelled planned or exploratory, the hypotheses tested.
+  auto planned = study::analyse_with_plan(o.db, *type, o.dv.empty() ? std::nullopt : std::optional<std::string>(o.dv));
+  if (!planned) return ctx.fail(planned.error());
+  if (planned->data.rows.empty())
     return ctx.fail(common::failure(o.db, "trial_metric",
                                     "the study has no completed trials with metrics yet: nothing to analyse"));
-  if (data->corrected_values > 0)
-    ctx.err << o.db << ": " << data->corrected_values
+  auto provenance = read_analysis_provenance(o.db);
+  if (!provenance) return ctx.fail(provenance.error());
+  if (planned->data.corrected_values > 0)
+    ctx.err << o.db << ": " << planned->data.corrected_values
             << " stored value(s) taken from corrections (heritage study correct); originals stay stored\n";
-  auto result = study::analyse_study(*data, *type, o.dv.empty() ? std::nullopt : std::optional<std::string>(o.dv));
-  if (!result) return ctx.fail(result.error());
+  if (planned->exclusions.excluded_trials > 0 || !planned->exclusions.data.participants.empty())
+    ctx.err << o.db << ": the sealed plan's exclusion rules leave out " << planned->exclusions.excluded_trials << " counted trial(s) ("
+            << planned->exclusions.data.participants.size() << " participant(s) whole)\n";
+  const study::StudyAnalysis* result = &planned->analysis;
+  const std::string exploratory = study::exploratory_label(*planned);
   std::vector<study::ReplicationRow> replication;
-  if (claims) replication = study::replicate(*data, *claims);
+  if (claims) replication = study::replicate(planned->data, *claims);
   if (!o.r_script.empty() && !o.models)
     return ctx.fail(common::bad_input("--r-script", "", "writes the R script of the models: add --models"));
-  auto models = o.models ? study::fit_study_models(*data, o.dv.empty() ? std::nullopt : std::optional<std::string>(o.dv))
+  auto fitted = o.models ? study::fit_study_models(planned->data, o.dv.empty() ? std::nullopt : std::optional<std::string>(o.dv))
                          : common::Result<std::vector<study::MeasureModelFit>>(std::vector<study::MeasureModelFit>{});
-  if (!models) return ctx.fail(models.error());
+  if (!fitted) return ctx.fail(fitted.error());
+  // The plan's own models first (planned), then those --models adds (exploratory; one the plan has is not fitted twice).
+  std::vector<std::pair<const study::MeasureModelFit*, std::string>> models;  // fit, label
+  for (const auto& f : planned->fits) models.emplace_back(&f, study::kPlannedLabel);
+  for (const auto& f : *fitted) {
+    const auto* pm = planned->plan ? planned->plan->plan.find_measure(f.dv) : nullptr;
+    if (!(pm && pm->model == f.model)) models.emplace_back(&f, exploratory);
+  }
   if (!o.r_script.empty()) {
     const std::string csv = std::filesystem::path(o.db).filename().replace_extension(".csv").string();
-    if (auto w = write_file(o.r_script, study::models_r_script(*models, csv)); !w) return ctx.fail(w.error());
+    std::vector<study::MeasureModelFit> all;
+    for (const auto& [f, label] : models) all.push_back(*f);
+    std::ostringstream script;
+    script << "# Provenance of the data these models are fitted on (heritage analyze):\n";
+    study::store::write_provenance_lines(script, *provenance, "# ");
+    script << study::models_r_script(all, csv);
+    if (auto w = write_file(o.r_script, script.str()); !w) return ctx.fail(w.error());
   }
 
   std::vector<std::pair<std::string, std::string>> svgs;  // path, text
@@ -233,46 +270,78 @@ int run_analyze_command(Context& ctx, const AnalyzeOptions& o) {
   for (const auto& [path, text] : svgs)
     if (auto w = write_file(path, text); !w) return ctx.fail(w.error());
 
+  // Planned analyses first, then the exploratory ones (protocol order within each).
+  std::vector<const study::MeasureAnalysis*> ordered;
+  for (const auto& m : result->analyses)
+    if (study::label_of(*planned, m) == study::kPlannedLabel) ordered.push_back(&m);
+  for (const auto& m : result->analyses)
+    if (study::label_of(*planned, m) != study::kPlannedLabel) ordered.push_back(&m);
+
   if (*format == Format::json) {
     nlohmann::json analyses = nlohmann::json::array(), comparisons = nlohmann::json::array();
-    for (const auto& m : result->analyses) analyses.push_back(study::to_json(m));
-    for (const auto& c : result->comparisons) comparisons.push_back(study::to_json(c));
+    for (const auto* m : ordered) {
+      analyses.push_back(study::to_json(*m));
+      if (planned->plan) analyses.back()["label"] = study::label_of(*planned, *m);
+    }
+    for (const auto& c : result->comparisons) {
+      comparisons.push_back(study::to_json(c));
+      if (planned->plan) comparisons.back()["label"] = exploratory;
+    }
     nlohmann::json j{{"db", o.db},
-                     {"protocol_id", data->design.protocol_id},
-                     {"corrected_values", data->corrected_values},
+                     {"protocol_id", planned->data.design.protocol_id},
+                     {"corrected_values", planned->data.corrected_values},
+                     {"analysis_plan", study::plan_json(*planned)},
                      {"analyses", analyses},
-                     {"comparisons", comparisons}};
-    if (o.models) {
+                     {"comparisons", comparisons},
+                     {"provenance", study::store::provenance_json(*provenance)}};
+    if (o.models || !planned->fits.empty()) {
       j["models"] = nlohmann::json::array();
-      for (const auto& m : *models) j["models"].push_back(study::to_json(m));
+      for (const auto& [f, label] : models) {
+        j["models"].push_back(study::to_json(*f));
+        if (planned->plan) j["models"].back()["label"] = label;
+      }
     }
     if (claims) {
       nlohmann::json rows = nlohmann::json::array();
-      for (const auto& r : replication) rows.push_back(study::to_json(r));
+      for (const auto& r : replication) {
+        rows.push_back(study::to_json(r));
+        if (planned->plan) rows.back()["label"] = exploratory;
+      }
       j["replication"] = rows;
     }
     ctx.out << j.dump(2) << '\n';
     return 0;
   }
-  for (size_t i = 0; i < result->analyses.size(); ++i) {
+  if (planned->plan) {
+    write_plan_summary(ctx.out, *planned, *format);
+    ctx.out << '\n';
+  }
+  for (size_t i = 0; i < ordered.size(); ++i) {
     if (i) ctx.out << '\n';
-    write_measure(ctx.out, result->analyses[i], *format);
-    const std::string& dv = result->analyses[i].dv;
-    if (i + 1 == result->analyses.size() || result->analyses[i + 1].dv != dv)  // after the measure's last ANOVA
-      for (const auto& m : *models)
-        if (m.dv == dv && *format != Format::csv) {
+    write_label(ctx.out, study::label_of(*planned, *ordered[i]), what_of(*planned, *ordered[i]), *format);
+    write_measure(ctx.out, *ordered[i], *format);
+    const std::string& dv = ordered[i]->dv;
+    if (i + 1 == ordered.size() || ordered[i + 1]->dv != dv)  // after the measure's last ANOVA
+      for (const auto& [f, label] : models)
+        if (f->dv == dv && *format != Format::csv) {
           ctx.out << '\n';
-          study::write_measure_model(ctx.out, m, *format);
+          write_label(ctx.out, label, f->dv + (f->scope == "all" ? "" : " in task " + f->scope) + ", model " + study::to_string(f->model),
+                      *format);
+          study::write_measure_model(ctx.out, *f, *format);
         }
   }
   if (!result->comparisons.empty() && *format != Format::csv) {
     ctx.out << '\n';
+    write_label(ctx.out, exploratory, "the comparisons the protocol's condition overrides declare", *format);
     write_comparisons(ctx.out, result->comparisons, *format);
   }
   if (claims && *format != Format::csv) {
     ctx.out << '\n';
+    write_label(ctx.out, exploratory, "the replication of the seed's reported claims", *format);
     write_replication(ctx.out, replication, *format);
   }
+  ctx.out << '\n';
+  write_provenance_block(ctx.out, *provenance, *format);
   return 0;
 }
 

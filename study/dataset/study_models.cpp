@@ -28,16 +28,6 @@ namespace am = analysis::models;
 using analysis::Format;
 using analysis::r_string_literal;
 
-constexpr std::array<std::pair<MeasureModel, const char*>, 7> kModelNames{{
-    {MeasureModel::anova, "anova"},
-    {MeasureModel::lmm, "lmm"},
-    {MeasureModel::lmm_log, "lmm_log"},
-    {MeasureModel::glmm_binomial, "glmm_binomial"},
-    {MeasureModel::glmm_poisson, "glmm_poisson"},
-    {MeasureModel::clmm, "clmm"},
-    {MeasureModel::art, "art"},
-}};
-
 // The stitch outcomes of embroidery trials come from these two metrics.
 constexpr const char* kStitchErrorMetric = "error_rate_percent";
 constexpr const char* kStitchedMetric = "stitched";
@@ -348,17 +338,6 @@ bool whole_counts(const std::vector<const StudyRow*>& obs) {
 
 }  // namespace
 
-const char* to_string(MeasureModel m) {
-  for (const auto& [model, name] : kModelNames)
-    if (model == m) return name;
-  return "?";
-}
-
-std::optional<MeasureModel> measure_model_named(std::string_view name) {
-  for (const auto& [model, n] : kModelNames)
-    if (name == n) return model;
-  return std::nullopt;
-}
 
 MeasureModel default_model_for(const StudyData& data, const std::string& dv) {
   if (dv == "realism") return MeasureModel::clmm;

@@ -38,13 +38,12 @@
 #include "analysis/report.hpp"
 #include "common/result.hpp"
 #include "study/dataset/study_dataset.hpp"
+#include "study/protocol/analysis_plan.hpp"
 
 namespace heritage::study {
 
-enum class MeasureModel { anova, lmm, lmm_log, glmm_binomial, glmm_poisson, clmm, art };
-
-const char* to_string(MeasureModel m);  // "anova", "lmm", "lmm_log", "glmm_binomial", "glmm_poisson", "clmm", "art"
-std::optional<MeasureModel> measure_model_named(std::string_view name);
+// MeasureModel, to_string(MeasureModel) and measure_model_named(): the
+// model names an analysis plan uses (study/protocol/analysis_plan.hpp).
 
 // The model `analyze --models` fits for a measure (see above).
 MeasureModel default_model_for(const StudyData& data, const std::string& dv);

@@ -42,6 +42,9 @@ const std::vector<Tamper>& tampers() {
       {"protocol_snapshot", "UPDATE protocol_snapshot SET source_path = '/elsewhere.json'", "source_path", "DELETE FROM protocol_snapshot",
        "INSERT INTO protocol_snapshot (sha256, source_path, json, loaded_utc) SELECT 'f' || sha256, source_path, json, loaded_utc "
        "FROM protocol_snapshot"},
+      {"analysis_plan_seal", "UPDATE analysis_plan_seal SET sealed_utc = 'x'", "sealed_utc", "DELETE FROM analysis_plan_seal",
+       "INSERT INTO analysis_plan_seal (snapshot_id, sha256, sealed_utc) SELECT snapshot_id + 1, sha256, sealed_utc "
+       "FROM analysis_plan_seal"},
       {"allocation", "UPDATE allocation SET arm = '{}' WHERE slot = (SELECT max(slot) FROM allocation)", "arm",
        "DELETE FROM allocation WHERE slot = (SELECT max(slot) FROM allocation)",
        "INSERT INTO allocation (slot, stratum, stratum_position, block_index, block_size, arm, within_order) "
@@ -268,7 +271,7 @@ TEST_F(RowChainTest, AnExportEditedByOneByteIsCaught) {
     const auto j = nlohmann::json::parse(in);
     for (const char* field : {"heritage_version", "git_commit", "protocol_sha256", "analysis_plan_sha256", "seed", "chain_head", "sessions"})
       EXPECT_TRUE(j["provenance"].contains(field)) << field;
-    EXPECT_TRUE(j["provenance"]["analysis_plan_sha256"].is_null());
+    EXPECT_EQ(j["provenance"]["analysis_plan_sha256"].get<std::string>().size(), 64u);  // the small protocol's plan
     ASSERT_EQ(j["provenance"]["sessions"].size(), 1u);
     EXPECT_EQ(j["provenance"]["sessions"][0]["gl_renderer"], "llvmpipe (test)");
   }
@@ -297,7 +300,8 @@ TEST_F(RowChainTest, ADatabaseFromBeforeTheChainIsChainedByItsMigrationAndSaysSo
     // Take the study back to schema v3 (as written by the previous release).
     auto raw = store::Database::open(db_path_, store::OpenOptions{});
     ASSERT_TRUE(raw.ok()) << raw.error().message();
-    ASSERT_TRUE(raw->exec("DROP TABLE row_chain; DROP TABLE session_environment; DELETE FROM schema_version WHERE version >= 4").ok());
+    ASSERT_TRUE(raw->exec("DROP TABLE IF EXISTS analysis_plan_seal; DROP TABLE row_chain; DROP TABLE session_environment; "
+                          "DELETE FROM schema_version WHERE version >= 4").ok());
   }
   const std::string before = verify(db_path_);
   EXPECT_NE(before.find("row chain: none (schema version 3"), std::string::npos) << before;
