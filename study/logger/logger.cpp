@@ -162,7 +162,7 @@ common::Result<std::unique_ptr<Logger>> Logger::start(const std::filesystem::pat
                                                       const LoggerOptions& options) {
   if (!(options.telemetry_rate_Hz >= 1 && options.telemetry_rate_Hz <= 1000))
     return common::bad_input("telemetry", "rate_Hz", "must be between 1 and 1000 Hz");
-  auto db = store::Database::open(db_path, store::OpenOptions{.integrity_check = false});
+  auto db = store::Database::open(db_path, store::OpenOptions{.integrity_check = false, .scratch = options.scratch});
   HERITAGE_TRY(db);
   auto state = std::make_unique<State>(std::move(*db), channels, options);
   state->period_s = 1.0 / options.telemetry_rate_Hz;

@@ -71,6 +71,7 @@ struct LoggerOptions {
   double telemetry_rate_Hz = 100;  // the protocol's rate; faster producers are decimated to it
   int chunk_samples = 0;           // samples per BLOB; 0: one second at the rate
   std::chrono::milliseconds flush_interval{50};  // longest a record waits before its batch commits
+  bool scratch = false;  // a throwaway database (store::OpenOptions::scratch)
 };
 
 struct LoggerStats {

@@ -94,7 +94,7 @@ struct Work {
 };
 
 void simulate_participant(Work& w, const ModelCache& models, const Protocol& protocol, const Population& population,
-                          std::uint64_t seed) {
+                          std::uint64_t seed, bool record_telemetry) {
   const auto index = static_cast<std::uint64_t>(w.index);
   Rng trait_rng = participant_stream(seed, index, kTraitsStream);
   const Traits traits = draw_traits(population, trait_rng);
@@ -110,6 +110,7 @@ void simulate_participant(Work& w, const ModelCache& models, const Protocol& pro
     setup.arm.shader = models.shader(task);
     setup.traits = traits;
     setup.telemetry_rate_Hz = protocol.telemetry_rate_Hz;
+    setup.record_telemetry = record_telemetry;
     for (int t = 0; t < task.total_trials(); ++t) {
       // Keyed by (task, trial), not by attempt: a rerun after a crash replays the same trial.
       Rng rng = participant_stream(seed, index, kTrialStreamBase + 100 * p + static_cast<std::uint64_t>(t));
@@ -246,7 +247,7 @@ Result<SimulateReport> simulate_study(const SimulateOptions& options, common::Lo
   if (options.jobs < 1 || options.jobs > 256) return common::bad_input("--jobs", "", "must be in [1, 256]");
   if (options.participants && (*options.participants < 1 || *options.participants > 100000))
     return common::bad_input("--participants", "", "must be in [1, 100000]");
-  auto given = load_protocol(options.protocol_path);
+  auto given = options.protocol ? Result<Protocol>(*options.protocol) : load_protocol(options.protocol_path);
   HERITAGE_TRY(given);
   auto population_check = parse_population(given->simulation, protocol_file);
   HERITAGE_TRY(population_check);
@@ -261,10 +262,11 @@ Result<SimulateReport> simulate_study(const SimulateOptions& options, common::Lo
     store::CreateOptions create;
     create.at_utc = common::virtual_utc(0);
     create.actor = "simulate";
+    create.scratch = options.scratch_database;
     create.populate = [&rows](store::Database& db, const Protocol&) { return write_allocation(db, *rows); };
     HERITAGE_TRY(store::create_study(options.db_path, p, create));
   }
-  auto db = store::open_study(options.db_path);
+  auto db = store::open_study(options.db_path, /*read_only=*/false, options.scratch_database);
   HERITAGE_TRY(db);
   auto protocol = study_protocol(*db);
   HERITAGE_TRY(protocol);
@@ -312,6 +314,7 @@ Result<SimulateReport> simulate_study(const SimulateOptions& options, common::Lo
   LoggerChannels channels(1 << 14, 1 << 16);
   LoggerOptions logger_options;
   logger_options.telemetry_rate_Hz = protocol->telemetry_rate_Hz;
+  logger_options.scratch = options.scratch_database;
   auto logger = Logger::start(options.db_path, channels, logger_options);
   HERITAGE_TRY(logger);
 
@@ -334,7 +337,7 @@ Result<SimulateReport> simulate_study(const SimulateOptions& options, common::Lo
         cv.wait(lock, [&] { return k < written + window || cancel.load(); });
       }
       if (cancel.load()) return;
-      simulate_participant(work[k], models, *protocol, *population, seed);
+      simulate_participant(work[k], models, *protocol, *population, seed, options.record_telemetry);
       {
         std::lock_guard<std::mutex> lock(mutex);
         ready[k] = 1;

@@ -19,14 +19,26 @@
 #include "common/log.hpp"
 #include "common/result.hpp"
 
+namespace heritage::study {
+struct Protocol;
+}
+
 namespace heritage::study::participants {
 
 struct SimulateOptions {
   std::filesystem::path protocol_path;
+  // When set, this protocol (already parsed, e.g. a power-sim replicate's
+  // varied one) is used instead of reading protocol_path, which still names it.
+  const Protocol* protocol = nullptr;
   std::filesystem::path db_path;
   std::optional<int> participants;     // default: the protocol's target N
   std::optional<std::uint64_t> seed;   // default: the protocol's seed
   int jobs = 1;
+  // The fast path of a power-sim replicate (study/power): no telemetry
+  // sampled or stored, and a scratch database (store::OpenOptions::scratch).
+  // Events, trials, metrics and questionnaires go through the same code.
+  bool record_telemetry = true;
+  bool scratch_database = false;
   // Called after each participant is written: (done, total). May be empty.
   std::function<void(int, int)> progress;
 };

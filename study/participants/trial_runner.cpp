@@ -446,7 +446,7 @@ TrialOutcome run(const TrialSetup& setup, Controller& controller, double time_li
       }
     }
     state.events.clear();
-    if (tick % telemetry_every == 0) {
+    if (setup.record_telemetry && tick % telemetry_every == 0) {
       study::TelemetrySample s;
       s.t_s = t;
       s.position_m = sample.position_m;

@@ -67,6 +67,7 @@ struct TrialSetup {
   ArmConditions arm;
   Traits traits;
   double telemetry_rate_Hz = 100;
+  bool record_telemetry = true;  // false: no samples (a power-sim replicate stores none)
   // When set, every tick is appended here (tests replay it through the live
   // engine). The servo period is the device's (engine/haptics/device_limits).
   std::vector<TickTrace>* trace = nullptr;

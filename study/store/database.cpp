@@ -137,7 +137,7 @@ Result<Database> Database::open(const std::filesystem::path& path, const OpenOpt
   HERITAGE_TRY(db.exec("PRAGMA foreign_keys = ON"));
   if (!options.read_only) {
     HERITAGE_TRY(db.exec("PRAGMA journal_mode = WAL"));
-    HERITAGE_TRY(db.exec("PRAGMA synchronous = FULL"));
+    HERITAGE_TRY(db.exec(options.scratch ? "PRAGMA synchronous = OFF" : "PRAGMA synchronous = FULL"));
     HERITAGE_TRY(db.exec("PRAGMA journal_size_limit = " + std::to_string(4LL * options.checkpoint_pages * 4096)));
     sqlite3_wal_hook(db.handle(), &Database::on_wal_commit, db.shared_.get());
   }

@@ -115,6 +115,10 @@ struct OpenOptions {
   bool integrity_check = true;  // PRAGMA integrity_check on open
   int checkpoint_pages = 1000;            // checkpoint_if_due() checkpoints from this many WAL frames
   int checkpoint_fallback_pages = 10000;  // the committing connection checkpoints from this many
+  // A throwaway database (a power-sim replicate, deleted once analysed):
+  // synchronous=OFF, so a commit never waits for the disk. A crash may lose
+  // or corrupt it; never for a study's own file.
+  bool scratch = false;
 };
 
 // What a connection knows of the WAL and the checkpoints it ran.

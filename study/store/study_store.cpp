@@ -43,7 +43,7 @@ common::Status create_study(const std::filesystem::path& path, const Protocol& p
   };
   cleanup();
   {
-    auto db = Database::open(tmp, OpenOptions{.create = true, .must_not_exist = true});
+    auto db = Database::open(tmp, OpenOptions{.create = true, .must_not_exist = true, .scratch = options.scratch});
     if (!db.ok()) {
       cleanup();
       return db.error();
@@ -67,8 +67,8 @@ common::Status create_study(const std::filesystem::path& path, const Protocol& p
   return {};
 }
 
-common::Result<Database> open_study(const std::filesystem::path& path, bool read_only) {
-  auto db = Database::open(path, OpenOptions{.read_only = read_only});
+common::Result<Database> open_study(const std::filesystem::path& path, bool read_only, bool scratch) {
+  auto db = Database::open(path, OpenOptions{.read_only = read_only, .integrity_check = !scratch, .scratch = scratch});
   HERITAGE_TRY(db);
   auto version = schema_version(*db);
   HERITAGE_TRY(version);

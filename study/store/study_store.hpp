@@ -22,13 +22,15 @@ struct CreateOptions {
   // Extra rows written in the creation transaction (e.g. the allocation
   // sequence); a failure here aborts the whole creation.
   std::function<common::Status(Database&, const Protocol&)> populate = {};
+  bool scratch = false;  // a throwaway database (OpenOptions::scratch)
 };
 
 common::Status create_study(const std::filesystem::path& path, const Protocol& protocol, const CreateOptions& options);
 
 // Opens an existing study database read-write (or read-only), checks its
 // integrity, migrates an older schema and refuses a newer one.
-common::Result<Database> open_study(const std::filesystem::path& path, bool read_only = false);
+// `scratch`: a throwaway database (OpenOptions::scratch), no integrity check.
+common::Result<Database> open_study(const std::filesystem::path& path, bool read_only = false, bool scratch = false);
 
 // The protocol snapshot stored at creation: store/protocol_snapshot.hpp.
 
