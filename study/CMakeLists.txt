@@ -8,6 +8,7 @@
 #   questionnaire  <- protocol <- store <- enrollment <- session <- export
 #                                  store <- logger;  session, logger <- participants
 #                                  store, analysis <- dataset
+#             participants, dataset <- power
 #
 # heritage_study is the whole layer, for the programs (CLI, app, tests,
 # benchmarks, fuzz targets) that use all of it.
@@ -29,6 +30,8 @@ target_link_libraries(heritage_study INTERFACE
 
 # study/dataset builds the analysis module's neutral Dataset from a study
 # database: the study layer's one edge into analysis.
+# study/power (simulation-based power) analyses simulated studies: it needs both.
 if(HERITAGE_WITH_ANALYSIS)
   add_subdirectory(dataset)
+  add_subdirectory(power)
 endif()

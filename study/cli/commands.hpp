@@ -32,6 +32,7 @@ void add_simulate_commands(CLI::App& app, Context& ctx);  // simulate
 void add_model_commands(CLI::App& app, Context& ctx);     // model (mixed models, issue 16)
 #ifdef HERITAGE_HAVE_ANALYSIS
 void add_plot_commands(CLI::App& app, Context& ctx);      // plot trial
+void add_power_sim_commands(CLI::App& app, Context& ctx); // power-sim, power-sim merge
 #endif
 #ifdef HERITAGE_HAVE_APP
 void add_session_commands(CLI::App& app, Context& ctx);   // session run

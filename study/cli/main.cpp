@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   cli::add_bench_commands(app, ctx);
 #ifdef HERITAGE_HAVE_ANALYSIS
   cli::add_plot_commands(app, ctx);
+  cli::add_power_sim_commands(app, ctx);
 #endif
 #ifdef HERITAGE_HAVE_APP
   cli::add_session_commands(app, ctx);

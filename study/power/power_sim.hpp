@@ -66,6 +66,9 @@ struct PowerSimOptions {
   // Distributed runs: this process is rank `rank` of `ranks` (MPI). Each rank
   // runs the tasks k of its shard with k % ranks == rank.
   int rank = 0, ranks = 1;
+  // Told, before the first replicate, what the run will cost (one timed
+  // replicate, extrapolated). May be empty.
+  std::function<void(const std::string&)> announce;
 };
 
 // One planned effect's test in one replicate.
@@ -157,6 +160,7 @@ std::uint64_t replicate_seed(std::uint64_t seed, int participants, std::optional
 // The summaries per cell of a complete run (every task present).
 std::vector<CellResult> summarise(const PowerSimResult& result);
 
+nlohmann::json to_json(const RunIdentity& identity);
 // A complete run: identity and the cells' summaries (no per-replicate data,
 // no timings): byte-identical whatever the parallelism.
 nlohmann::json to_json(const PowerSimResult& result);
@@ -171,5 +175,13 @@ common::Result<PowerSimResult> merge(const std::vector<PowerSimResult>& shards, 
 // The power curve: power against N, one series per effect in `effect_ids`
 // (all when empty) and varied value, with CI whiskers as dashed lines.
 common::Status write_power_svg(std::ostream& os, const PowerSimResult& result, const std::vector<std::string>& effect_ids);
+
+// Writes `text` to a temporary file beside `path` and renames it into place:
+// a reader (or a resumed run) sees the old file or the new one, never a part.
+common::Status write_file_atomically(const std::filesystem::path& path, const std::string& text);
+
+// Combines the outcomes of the ranks of one run (same identity and shard)
+// into `into`: the gather step of an MPI run.
+void absorb(PowerSimResult& into, const PowerSimResult& part);
 
 }  // namespace heritage::study::power

@@ -4,12 +4,15 @@
 # them build into heritage_study_tests (ctest names are the GoogleTest names);
 # participants/ has its own suite.
 file(GLOB heritage_study_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/*_test.cpp)
-list(FILTER heritage_study_test_sources EXCLUDE REGEX "/participants/")
+list(FILTER heritage_study_test_sources EXCLUDE REGEX "/tests/study/(participants|power)/")
 # Suites of their own (a binary that replaces operator new, or runs the CLI
 # on a simulated study): their folders' CMakeLists.txt build them.
 list(FILTER heritage_study_test_sources EXCLUDE REGEX "/(plot_trial|telemetry_export|telemetry_format|telemetry_push_allocation)_test\\.cpp$")
 heritage_add_test_suite(heritage_study_tests SOURCES ${heritage_study_test_sources} LIBS heritage_study heritage_analysis heritage_study_dataset SQLite::SQLite3)
 add_subdirectory(participants)
+if(TARGET heritage_study_power)
+  add_subdirectory(power)
+endif()
 add_subdirectory(logger)
 add_subdirectory(export)
 add_subdirectory(cli)
