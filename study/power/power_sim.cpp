@@ -282,7 +282,8 @@ Result<PowerSimResult> run_power_sim(const PowerSimOptions& options, common::Log
     HERITAGE_TRY(sim);
     plan->identity.effects = planned_effects(plan->document, sim->analysis);
     if (plan->identity.effects.empty())
-      return common::bad_input(plan->file, "", "the pilot replicate's analysis has no effect to test");
+      return common::bad_input("--participants", std::to_string(plan->cells[pilot / static_cast<size_t>(R)].participants),
+                               "the pilot replicate at this N has no analysable effect; use a larger N");
     ReplicateOutcome o;
     for (const auto& e : plan->identity.effects) o.effects.push_back(effect_outcome(sim->analysis, e));
     o.ticks = sim->ticks;

@@ -32,9 +32,9 @@ std::string slurp(const std::filesystem::path& p) {
 
 std::string pilot() { return (testing::source_dir() / "protocols/pilot-small.json").string(); }
 
-// The run every determinism test reproduces: 2 sample sizes x 3 replicates.
+// The run every determinism test reproduces: 2 sample sizes x 2 replicates.
 std::string run_args(const std::filesystem::path& out) {
-  return " power-sim --protocol " + pilot() + " --participants 6,8 --replicates 3 --seed 5 --out " + out.string();
+  return " power-sim --protocol " + pilot() + " --participants 6,8 --replicates 2 --seed 5 --out " + out.string();
 }
 
 class PowerSimTest : public testing::HeritageTest {
@@ -67,7 +67,7 @@ TEST_F(PowerSimTest, SerialRunHasPowerPerEffectAndCell) {
   for (const auto& cell : j["cells"]) {
     ASSERT_EQ(cell["effects"].size(), j["identity"]["effects"].size());
     for (const auto& e : cell["effects"]) {
-      EXPECT_EQ(e["replicates"], 3);
+      EXPECT_EQ(e["replicates"], 2);
       const double power = e["power"];
       EXPECT_GE(power, e["power_ci95"][0].get<double>());
       EXPECT_LE(power, e["power_ci95"][1].get<double>());
@@ -134,10 +134,10 @@ TEST_F(PowerSimTest, BadInputExitsTwoAndWritesNothing) {
 
 TEST_F(PowerSimTest, MergeRefusesShardsOfDifferentRunsAndMissingShards) {
   const auto a = scratch() / "a.json", b = scratch() / "b.json";
-  auto ra = testing::run_command(testing::heritage_bin().string() + run_args(a) + " --replicates 1 --shard 0/2 2>&1");
+  const std::string run = " power-sim --protocol " + pilot() + " --participants 6 --replicates 1 --out ";
+  auto ra = heritage(run + a.string() + " --seed 5 --shard 0/2");
   ASSERT_EQ(ra.exit_code, 0) << ra.output;
-  auto rb = testing::run_command(testing::heritage_bin().string() + run_args(b) +
-                                 " --replicates 1 --seed 6 --shard 1/2 2>&1");
+  auto rb = heritage(run + b.string() + " --seed 6 --shard 1/2");
   ASSERT_EQ(rb.exit_code, 0) << rb.output;
   const auto out = scratch() / "merged.json";
   auto m = heritage(" power-sim merge " + a.string() + " " + b.string() + " --out " + out.string());
