@@ -39,7 +39,8 @@ SimulatedTouchParams SimulatedTouchParams::with_transport_delay(int ticks) {
   return p;
 }
 
-SimulatedTouch::SimulatedTouch(const SimulatedTouchParams& params) : params_(params) {
+SimulatedTouch::SimulatedTouch(const SimulatedTouchParams& params)
+    : params_(params), thermal_decay_(std::exp(-params.limits.servo_period_s / params.thermal_time_constant_s)) {
   CHECK_GT(params_.mass_kg, 0.0);
   CHECK_GE(params_.substeps, 1);
   CHECK_GE(params_.transport_delay_ticks, 0);
@@ -128,7 +129,7 @@ void SimulatedTouch::end_tick(const engine::ForceCommand& command) noexcept {
   state_.velocity_m_per_s = v;
 
   const double f2 = glm::dot(force_N, force_N);
-  state_.motor_heat_N2 = f2 + (state_.motor_heat_N2 - f2) * std::exp(-T / params_.thermal_time_constant_s);
+  state_.motor_heat_N2 = f2 + (state_.motor_heat_N2 - f2) * thermal_decay_;
   hand_target_m_ += hand_target_velocity_m_per_s_ * T;
   state_.time_s += T;
   ++state_.tick;

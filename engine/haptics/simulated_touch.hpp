@@ -104,6 +104,7 @@ class SimulatedTouch final : public Device {
   Measurement measure() const noexcept;
 
   SimulatedTouchParams params_;
+  double thermal_decay_ = 1.0;  // exp(-servo period / thermal time constant), once: the tick's exp is constant
   PlantState state_;
   glm::dvec3 hand_target_m_{0.0};
   glm::dvec3 hand_target_velocity_m_per_s_{0.0};

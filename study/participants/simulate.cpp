@@ -57,6 +57,7 @@ Demographics demographics(std::uint64_t seed, int index) {
 // One model per (task, shader override), built once and shared read-only.
 class ModelCache {
  public:
+  explicit ModelCache(bool skip_visual_only) : skip_visual_only_(skip_visual_only) {}
   Status prepare(const Protocol& protocol, const TaskCondition& task) {
     const std::string key = key_of(task);
     if (models_.count(key)) return {};
@@ -64,6 +65,7 @@ class ModelCache {
     if (!spec) return common::bad_input(protocol.source_path.string(), "/tasks", "no task '" + task.task_id + "'");
     auto scene = scene_for_task(protocol, *spec, task.shader_override);
     HERITAGE_TRY(scene);
+    if (skip_visual_only_) scene->effects = scene->effects.without(engine::Effect::fabric_deformation);
     auto model = engine::Model::build(*scene);
     HERITAGE_TRY(model);
     // apply_protocol has checked that the scene holds one task and its material.
@@ -76,6 +78,7 @@ class ModelCache {
 
  private:
   static std::string key_of(const TaskCondition& t) { return t.task_id + "|" + t.shader_override.value_or(""); }
+  bool skip_visual_only_ = false;
   std::map<std::string, std::unique_ptr<engine::Model>> models_;
   std::map<std::string, engine::ShadingModel> shaders_;
 };
@@ -298,7 +301,7 @@ Result<SimulateReport> simulate_study(const SimulateOptions& options, common::Lo
 
   // The sessions still to run, and the models they need.
   std::vector<Work> work;
-  ModelCache models;
+  ModelCache models(options.skip_visual_only_effects);
   for (size_t i = 0; i < codes->size(); ++i) {
     auto s = Session::open(*db, *protocol, (*codes)[i], "simulate");
     HERITAGE_TRY(s);

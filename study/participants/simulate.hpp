@@ -39,6 +39,11 @@ struct SimulateOptions {
   // Events, trials, metrics and questionnaires go through the same code.
   bool record_telemetry = true;
   bool scratch_database = false;
+  // Leaves out the scene effects that only the renderer reads (the fabric's
+  // displacement field): no force, event, metric or simulated participant
+  // depends on them, so the stored study is the same, at a fraction of the
+  // per-tick cost.
+  bool skip_visual_only_effects = false;
   // Called after each participant is written: (done, total). May be empty.
   std::function<void(int, int)> progress;
 };

@@ -31,12 +31,21 @@ double gauss(Rng& rng, double sd) {
 }
 
 // An Ornstein-Uhlenbeck error: stationary SD `sd`, correlation time `tau_s`.
+// The step is at the servo period, so its decay and noise SD are computed
+// once per dt, not per tick.
 struct OuNoise {
   double sd = 0, tau_s = 0.6, value = 0;
   void step(Rng& rng, double dt_s) {
-    const double a = std::exp(-dt_s / tau_s);
-    value = a * value + gauss(rng, sd * std::sqrt(1.0 - a * a));
+    if (dt_s != cached_dt_s_) {
+      cached_dt_s_ = dt_s;
+      decay_ = std::exp(-dt_s / tau_s);
+      step_sd_ = sd * std::sqrt(1.0 - decay_ * decay_);
+    }
+    value = decay_ * value + gauss(rng, step_sd_);
   }
+
+ private:
+  double cached_dt_s_ = -1, decay_ = 0, step_sd_ = 0;
 };
 
 struct Observation {

@@ -79,6 +79,7 @@ Result<Simulated> simulate_and_analyse(const ReplicateSpec& spec) {
   o.jobs = 1;
   o.record_telemetry = spec.keep_telemetry;
   o.scratch_database = true;
+  o.skip_visual_only_effects = spec.skip_visual_only_effects;
   common::Log quiet([](const common::LogRecord&) {});
   auto report = participants::simulate_study(o, quiet);
   HERITAGE_TRY(report);
@@ -177,6 +178,7 @@ Result<Plan> make_plan(const PowerSimOptions& o) {
     id.mode = "mechanistic";
     id.fast_path = {{"database", "scratch SQLite file per replicate (synchronous=OFF), deleted after its analysis"},
                     {"telemetry", o.keep_telemetry ? "sampled and stored" : "not sampled, not stored"},
+                    {"visual_only_effects", "fabric_deformation left out (only the renderer reads it)"},
                     {"path", "simulate_study + load_study_data + analyse_study (as heritage simulate, analyze)"}};
   }
   if (o.vary) {
@@ -202,11 +204,15 @@ Result<Plan> make_plan(const PowerSimOptions& o) {
   return plan;
 }
 
-// The protocol text of a cell: its varied document with the design's target N = N.
+// The protocol text of a cell: its varied document. A study of N below the
+// protocol's target enrols the first N of its allocation table (blocks and
+// the override sub-arms spread through it in proportion); above it, the
+// table is made for N.
 ReplicateSpec replicate_spec(const Plan& plan, const Plan::Cell& cell, std::uint64_t stream_seed, bool keep_telemetry) {
   nlohmann::json doc = nlohmann::json::parse(plan.texts[cell.text]);
-  doc["design"]["target_n"] = cell.participants;
-  return ReplicateSpec{doc.dump(2), plan.file, plan.base_dir, cell.participants, stream_seed, keep_telemetry};
+  const int target = doc["design"].value("target_n", 0);
+  if (cell.participants > target) doc["design"]["target_n"] = cell.participants;
+  return ReplicateSpec{doc.dump(2), plan.file, plan.base_dir, cell.participants, stream_seed, keep_telemetry, true};
 }
 
 }  // namespace

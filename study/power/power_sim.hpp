@@ -151,6 +151,7 @@ struct ReplicateSpec {
   int participants = 0;
   std::uint64_t stream_seed = 0;
   bool keep_telemetry = false;
+  bool skip_visual_only_effects = true;  // the fabric's displacement field (participants::SimulateOptions)
 };
 common::Result<ReplicateOutcome> run_replicate(const ReplicateSpec& spec, const std::vector<PlannedEffect>& effects);
 

@@ -11,6 +11,7 @@
 #include <boost/math/distributions/binomial.hpp>
 
 #include <chrono>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <thread>
@@ -195,6 +196,29 @@ TEST_F(PowerSimTest, VaryGivesOneCellPerValue) {
   EXPECT_EQ(j["cells"][0]["vary_value"], 0.3);
   EXPECT_EQ(j["cells"][1]["vary_value"], 1.2);
   EXPECT_EQ(j["identity"]["vary"]["name"], "simulation.population.depth_sd_mono_mm");
+}
+
+// The fast path leaves out the fabric's displacement field: only the
+// renderer reads it, so every planned effect's test is the same with it.
+TEST_F(PowerSimTest, LeavingOutVisualOnlyEffectsChangesNoOutcome) {
+  std::ifstream in(pilot());
+  std::stringstream text;
+  text << in.rdbuf();
+  ReplicateSpec spec{text.str(), pilot(), testing::source_dir() / "protocols", 8, 21, false, true};
+  const std::vector<PlannedEffect> effects = {{"tct_s", "mode", "all"}, {"mean_error_mm", "mode", "embroidery"},
+                                              {"camera_checks", "mode", "embroidery"}, {"realism", "mode:material", "all"}};
+  auto fast = run_replicate(spec, effects);
+  ASSERT_TRUE(fast.ok()) << fast.error().message();
+  spec.skip_visual_only_effects = false;
+  auto full = run_replicate(spec, effects);
+  ASSERT_TRUE(full.ok()) << full.error().message();
+  ASSERT_EQ(fast->effects.size(), effects.size());
+  for (size_t e = 0; e < effects.size(); ++e) {
+    EXPECT_TRUE(std::isfinite(fast->effects[e].p)) << effects[e].id();
+    EXPECT_EQ(fast->effects[e].p, full->effects[e].p) << effects[e].id();
+    EXPECT_EQ(fast->effects[e].effect_size, full->effects[e].effect_size) << effects[e].id();
+  }
+  EXPECT_EQ(fast->ticks, full->ticks);
 }
 
 // f = 0.25, 2x2 between, N = 128: G*Power's power is 0.80 for each effect.
