@@ -6,8 +6,11 @@
 // includes its analysis. Goal: >= 5,000x real time per core for the replicate
 // (issue 19).
 //   x_realtime_per_core   simulated seconds per wall second, one core
+//   x_realtime_per_cpu_s  simulated seconds per CPU second of the process (all
+//                         its threads): the figure to read on a loaded machine
 //   simulated_s           simulated time of the N sessions [s]
-//   wall_s                wall time of one iteration [s]
+//   wall_s, cpu_s         wall and CPU time of one iteration [s]
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <benchmark/benchmark.h>
@@ -27,17 +30,26 @@ namespace {
 
 std::filesystem::path protocol_path() { return std::filesystem::path(HERITAGE_SOURCE_DIR) / "protocols/paper-replication.json"; }
 
-void report(benchmark::State& state, double simulated_s, double wall_s) {
+double process_cpu_s() {
+  rusage u{};
+  ::getrusage(RUSAGE_SELF, &u);
+  auto s = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  return s(u.ru_utime) + s(u.ru_stime);
+}
+
+void report(benchmark::State& state, double simulated_s, double wall_s, double cpu_s) {
   state.counters["simulated_s"] = simulated_s;
   state.counters["wall_s"] = wall_s;
+  state.counters["cpu_s"] = cpu_s;
   state.counters["x_realtime_per_core"] = simulated_s / wall_s;
+  state.counters["x_realtime_per_cpu_s"] = simulated_s / cpu_s;
 }
 
 void BM_Simulate(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const auto dir = std::filesystem::temp_directory_path() / ("heritage-bench-power-" + std::to_string(::getpid()));
   common::Log quiet([](const common::LogRecord&) {});
-  double simulated_s = 0, wall_s = 0;
+  double simulated_s = 0, wall_s = 0, cpu_s = 0;
   for (auto _ : state) {
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
@@ -46,15 +58,17 @@ void BM_Simulate(benchmark::State& state) {
     o.db_path = dir / "study.db";
     o.participants = n;
     o.seed = 11;
+    const double c0 = process_cpu_s();
     const auto t0 = std::chrono::steady_clock::now();
     auto r = study::participants::simulate_study(o, quiet);
     wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    cpu_s = process_cpu_s() - c0;
     CHECK(r.ok());
     simulated_s = r->simulated_s;
     state.SetIterationTime(wall_s);
   }
   std::filesystem::remove_all(dir);
-  report(state, simulated_s, wall_s);
+  report(state, simulated_s, wall_s, cpu_s);
 }
 
 void BM_PowerSimReplicate(benchmark::State& state) {
@@ -63,16 +77,18 @@ void BM_PowerSimReplicate(benchmark::State& state) {
   std::stringstream text;
   text << in.rdbuf();
   study::power::ReplicateSpec spec{text.str(), protocol_path().string(), protocol_path().parent_path(), n, 11, false};
-  double simulated_s = 0, wall_s = 0;
+  double simulated_s = 0, wall_s = 0, cpu_s = 0;
   for (auto _ : state) {
+    const double c0 = process_cpu_s();
     const auto t0 = std::chrono::steady_clock::now();
     auto r = study::power::run_replicate(spec, {});
     wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    cpu_s = process_cpu_s() - c0;
     CHECK(r.ok());
     simulated_s = r->simulated_s;
     state.SetIterationTime(wall_s);
   }
-  report(state, simulated_s, wall_s);
+  report(state, simulated_s, wall_s, cpu_s);
 }
 
 BENCHMARK(BM_Simulate)->ArgName("N")->Arg(24)->Iterations(1)->UseManualTime()->Unit(benchmark::kSecond);
