@@ -5,7 +5,8 @@
 // A replicate is `heritage simulate` followed by `heritage analyze`, through
 // the same code (participants::simulate_study, study::load_study_data,
 // study::analyse_study), on the fast path: a temporary database with
-// synchronous=OFF and no telemetry stored (store::Durability::scratch). The
+// synchronous=OFF (store::OpenOptions::scratch), no telemetry and no fabric
+// displacement field (only the renderer reads it). The
 // validation mode replaces the mechanistic participants with a normal model of
 // known effect size f, analysed by the same ANOVA, so its power can be checked
 // against the noncentral F (analysis/power.hpp).
@@ -33,9 +34,9 @@ namespace heritage::study::power {
 
 // A parameter of the protocol document, by dotted path, set to each value in
 // turn (`--vary NAME=v1,v2,...`). A path that ends at an object with a "mean"
-// (a population trait, simulation.population.<trait>) sets its mean;
-// `simulation.population.<trait>` may name a trait the protocol leaves at its
-// default. Examples: simulation.population.depth_sd_mono_mm,
+// (a population trait, simulation.population.<trait>) sets its mean; the
+// field must be in the protocol file (study/power/vary.hpp). Examples:
+// simulation.population.depth_sd_mono_mm,
 // simulation.ablation.depth_noise_scale, physics.puncture.yield_force_N.
 struct VarySpec {
   std::string name;
