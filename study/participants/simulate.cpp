@@ -57,6 +57,7 @@ Demographics demographics(std::uint64_t seed, int index) {
 // One model per (task, shader override), built once and shared read-only.
 class ModelCache {
  public:
+  explicit ModelCache(bool skip_visual_only) : skip_visual_only_(skip_visual_only) {}
   Status prepare(const Protocol& protocol, const TaskCondition& task) {
     const std::string key = key_of(task);
     if (models_.count(key)) return {};
@@ -64,6 +65,7 @@ class ModelCache {
     if (!spec) return common::bad_input(protocol.source_path.string(), "/tasks", "no task '" + task.task_id + "'");
     auto scene = scene_for_task(protocol, *spec, task.shader_override);
     HERITAGE_TRY(scene);
+    if (skip_visual_only_) scene->effects = scene->effects.without(engine::Effect::fabric_deformation);
     auto model = engine::Model::build(*scene);
     HERITAGE_TRY(model);
     // apply_protocol has checked that the scene holds one task and its material.
@@ -76,6 +78,7 @@ class ModelCache {
 
  private:
   static std::string key_of(const TaskCondition& t) { return t.task_id + "|" + t.shader_override.value_or(""); }
+  bool skip_visual_only_ = false;
   std::map<std::string, std::unique_ptr<engine::Model>> models_;
   std::map<std::string, engine::ShadingModel> shaders_;
 };
@@ -94,7 +97,7 @@ struct Work {
 };
 
 void simulate_participant(Work& w, const ModelCache& models, const Protocol& protocol, const Population& population,
-                          std::uint64_t seed) {
+                          std::uint64_t seed, bool record_telemetry) {
   const auto index = static_cast<std::uint64_t>(w.index);
   Rng trait_rng = participant_stream(seed, index, kTraitsStream);
   const Traits traits = draw_traits(population, trait_rng);
@@ -110,6 +113,7 @@ void simulate_participant(Work& w, const ModelCache& models, const Protocol& pro
     setup.arm.shader = models.shader(task);
     setup.traits = traits;
     setup.telemetry_rate_Hz = protocol.telemetry_rate_Hz;
+    setup.record_telemetry = record_telemetry;
     for (int t = 0; t < task.total_trials(); ++t) {
       // Keyed by (task, trial), not by attempt: a rerun after a crash replays the same trial.
       Rng rng = participant_stream(seed, index, kTrialStreamBase + 100 * p + static_cast<std::uint64_t>(t));
@@ -246,7 +250,7 @@ Result<SimulateReport> simulate_study(const SimulateOptions& options, common::Lo
   if (options.jobs < 1 || options.jobs > 256) return common::bad_input("--jobs", "", "must be in [1, 256]");
   if (options.participants && (*options.participants < 1 || *options.participants > 100000))
     return common::bad_input("--participants", "", "must be in [1, 100000]");
-  auto given = load_protocol(options.protocol_path);
+  auto given = options.protocol ? Result<Protocol>(*options.protocol) : load_protocol(options.protocol_path);
   HERITAGE_TRY(given);
   auto population_check = parse_population(given->simulation, protocol_file);
   HERITAGE_TRY(population_check);
@@ -261,10 +265,11 @@ Result<SimulateReport> simulate_study(const SimulateOptions& options, common::Lo
     store::CreateOptions create;
     create.at_utc = common::virtual_utc(0);
     create.actor = "simulate";
+    create.scratch = options.scratch_database;
     create.populate = [&rows](store::Database& db, const Protocol&) { return write_allocation(db, *rows); };
     HERITAGE_TRY(store::create_study(options.db_path, p, create));
   }
-  auto db = store::open_study(options.db_path);
+  auto db = store::open_study(options.db_path, /*read_only=*/false, options.scratch_database);
   HERITAGE_TRY(db);
   auto protocol = study_protocol(*db);
   HERITAGE_TRY(protocol);
@@ -296,7 +301,7 @@ Result<SimulateReport> simulate_study(const SimulateOptions& options, common::Lo
 
   // The sessions still to run, and the models they need.
   std::vector<Work> work;
-  ModelCache models;
+  ModelCache models(options.skip_visual_only_effects);
   for (size_t i = 0; i < codes->size(); ++i) {
     auto s = Session::open(*db, *protocol, (*codes)[i], "simulate");
     HERITAGE_TRY(s);
@@ -312,6 +317,7 @@ Result<SimulateReport> simulate_study(const SimulateOptions& options, common::Lo
   LoggerChannels channels(1 << 14, 1 << 16);
   LoggerOptions logger_options;
   logger_options.telemetry_rate_Hz = protocol->telemetry_rate_Hz;
+  logger_options.scratch = options.scratch_database;
   auto logger = Logger::start(options.db_path, channels, logger_options);
   HERITAGE_TRY(logger);
 
@@ -334,7 +340,7 @@ Result<SimulateReport> simulate_study(const SimulateOptions& options, common::Lo
         cv.wait(lock, [&] { return k < written + window || cancel.load(); });
       }
       if (cancel.load()) return;
-      simulate_participant(work[k], models, *protocol, *population, seed);
+      simulate_participant(work[k], models, *protocol, *population, seed, options.record_telemetry);
       {
         std::lock_guard<std::mutex> lock(mutex);
         ready[k] = 1;
