@@ -8,6 +8,7 @@
 #   questionnaire  <- protocol <- store <- enrollment <- session <- export
 #                                  store <- logger;  session, logger <- participants
 #                                  store, analysis <- dataset
+#                                         analysis <- benchreport
 #
 # heritage_study is the whole layer, for the programs (CLI, app, tests,
 # benchmarks, fuzz targets) that use all of it.
@@ -31,4 +32,5 @@ target_link_libraries(heritage_study INTERFACE
 # database: the study layer's one edge into analysis.
 if(HERITAGE_WITH_ANALYSIS)
   add_subdirectory(dataset)
+  add_subdirectory(benchreport)  # the accuracy-against-time report (`heritage bench report`)
 endif()

@@ -3,6 +3,9 @@
 // std::from_chars) and exact-decimal (parse exactly, centre, shifted
 // two-pass). Each benchmark starts from the response text, so the parse is
 // part of the cost. Counters: LRE of F, SS within and R^2; ns per observation.
+// The shifted two-pass and exact-decimal runs are the knob decimal_parsing of
+// `heritage bench report` (bench/knob.hpp): counter "error" is F's relative
+// error against the certified value; the CSV reader ships exact decimal.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -15,6 +18,7 @@
 
 #include "analysis/decimal.hpp"
 #include "analysis/oneway.hpp"
+#include "bench/knob.hpp"
 
 namespace {
 
@@ -61,7 +65,7 @@ void report(benchmark::State& state, const OneWayResult& r, const Data& d) {
                                                     benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
-void from_doubles(benchmark::State& state, SumAlgorithm algorithm) {
+OneWayResult from_doubles(benchmark::State& state, SumAlgorithm algorithm) {
   const Data& d = smls09();
   std::vector<double> v(d.text.size());
   OneWayResult r;
@@ -71,11 +75,23 @@ void from_doubles(benchmark::State& state, SumAlgorithm algorithm) {
     benchmark::DoNotOptimize(r);
   }
   report(state, r, d);
+  return r;
 }
 
 void BM_SmLs09_naive(benchmark::State& s) { from_doubles(s, SumAlgorithm::naive); }
 void BM_SmLs09_two_pass(benchmark::State& s) { from_doubles(s, SumAlgorithm::two_pass); }
-void BM_SmLs09_shifted_two_pass(benchmark::State& s) { from_doubles(s, SumAlgorithm::shifted_two_pass); }
+// The parsing knob, both settings with shifted two-pass sums; the shipped reader parses exactly.
+void report_parsing(benchmark::State& state, const OneWayResult& r, const Data& d, bool exact) {
+  heritage::bench::report_knob(state,
+                               {.knob = "decimal_parsing", .value = exact ? "exact decimal" : "double (std::from_chars)",
+                                .is_default = exact, .error_unit = "relative"},
+                               std::fabs(r.F - d.F) / std::fabs(d.F));
+}
+
+void BM_SmLs09_shifted_two_pass(benchmark::State& s) {
+  const OneWayResult r = from_doubles(s, SumAlgorithm::shifted_two_pass);
+  report_parsing(s, r, smls09(), false);
+}
 
 void BM_SmLs09_exact_decimal(benchmark::State& state) {
   const Data& d = smls09();
@@ -88,6 +104,7 @@ void BM_SmLs09_exact_decimal(benchmark::State& state) {
     benchmark::DoNotOptimize(r);
   }
   report(state, r, d);
+  report_parsing(state, r, d, true);
 }
 
 BENCHMARK(BM_SmLs09_naive)->Unit(benchmark::kMicrosecond);

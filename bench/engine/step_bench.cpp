@@ -1,9 +1,12 @@
 // engine::step cost per tick for the three shipped scenes (absent effects
-// should cost nothing), and two accuracy knobs against their time cost:
-//   - the contact profile's resolution (profile_samples): penetration error
-//     of the sampled surface against a 16384-segment reference;
-//   - the fabric grid (grid_nodes): displacement error after 0.5 s of pressing
-//     against a 129 x 129 reference grid.
+// should cost nothing), and two accuracy knobs against their time cost, each
+// reported as `heritage bench report` reads it (bench/knob.hpp: the counter
+// "error", the label with the setting and whether it is the shipped scene's):
+//   - contact_segments, the contact profile's resolution (profile_samples):
+//     penetration error of the sampled surface against a 16384-segment
+//     reference [um];
+//   - fabric_grid (grid_nodes): displacement error after 0.5 s of pressing
+//     against a 129 x 129 reference grid [um].
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -11,6 +14,8 @@
 
 #include <glm/geometric.hpp>
 
+#include "bench/engine/stitch_path.hpp"
+#include "bench/knob.hpp"
 #include "engine/model.hpp"
 #include "engine/scene/scene.hpp"
 #include "engine/state.hpp"
@@ -31,12 +36,7 @@ Model build(const Scene& s) {
   return std::move(m).value();
 }
 
-DeviceSample at(glm::dvec3 p, glm::dvec3 v) {
-  DeviceSample d;
-  d.position_m = p;
-  d.velocity_m_per_s = v;
-  return d;
-}
+DeviceSample at(glm::dvec3 p, glm::dvec3 v) { return bench::device_at(p, v); }
 
 // 20 s of glazing: the brush pressed ~0.3 mm into the turning vase, sweeping up and down.
 std::vector<DeviceSample> glazing_path(const Scene& s) {
@@ -54,19 +54,7 @@ std::vector<DeviceSample> glazing_path(const Scene& s) {
   return out;
 }
 
-// Strokes down through each stencil target and back, 0.4 s each.
-std::vector<DeviceSample> stitching_path(const Model& m) {
-  std::vector<DeviceSample> out;
-  glm::dvec3 prev{0.0};
-  for (const auto& target : *m.stencil()) {
-    for (int i = 0; i < 400; ++i) {
-      const glm::dvec3 p = target.position_m + glm::dvec3(0.0, 0.003 - 0.011 * std::sin(M_PI * i / 400.0), 0.0);
-      out.push_back(at(p, out.empty() ? glm::dvec3(0.0) : (p - prev) / 1e-3));
-      prev = p;
-    }
-  }
-  return out;
-}
+using bench::stitching_path;  // strokes down through each stencil target and back, 0.4 s each
 
 void run_path(benchmark::State& bs, const Model& model, const std::vector<DeviceSample>& path) {
   State state = make_state(model);
@@ -152,6 +140,7 @@ void BM_ContactProfileResolution(benchmark::State& bs) {
   Scene ref = s;
   ref.vase->profile_samples = 16384;
   static const std::vector<double> f_ref = press_forces(ref, path);  // computed once for all args
+  const int shipped_samples = s.vase->profile_samples;
   s.vase->profile_samples = static_cast<int>(bs.range(0));
   const auto f = press_forces(s, path);
   double max_err = 0;
@@ -164,7 +153,10 @@ void BM_ContactProfileResolution(benchmark::State& bs) {
     benchmark::DoNotOptimize(step(m, state, path[i], 1e-3));
     if (++i == path.size()) i = 0;
   }
-  bs.counters["penetration_error_um"] = max_err / s.vase->contact.stiffness_N_per_m * 1e6;
+  bench::report_knob(bs,
+                     {.knob = "contact_segments", .value = std::to_string(s.vase->profile_samples) + " segments",
+                      .is_default = s.vase->profile_samples == shipped_samples, .error_unit = "um"},
+                     max_err / s.vase->contact.stiffness_N_per_m * 1e6);
 }
 
 // ---- Knob 2: fabric grid resolution ----------------------------------------------
@@ -216,7 +208,11 @@ void BM_FabricGridResolution(benchmark::State& bs) {
   step(m, state, at(c + glm::dvec3(0, 0.001, 0), glm::dvec3(0.0)), 1e-3);
   const DeviceSample pressed = at(c - glm::dvec3(0, 0.002, 0), glm::dvec3(0.0));
   for (auto _ : bs) benchmark::DoNotOptimize(step(m, state, pressed, 1e-3));
-  bs.counters["displacement_error_um"] = max_err * 1e6;
+  const int shipped_nodes = shipped("silk_embroidery.json").hoop->fabric.grid_nodes;
+  bench::report_knob(bs,
+                     {.knob = "fabric_grid", .value = std::to_string(nodes) + " x " + std::to_string(nodes) + " nodes",
+                      .is_default = nodes == shipped_nodes, .error_unit = "um"},
+                     max_err * 1e6);
   bs.counters["nodes"] = nodes * nodes;
 }
 
@@ -225,7 +221,7 @@ BENCHMARK(BM_Step_Ceramic)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_Step_Embroidery)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_Step_Combined_GlazingPath)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_Step_Combined_StitchingPath)->Repetitions(5)->ReportAggregatesOnly(true);
-BENCHMARK(BM_ContactProfileResolution)->RangeMultiplier(4)->Range(8, 2048);
+BENCHMARK(BM_ContactProfileResolution)->RangeMultiplier(2)->Range(8, 2048);
 BENCHMARK(BM_FabricGridResolution)->Arg(9)->Arg(13)->Arg(17)->Arg(21)->Arg(33)->Arg(49)->Arg(65);
 
 }  // namespace

@@ -15,7 +15,9 @@
 //    and overruns of each, p99_ratio, goal_met; the label says it in words.
 //  - BM_SafetyPassivityPerTick: the cost of PassivityController + Safety.
 //  - BM_SimulatedTouchSubsteps/N: one servo period of the plant with N
-//    substeps; counter err_um is the trajectory error against 1024 substeps.
+//    substeps; the knob touch_substeps of `heritage bench report`
+//    (bench/knob.hpp): counter "error" is the trajectory error [um] against
+//    1024 substeps, the label marks SimulatedTouchParams' default.
 #include <benchmark/benchmark.h>
 #include <pthread.h>
 #include <sched.h>
@@ -33,6 +35,7 @@
 #include <thread>
 #include <vector>
 
+#include "bench/knob.hpp"
 #include "common/log.hpp"
 #include "engine/haptics/period_stats.hpp"
 #include "engine/haptics/servo_loop.hpp"
@@ -324,7 +327,11 @@ void BM_SimulatedTouchSubsteps(benchmark::State& state) {
     benchmark::DoNotOptimize(touch.begin_tick());
     touch.end_tick(f);
   }
-  state.counters["err_um"] = err_m * 1e6;  // after 1 s of a driven trajectory
+  // after 1 s of a driven trajectory
+  heritage::bench::report_knob(state,
+                               {.knob = "touch_substeps", .value = std::to_string(n) + " substeps",
+                                .is_default = n == hx::SimulatedTouchParams{}.substeps, .error_unit = "um"},
+                               err_m * 1e6);
 }
 BENCHMARK(BM_SimulatedTouchSubsteps)->RangeMultiplier(2)->Range(1, 64);
 

@@ -8,14 +8,19 @@
 // before filtering (the mip chain is not modelled: these samples are at
 // about one texel per sample or coarser). Reported: mean and
 // 99th-percentile absolute error of the highlight, the map's GPU memory, and
-// the time to bake it (the counters); the benchmark time is the bake.
+// the time to bake it (the counters); the benchmark time is the bake. The
+// knob tangent_map_size of `heritage bench report` (bench/knob.hpp): counter
+// "error" is the mean highlight error, one series per storage format, the
+// default that of RenderSceneOptions.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <cmath>
 
+#include "bench/knob.hpp"
 #include "engine/render/brdf_reference.hpp"
 #include "engine/render/embroidery_mesh.hpp"
+#include "engine/render/render_scene.hpp"
 #include "engine/render/textures.hpp"
 #include "engine/scene/scene.hpp"
 #include "engine/tasks/stencil.hpp"
@@ -95,7 +100,13 @@ void BM_TangentMapResolution(benchmark::State& state) {
   mean /= static_cast<double>(errors.size());
   const std::size_t q = errors.size() * 99 / 100;
   std::nth_element(errors.begin(), errors.begin() + static_cast<long>(q), errors.end());
-  state.counters["mean_highlight_error"] = mean;
+  const RenderSceneOptions shipped;
+  bench::report_knob(state,
+                     {.knob = "tangent_map_size", .series = format == ThreadMapFormat::rgba16f ? "rgba16f" : "rgba8",
+                      .value = std::to_string(res) + " texels",
+                      .is_default = res == shipped.thread_map_resolution && format == shipped.thread_map_format,
+                      .error_unit = "highlight (0-1)"},
+                     mean);
   state.counters["p99_highlight_error"] = errors[q];
   state.counters["gpu_map_MiB"] = gpu_bytes / (1024.0 * 1024.0);
   state.counters["texel_mm"] = 2.0 * hoop.radius_m / res * 1e3;

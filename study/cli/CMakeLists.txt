@@ -4,7 +4,7 @@ file(GLOB heritage_cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c
 add_executable(heritage ${heritage_cli_sources})
 target_link_libraries(heritage PRIVATE heritage_study heritage_engine heritage_common CLI11::CLI11)
 if(TARGET heritage_analysis)
-  target_link_libraries(heritage PRIVATE heritage_analysis heritage_study_dataset)
+  target_link_libraries(heritage PRIVATE heritage_analysis heritage_study_dataset heritage_study_benchreport)
   target_compile_definitions(heritage PRIVATE HERITAGE_HAVE_ANALYSIS=1)
 endif()
 if(TARGET heritage_models)

@@ -40,6 +40,7 @@ declare -A MAY_INCLUDE=(
   [study/logger]="common engine study/store"
   [study/participants]="common engine study/store study/protocol study/enrollment study/session study/questionnaire study/logger"
   [study/dataset]="common analysis study/store"
+  [study/benchreport]="common analysis"
   [study/app]="common engine study/questionnaire study/protocol study/store study/enrollment study/session study/logger"
   [study/cli]="*"
 )

@@ -4,7 +4,7 @@
 # them build into heritage_study_tests (ctest names are the GoogleTest names);
 # participants/ has its own suite.
 file(GLOB heritage_study_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/*_test.cpp)
-list(FILTER heritage_study_test_sources EXCLUDE REGEX "/participants/")
+list(FILTER heritage_study_test_sources EXCLUDE REGEX "/(participants|benchreport)/")
 # Suites of their own (a binary that replaces operator new, or runs the CLI
 # on a simulated study): their folders' CMakeLists.txt build them.
 list(FILTER heritage_study_test_sources EXCLUDE REGEX "/(plot_trial|telemetry_export|telemetry_format|telemetry_push_allocation)_test\\.cpp$")
@@ -13,6 +13,9 @@ add_subdirectory(participants)
 add_subdirectory(logger)
 add_subdirectory(export)
 add_subdirectory(cli)
+if(TARGET heritage_study_benchreport)
+  add_subdirectory(benchreport)
+endif()
 # GCC 12 reports a -Wmaybe-uninitialized false positive inside libstdc++'s
 # <regex> (std::function in its NFA) when ASan instruments this file.
 set_source_files_properties(cli/cli_study_test.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
