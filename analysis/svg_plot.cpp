@@ -246,6 +246,10 @@ common::Status write_xy_svg(std::ostream& os, const XyPlot& plot) {
     os << "<polyline class=\"series\" data-name=\"" << xml(s.name) << "\" data-points=\"" << n << "\" fill=\"none\" stroke=\""
        << colours[i % 5] << "\" stroke-width=\"" << (s.dashed ? "2" : "1.5") << "\"" << (s.dashed ? " stroke-dasharray=\"7,4\"" : "")
        << " points=\"" << points << "\"/>\n";
+    if (s.markers)
+      for (const auto& [x, y] : s.points)
+        if (std::isfinite(x) && std::isfinite(y))
+          os << "<circle class=\"point\" cx=\"" << n2(f.X(x)) << "\" cy=\"" << n2(f.Y(y)) << "\" r=\"3\" fill=\"" << colours[i % 5] << "\"/>\n";
     os << "<line x1=\"" << n2(f.left + f.pw + 16) << "\" y1=\"" << n2(ly) << "\" x2=\"" << n2(f.left + f.pw + 40) << "\" y2=\""
        << n2(ly) << "\" stroke=\"" << colours[i % 5] << "\" stroke-width=\"2\"" << (s.dashed ? " stroke-dasharray=\"7,4\"" : "")
        << "/><text x=\"" << n2(f.left + f.pw + 46) << "\" y=\"" << n2(ly + 4) << "\">" << xml(s.name) << "</text>\n";

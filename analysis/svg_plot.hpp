@@ -7,8 +7,8 @@
 //                          horizontal reference lines;
 //   write_heatmap_svg      a grid of values as coloured cells with a colour bar.
 // Every plot has labelled axes with ticks. Marks carry classes for scripts
-// and tests: g.axes, polyline.series, rect.span.<kind>, line.vmark,
-// line.hmark, rect.cell.
+// and tests: g.axes, polyline.series, circle.point, rect.span.<kind>,
+// line.vmark, line.hmark, rect.cell.
 #pragma once
 
 #include <ostream>
@@ -36,6 +36,7 @@ struct XySeries {
   std::string name;                               // legend text
   std::vector<std::pair<double, double>> points;  // (x, y), drawn in order
   bool dashed = false;                            // a model curve rather than data
+  bool markers = false;                           // a dot at each point (circle.point)
 };
 struct XySpan {  // a shaded x interval
   double x0 = 0, x1 = 0;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <vector>
 
+#include "engine/device_io.hpp"
 #include "engine/model.hpp"
 
 namespace heritage::bench {

@@ -21,6 +21,8 @@
 #include <thread>
 #include <vector>
 
+#include <glm/geometric.hpp>
+
 #include "bench/engine/stitch_path.hpp"
 #include "bench/knob.hpp"
 #include "bench/study/bench_study_setup.hpp"
@@ -126,7 +128,7 @@ double force_rms_error_N(const std::vector<study::TelemetrySample>& trace, const
     glm::dvec3 rec = stored[j].force_sent_N;
     if (j + 1 < stored.size() && s.t_s > stored[j].t_s) {
       const double w = (s.t_s - stored[j].t_s) / (stored[j + 1].t_s - stored[j].t_s);
-      rec = glm::mix(stored[j].force_sent_N, stored[j + 1].force_sent_N, w);
+      rec = stored[j].force_sent_N + w * (stored[j + 1].force_sent_N - stored[j].force_sent_N);
     }
     const glm::dvec3 d = rec - s.force_sent_N;
     sum += glm::dot(d, d);
@@ -165,7 +167,7 @@ void BM_TelemetryRate(benchmark::State& state) {
               error_N);
 }
 BENCHMARK(BM_TelemetryRate)->ArgName("rate_Hz")->Arg(1000)->Arg(500)->Arg(250)->Arg(100)->Arg(50)->Arg(20)->Arg(10)
-    ->Iterations(3)->UseManualTime()->Unit(benchmark::kMillisecond);
+    ->Iterations(10)->UseManualTime()->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace heritage::bench

@@ -20,11 +20,11 @@ namespace heritage::study::benchreport {
 inline constexpr const char* kErrorCounter = "error";
 
 struct KnobLabel {
-  std::string knob;        // the report's knob id (letters, digits, '_')
-  std::string series;      // empty: the knob has one series
-  std::string value;       // the setting, as the table shows it ("21 nodes")
+  std::string knob{};      // the report's knob id (letters, digits, '_')
+  std::string series{};    // empty: the knob has one series
+  std::string value{};     // the setting, as the table shows it ("21 nodes")
   bool is_default = false; // the shipped default
-  std::string error_unit;  // "um", "N", "relative", ...
+  std::string error_unit{};  // "um", "N", "relative", ...
 };
 
 inline std::string format_knob_label(const KnobLabel& k) {

@@ -65,12 +65,15 @@ struct CostScale {
   const char* unit;
   double per_s;
 };
+// The unit the median cost reads best in.
 CostScale cost_scale(const std::vector<KnobPoint>& points) {
-  double hi = 0;
-  for (const auto& p : points) hi = std::max(hi, p.cost_s);
-  if (hi >= 1.0) return {"s", 1.0};
-  if (hi >= 1e-3) return {"ms", 1e3};
-  if (hi >= 1e-6) return {"us", 1e6};
+  std::vector<double> costs;
+  for (const auto& p : points) costs.push_back(p.cost_s);
+  std::nth_element(costs.begin(), costs.begin() + static_cast<long>(costs.size() / 2), costs.end());
+  const double mid = costs.empty() ? 0.0 : costs[costs.size() / 2];
+  if (mid >= 1.0) return {"s", 1.0};
+  if (mid >= 1e-3) return {"ms", 1e3};
+  if (mid >= 1e-6) return {"us", 1e6};
   return {"ns", 1e9};
 }
 
@@ -113,6 +116,7 @@ common::Status read_benchmark_json(std::string_view text, const std::string& sou
     p.error = b[kErrorCounter].get<double>();
     p.error_unit = label->error_unit;
     p.cost_s = b["real_time"].get<double>() * per;
+    p.cpu_s = b.contains("cpu_time") && b["cpu_time"].is_number() ? b["cpu_time"].get<double>() * per : 0.0;
     run.points.push_back(std::move(p));
   }
   if (run.points.empty() && run.failure.empty())
@@ -152,12 +156,13 @@ void write_report_markdown(std::ostream& os, const ReportContext& c, const std::
     const std::string unit = r.points.front().error_unit;
     os << "![" << r.spec.title << ": error against cost](" << c.svg_folder << "/" << r.spec.id << ".svg)\n\n";
     const bool has_series = std::any_of(r.points.begin(), r.points.end(), [](const KnobPoint& p) { return !p.series.empty(); });
-    os << (has_series ? "| series " : "") << "| setting | cost [" << scale.unit << "] | error [" << unit << "] | |\n"
-       << (has_series ? "|---" : "") << "|---|---:|---:|---|\n";
+    os << (has_series ? "| series " : "") << "| setting | cost [" << scale.unit << "] | CPU [" << scale.unit << "] | error ["
+       << unit << "] | |\n"
+       << (has_series ? "|---" : "") << "|---|---:|---:|---:|---|\n";
     for (const auto& p : r.points) {
       if (has_series) os << "| " << series_name(p) << " ";
-      os << "| " << p.value << " | " << number(p.cost_s * scale.per_s) << " | " << number(p.error) << " | "
-         << (p.is_default ? "**shipped default**" : "") << " |\n";
+      os << "| " << p.value << " | " << number(p.cost_s * scale.per_s) << " | " << number(p.cpu_s * scale.per_s) << " | "
+         << number(p.error) << " | " << (p.is_default ? "**shipped default**" : "") << " |\n";
     }
   }
 }
@@ -166,21 +171,25 @@ common::Status write_knob_svg(std::ostream& os, const KnobRun& r) {
   if (r.points.empty()) return common::bad_input(r.spec.id, "points", "no measured setting to plot");
   const CostScale scale = cost_scale(r.points);
   const bool log_y = std::all_of(r.points.begin(), r.points.end(), [](const KnobPoint& p) { return p.error > 0; });
+  double lo = r.points.front().cost_s, hi = lo;
+  for (const auto& p : r.points) lo = std::min(lo, p.cost_s), hi = std::max(hi, p.cost_s);
+  const bool log_x = lo > 0 && hi >= 10 * lo;  // costs over a decade or more
+  auto x = [&](double c) { return log_x ? std::log10(c * scale.per_s) : c * scale.per_s; };
   auto y = [&](double e) { return log_y ? std::log10(e) : e; };
   const std::string unit = r.points.front().error_unit;
   analysis::XyPlot plot;
   plot.title = r.spec.title + ": error against cost";
-  plot.x_label = std::string("cost per iteration [") + scale.unit + "]";
+  plot.x_label = (log_x ? "log10 cost per iteration [" : "cost per iteration [") + std::string(scale.unit) + "]";
   plot.y_label = (log_y ? "log10 error [" : "error [") + unit + "]";
   std::map<std::string, std::size_t> index;
   for (const auto& p : r.points) {
     const auto [it, added] = index.emplace(series_name(p), plot.series.size());
-    if (added) plot.series.push_back({series_name(p), {}, false});
-    plot.series[it->second].points.emplace_back(p.cost_s * scale.per_s, y(p.error));
+    if (added) plot.series.push_back({.name = series_name(p), .points = {}, .dashed = false, .markers = true});
+    plot.series[it->second].points.emplace_back(x(p.cost_s), y(p.error));
     if (p.is_default) {
       const std::string what = "shipped default: " + (p.series.empty() ? "" : p.series + ", ") + p.value;
-      plot.vertical.push_back({p.cost_s * scale.per_s, what});
-      plot.horizontal.push_back({y(p.error), "error " + number(p.error) + " " + unit});
+      plot.vertical.push_back({x(p.cost_s), what});
+      plot.horizontal.push_back({y(p.error), what + " (error " + number(p.error) + " " + unit + ")"});
     }
   }
   return analysis::write_xy_svg(os, plot);

@@ -33,7 +33,8 @@ struct KnobPoint {
   bool is_default = false;  // the shipped default
   double error = 0;         // in error_unit
   std::string error_unit;
-  double cost_s = 0;        // real time per iteration [s]
+  double cost_s = 0;        // real time per iteration [s]: the cost
+  double cpu_s = 0;         // CPU time per iteration of the benchmark's main thread [s] (0: not reported)
 };
 
 struct KnobRun {
@@ -58,11 +59,13 @@ struct ReportContext {
 };
 
 // The markdown: the context, then per knob its definitions, its plot and a
-// table (series, setting, cost, error, default), or why it was not measured.
+// table (series, setting, cost, CPU time, error, default), or why it was not
+// measured.
 void write_report_markdown(std::ostream& os, const ReportContext& context, const std::vector<KnobRun>& runs);
 
-// Error against cost, one line per series, the default marked by a vertical
-// and a horizontal line. The error axis is log10 when every error is > 0.
+// Error against cost, one line per series with a dot per setting, the default
+// marked by a vertical and a horizontal line. The error axis is log10 when
+// every error is > 0, the cost axis when the costs span a decade or more.
 // Bad input when the run has no point.
 common::Status write_knob_svg(std::ostream& os, const KnobRun& run);
 

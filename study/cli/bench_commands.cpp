@@ -244,6 +244,7 @@ int run_report(const ReportArgs& a, Context& ctx) {
   br::ReportContext context;
   context.command = "heritage bench report --out " + a.out;
   for (const auto& k : a.knobs) context.command += " --knob " + k;
+  if (a.force) context.command += " --force";
   context.machine = machine();
   context.date_utc = utc_now();
   const std::string load_before = loadavg();

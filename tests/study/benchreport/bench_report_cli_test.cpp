@@ -50,7 +50,7 @@ TEST_F(BenchReportCliTest, WritesTheReportAndOneSvgPerKnobMeasured) {
   const auto r = report("--out " + out_.string() + " --knob fabric_grid --knob touch_substeps --knob contact_segments --knob tangent_map_size");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string md = read(out_);
-  EXPECT_NE(md.find("| 21 x 21 nodes | 6.25 | 14 | **shipped default** |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 21 x 21 nodes | 6.25 | 6.2 | 14 | **shipped default** |"), std::string::npos) << md;
   EXPECT_NE(md.find("| 256 segments |"), std::string::npos) << md;  // the same program's other knob, one run each
   EXPECT_NE(md.find("**Not measured:** `bench_haptics` exited with status 1 (it said: no OpenGL 4.5 context: EGL_NOT_INITIALIZED)"),
             std::string::npos) << md;

@@ -116,25 +116,25 @@ TEST(WriteReportTest, OneTablePerKnobWithTheDefaultMarkedAndTheFailedKnobSaid) {
        {std::string("host, CPU, 2 hardware threads"), std::string("2026-12-22T03:10:00Z"), std::string("before 1.00, 1.00, 1.00"),
         spec("fabric_grid").error_definition, spec("fabric_grid").cost_definition,
         std::string("![Fabric grid: error against cost](r/fabric_grid.svg)"),
-        std::string("| setting | cost [us] | error [um] |"),
-        std::string("| 9 x 9 nodes | 1.5 | 120.5 |  |"),        // ns shown in the knob's unit (us)
-        std::string("| 21 x 21 nodes | 6.25 | 14 | **shipped default** |"),
-        std::string("| 65 x 65 nodes | 60 | 0.75 |  |"),
+        std::string("| setting | cost [us] | CPU [us] | error [um] |"),
+        std::string("| 9 x 9 nodes | 1.5 | 1.49 | 120.5 |  |"),  // ns shown in the knob's unit (us)
+        std::string("| 21 x 21 nodes | 6.25 | 6.2 | 14 | **shipped default** |"),
+        std::string("| 65 x 65 nodes | 60 | 60 | 0.75 |  |"),
         std::string("**Not measured:** `render_tangent_map_bench` exited with status 1 (it said: no OpenGL 4.5 context)")})
     EXPECT_NE(t.find(want), std::string::npos) << "missing: " << want << "\n" << t;
   EXPECT_EQ(t.find("tangent_map_size.svg"), std::string::npos) << "no plot for a knob not measured";
-  EXPECT_EQ(t.find("65 x 65 nodes | 60 | 0.75 | **shipped"), std::string::npos);
+  EXPECT_EQ(t.find("65 x 65 nodes | 60 | 60 | 0.75 | **shipped"), std::string::npos);
 }
 
 // Counts of the SVG's marks from a real XML parse: series polylines (and the first one's points), vertical
-// and horizontal reference lines.
+// and horizontal reference lines, dots.
 constexpr const char* kSvgMarks = R"PY(
 import sys, xml.etree.ElementTree as ET
 ns = '{http://www.w3.org/2000/svg}'
 r = ET.parse(sys.argv[1]).getroot()
 series = [e for e in r.iter(ns + 'polyline') if 'series' in e.get('class', '').split()]
-lines = lambda c: len([e for e in r.iter(ns + 'line') if c in e.get('class', '').split()])
-print(len(series), series[0].get('data-points') if series else 0, lines('vmark'), lines('hmark'))
+count = lambda tag, c: len([e for e in r.iter(ns + tag) if c in e.get('class', '').split()])
+print(len(series), series[0].get('data-points') if series else 0, count('circle', 'point'), count('line', 'vmark'), count('line', 'hmark'))
 )PY";
 
 class WriteSvgTest : public testing::HeritageTest {};
@@ -149,10 +149,10 @@ TEST_F(WriteSvgTest, PlotsErrorAgainstCostWithTheDefaultMarked) {
   std::ofstream(scratch() / "marks.py") << kSvgMarks;
   const auto r = testing::run_command("python3 " + (scratch() / "marks.py").string() + " " + (scratch() / "k.svg").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(r.output, "1 3 1 1\n");  // one series of 3 settings; the default's vertical and horizontal line
+  EXPECT_EQ(r.output, "1 3 3 1 1\n");  // one series of 3 settings with a dot each; the default's two lines
   EXPECT_NE(svg.str().find("shipped default: 21 x 21 nodes"), std::string::npos);
   EXPECT_NE(svg.str().find("log10 error [um]"), std::string::npos);  // every error > 0
-  EXPECT_NE(svg.str().find("cost per iteration [us]"), std::string::npos);
+  EXPECT_NE(svg.str().find("log10 cost per iteration [us]"), std::string::npos);  // 1.5 to 60 us
 }
 
 }  // namespace
