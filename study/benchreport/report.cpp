@@ -47,6 +47,15 @@ const std::vector<KnobSpec>& knob_catalogue() {
        "RMS of |F_sent(t) - F_rec(t)| over an embroidery stitching path driven through engine::step, F_rec linearly "
        "interpolated between the samples the logger stored, against the 1 kHz trace",
        "logging that path's 1 kHz samples through the logger thread into SQLite (synchronous=FULL)"},
+      {"power_fidelity", "Power-sim fidelity", "power_fidelity_bench", "^BM_PowerFidelity/",
+       "a scene fidelity knob in every replicate of `heritage power-sim` on paper-replication.json (series: "
+       "contact_segments, ceramic_glazing.json's profile_samples; fabric_grid, silk_embroidery.json's grid_nodes), "
+       "the same replicate seeds at every setting; N and R are the benchmark's ($HERITAGE_FIDELITY_N, "
+       "$HERITAGE_FIDELITY_R, default 24 and 20). SimulatedTouch substeps are not a protocol or scene parameter, so "
+       "power-sim cannot vary them",
+       "|power - power at the finest setting of the sweep| of the embroidery mode effect (the benchmark also "
+       "reports the power, the replicates whose significance flips and the mean |p - p_ref|)",
+       "one replicate: a simulated study and its analysis on the fast path, one core"},
   };
   return knobs;
 }

@@ -52,7 +52,8 @@ TEST(KnobCatalogueTest, EveryKnobOnceWithItsDefinitions) {
     EXPECT_TRUE(ids.insert(k.id).second) << k.id;
     EXPECT_FALSE(k.program.empty() || k.filter.empty() || k.error_definition.empty() || k.cost_definition.empty()) << k.id;
   }
-  for (const char* id : {"contact_segments", "fabric_grid", "touch_substeps", "tangent_map_size", "decimal_parsing", "telemetry_rate"})
+  for (const char* id : {"contact_segments", "fabric_grid", "touch_substeps", "tangent_map_size", "decimal_parsing", "telemetry_rate",
+                         "power_fidelity"})
     EXPECT_EQ(ids.count(id), 1u) << id;
 }
 

@@ -1,0 +1,202 @@
+// The power-sim fidelity knob (issue 19 item 6): how much simulator fidelity
+// does the power conclusion need? Each run is `heritage power-sim` (the
+// library's run_power_sim, fast path) on protocols/paper-replication.json at
+// one sample size, R replicates, with one fidelity knob of the scenes the
+// protocol's tasks use changed:
+//   - contact_segments: ceramic_glazing.json's profile_samples;
+//   - fabric_grid: silk_embroidery.json's grid_nodes.
+// Every setting runs the same replicate seeds (common random numbers), so the
+// change against the reference setting (the finest in the sweep) is the
+// knob's own, not Monte Carlo noise between independent runs. Reported for
+// the embroidery mode effect (the planned effect "...: mode [embroidery]"):
+//   error           |power(setting) - power(reference)|, the knob's label
+//                   power_fidelity (series: the knob);
+//   power           the estimated power at the setting;
+//   decision_flips  replicates whose significance (p < alpha) differs from
+//                   the reference's same replicate;
+//   mean_abs_dp     mean |p - p_reference| over the replicates.
+// The time is one replicate (the run's wall time / R, --jobs 1).
+// $HERITAGE_FIDELITY_N (default 24) and $HERITAGE_FIDELITY_R (default 20) set
+// the size and the replicates, so the whole sweep runs in minutes.
+#include <unistd.h>
+
+#include <benchmark/benchmark.h>
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <string>
+
+#include "bench/knob.hpp"
+#include "common/check.hpp"
+#include "common/log.hpp"
+#include "study/power/power_sim.hpp"
+
+namespace heritage::bench {
+namespace {
+
+namespace fs = std::filesystem;
+using study::power::PowerSimResult;
+
+int env_int(const char* name, int fallback, int lo, int hi) {
+  const char* e = std::getenv(name);
+  const int v = e ? std::atoi(e) : fallback;
+  return v >= lo && v <= hi ? v : fallback;
+}
+
+nlohmann::json read_json(const fs::path& p) {
+  std::ifstream in(p);
+  return nlohmann::json::parse(in);
+}
+
+// Sets every member named `key` (at any depth) to `value`.
+void set_every(nlohmann::json& j, const std::string& key, int value) {
+  if (j.is_object()) {
+    for (auto& [k, v] : j.items()) {
+      if (k == key) v = value;
+      else set_every(v, key, value);
+    }
+  } else if (j.is_array()) {
+    for (auto& v : j) set_every(v, key, value);
+  }
+}
+
+struct Knob {
+  const char* id;          // the series
+  const char* scene;       // the scene file it lives in
+  const char* key;         // its member there
+  const char* unit;        // the setting's unit in the label
+};
+const Knob kKnobs[] = {{"contact_segments", "ceramic_glazing.json", "profile_samples", "segments"},
+                       {"fabric_grid", "silk_embroidery.json", "grid_nodes", "nodes per side"}};
+
+// The shipped value of a knob: its member in the shipped scene.
+int shipped_value(const Knob& k) {
+  const nlohmann::json scene = read_json(fs::path(HERITAGE_SOURCE_DIR) / "protocols/scenes" / k.scene);
+  int found = -1;
+  auto find = [&](const nlohmann::json& j, auto&& self) -> void {
+    if (j.is_object()) {
+      for (const auto& [name, v] : j.items()) {
+        if (name == k.key && v.is_number_integer()) found = v.get<int>();
+        else self(v, self);
+      }
+    } else if (j.is_array()) {
+      for (const auto& v : j) self(v, self);
+    }
+  };
+  find(scene, find);
+  CHECK_GE(found, 0);
+  return found;
+}
+
+// The replication protocol in a folder of its own, with copies of its scenes
+// where `knob` is set to `value`; the protocol's path.
+fs::path variant(const fs::path& dir, const Knob& knob, int value) {
+  const fs::path src = fs::path(HERITAGE_SOURCE_DIR) / "protocols";
+  fs::create_directories(dir / "scenes");
+  nlohmann::json protocol = read_json(src / "paper-replication.json");
+  for (auto& task : protocol["tasks"]) {
+    const std::string name = fs::path(task["scene"].get<std::string>()).filename().string();
+    nlohmann::json scene = read_json(src / "scenes" / name);
+    scene.erase("$schema");
+    if (name == knob.scene) set_every(scene, knob.key, value);
+    std::ofstream(dir / "scenes" / name) << scene.dump(2);
+    task["scene"] = "scenes/" + name;
+  }
+  std::ofstream(dir / "paper-replication.json") << protocol.dump(2);
+  return dir / "paper-replication.json";
+}
+
+struct Measured {
+  PowerSimResult result;
+  double seconds_per_replicate = 0;
+};
+
+Measured run(const Knob& knob, int value) {
+  const fs::path dir = fs::temp_directory_path() /
+                       ("heritage-bench-fidelity-" + std::to_string(::getpid()) + "-" + knob.id + "-" + std::to_string(value));
+  fs::remove_all(dir);
+  study::power::PowerSimOptions o;
+  o.protocol_path = variant(dir, knob, value);
+  o.participants = {env_int("HERITAGE_FIDELITY_N", 24, 2, 10000)};
+  o.replicates = env_int("HERITAGE_FIDELITY_R", 20, 1, 100000);
+  o.seed = 20261222;
+  o.jobs = 1;
+  common::Log quiet([](const common::LogRecord&) {});
+  const auto t0 = std::chrono::steady_clock::now();
+  auto r = study::power::run_power_sim(o, quiet);
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  fs::remove_all(dir);
+  if (!r.ok()) {
+    std::fprintf(stderr, "power-sim: %s\n", r.error().message().c_str());
+    std::exit(3);
+  }
+  return {std::move(r).value(), wall_s / o.replicates};
+}
+
+// The index of the embroidery mode effect among the run's planned effects.
+std::size_t embroidery_mode(const PowerSimResult& r) {
+  const auto& effects = r.identity.effects;
+  for (std::size_t i = 0; i < effects.size(); ++i)
+    if (effects[i].effect == "mode" && effects[i].scope == "embroidery") return i;
+  std::fprintf(stderr, "power-sim: the protocol plans no mode effect in the embroidery task\n");
+  std::exit(3);
+}
+
+double power_of(const PowerSimResult& r, std::size_t e) {
+  const auto cells = study::power::summarise(r);
+  CHECK_EQ(cells.size(), 1u);
+  return cells.front().effects.at(e).power;
+}
+
+void BM_PowerFidelity(benchmark::State& state) {
+  const Knob& knob = kKnobs[state.range(0)];
+  const int value = static_cast<int>(state.range(1)), reference = static_cast<int>(state.range(2));
+  static std::map<std::pair<int, int>, Measured> cache;  // the reference runs once per knob
+  auto measured = [&](int v) -> const Measured& {
+    const auto key = std::make_pair(static_cast<int>(state.range(0)), v);
+    auto it = cache.find(key);
+    if (it == cache.end()) it = cache.emplace(key, run(knob, v)).first;
+    return it->second;
+  };
+  const Measured& ref = measured(reference);
+  const Measured& got = measured(value);
+  for (auto _ : state) state.SetIterationTime(got.seconds_per_replicate);
+  const std::size_t e = embroidery_mode(got.result);
+  const double alpha = got.result.identity.alpha;
+  int flips = 0;
+  double sum_dp = 0;
+  int n = 0;
+  for (std::size_t k = 0; k < got.result.outcomes.size(); ++k) {
+    const double p = got.result.outcomes[k]->effects.at(e).p, p_ref = ref.result.outcomes[k]->effects.at(e).p;
+    flips += (p < alpha) != (p_ref < alpha);
+    if (std::isfinite(p) && std::isfinite(p_ref)) {
+      sum_dp += std::fabs(p - p_ref);
+      ++n;
+    }
+  }
+  const double power = power_of(got.result, e), power_ref = power_of(ref.result, e);
+  state.counters["power"] = power;
+  state.counters["power_reference"] = power_ref;
+  state.counters["decision_flips"] = flips;
+  state.counters["mean_abs_dp"] = n ? sum_dp / n : NAN;
+  state.counters["participants"] = got.result.identity.participants.front();
+  state.counters["replicates"] = got.result.identity.replicates;
+  report_knob(state,
+              {.knob = "power_fidelity", .series = knob.id, .value = std::to_string(value) + " " + knob.unit,
+               .is_default = value == shipped_value(knob), .error_unit = "power"},
+              std::fabs(power - power_ref));
+}
+// Args: knob, setting, reference (the finest setting of the sweep).
+BENCHMARK(BM_PowerFidelity)
+    ->ArgNames({"knob", "setting", "reference"})
+    ->Args({0, 32, 1024})->Args({0, 64, 1024})->Args({0, 256, 1024})->Args({0, 1024, 1024})
+    ->Args({1, 9, 33})->Args({1, 13, 33})->Args({1, 21, 33})->Args({1, 33, 33})
+    ->Iterations(1)->UseManualTime()->Unit(benchmark::kSecond);
+
+}  // namespace
+}  // namespace heritage::bench
