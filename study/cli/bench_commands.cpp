@@ -173,7 +173,10 @@ std::string machine() {
 void measure(const std::filesystem::path& dir, const std::filesystem::path& scratch, br::KnobRun& run, Context& ctx) {
   const auto program = dir / run.spec.program;
   if (!is_program(program)) {
-    run.failure = "`" + run.spec.program + "` is not built in " + dir.string() +
+    std::error_code ec;
+    const auto rel = std::filesystem::relative(dir, std::filesystem::current_path(), ec);  // the report names no home folder
+    const std::string where = !ec && !rel.empty() && *rel.begin() != ".." ? rel.string() : dir.string();
+    run.failure = "`" + run.spec.program + "` is not built in " + where +
                   " (build the release preset's benchmarks; the render benchmarks need the renderer and GL)";
     return;
   }
