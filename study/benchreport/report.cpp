@@ -46,7 +46,9 @@ const std::vector<KnobSpec>& knob_catalogue() {
        "stream to it); the shipped default is paper-replication.json's",
        "RMS of |F_sent(t) - F_rec(t)| over an embroidery stitching path driven through engine::step, F_rec linearly "
        "interpolated between the samples the logger stored, against the 1 kHz trace",
-       "logging that path's 1 kHz samples through the logger thread into SQLite (synchronous=FULL)"},
+       "logging that path's 1 kHz samples through the logger thread into SQLite (synchronous=FULL). The logger "
+       "writes one chunk per second at any rate, so a higher rate costs mostly storage, in proportion to the "
+       "samples stored, and little time"},
       {"power_fidelity", "Power-sim fidelity", "power_fidelity_bench", "^BM_PowerFidelity/",
        "a scene fidelity knob in every replicate of `heritage power-sim` on paper-replication.json (series: "
        "contact_segments, ceramic_glazing.json's profile_samples; fabric_grid, silk_embroidery.json's grid_nodes), "

@@ -133,7 +133,8 @@ std::string last_line(const std::string& text) {
   return nl == std::string::npos ? t : t.substr(nl + 1);
 }
 
-std::string first_line(const std::filesystem::path& p, const std::string& prefix) {
+// The value of the first "prefix...: value" line of p (e.g. /proc/cpuinfo's model name).
+std::string field_value(const std::filesystem::path& p, const std::string& prefix) {
   std::ifstream in(p);
   for (std::string line; std::getline(in, line);)
     if (line.rfind(prefix, 0) == 0) {
@@ -164,7 +165,7 @@ std::string utc_now() {
 std::string machine() {
   char host[256] = {};
   ::gethostname(host, sizeof host - 1);
-  const std::string cpu = first_line("/proc/cpuinfo", "model name");
+  const std::string cpu = field_value("/proc/cpuinfo", "model name");
   return std::string(host) + ", " + (cpu.empty() ? "unknown CPU" : cpu) + ", " +
          std::to_string(std::thread::hardware_concurrency()) + " hardware threads";
 }
