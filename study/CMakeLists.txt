@@ -9,6 +9,7 @@
 #                                  store <- logger;  session, logger <- participants
 #                                  store, analysis <- dataset
 #                                         analysis <- benchreport
+#             participants, dataset <- power
 #
 # heritage_study is the whole layer, for the programs (CLI, app, tests,
 # benchmarks, fuzz targets) that use all of it.
@@ -30,7 +31,9 @@ target_link_libraries(heritage_study INTERFACE
 
 # study/dataset builds the analysis module's neutral Dataset from a study
 # database: the study layer's one edge into analysis.
+# study/power (simulation-based power) analyses simulated studies: it needs both.
 if(HERITAGE_WITH_ANALYSIS)
   add_subdirectory(dataset)
   add_subdirectory(benchreport)  # the accuracy-against-time report (`heritage bench report`)
+  add_subdirectory(power)
 endif()
