@@ -8,22 +8,24 @@
 // Every setting runs the same replicate seeds (common random numbers), so the
 // change against the reference setting (the finest in the sweep) is the
 // knob's own, not Monte Carlo noise between independent runs. Reported for
-// the embroidery mode effect (the planned effect "...: mode [embroidery]"):
+// the embroidery mode effect (the planned effect "mean_error_mm: mode
+// [embroidery]", the stitches' mean error):
 //   error           |power(setting) - power(reference)|, the knob's label
 //                   power_fidelity (series: the knob);
 //   power           the estimated power at the setting;
 //   decision_flips  replicates whose significance (p < alpha) differs from
 //                   the reference's same replicate;
 //   mean_abs_dp     mean |p - p_reference| over the replicates.
-// The time is one replicate (the run's wall time / R, --jobs 1).
-// $HERITAGE_FIDELITY_N (default 24) and $HERITAGE_FIDELITY_R (default 20) set
+// The time is the CPU time of one replicate (the run's process CPU time / R,
+// run with --jobs 2): less sensitive than wall time to other processes.
+// $HERITAGE_FIDELITY_N (default 48) and $HERITAGE_FIDELITY_R (default 20) set
 // the size and the replicates, so the whole sweep runs in minutes.
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <benchmark/benchmark.h>
 #include <nlohmann/json.hpp>
 
-#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -74,21 +76,23 @@ struct Knob {
 const Knob kKnobs[] = {{"contact_segments", "ceramic_glazing.json", "profile_samples", "segments"},
                        {"fabric_grid", "silk_embroidery.json", "grid_nodes", "nodes per side"}};
 
+// The first integer member named `key` (at any depth); -1 when none.
+int find_int(const nlohmann::json& j, const std::string& key) {
+  if (j.is_object()) {
+    for (const auto& [name, v] : j.items()) {
+      if (name == key && v.is_number_integer()) return v.get<int>();
+      if (const int found = find_int(v, key); found >= 0) return found;
+    }
+  } else if (j.is_array()) {
+    for (const auto& v : j)
+      if (const int found = find_int(v, key); found >= 0) return found;
+  }
+  return -1;
+}
+
 // The shipped value of a knob: its member in the shipped scene.
 int shipped_value(const Knob& k) {
-  const nlohmann::json scene = read_json(fs::path(HERITAGE_SOURCE_DIR) / "protocols/scenes" / k.scene);
-  int found = -1;
-  auto find = [&](const nlohmann::json& j, auto&& self) -> void {
-    if (j.is_object()) {
-      for (const auto& [name, v] : j.items()) {
-        if (name == k.key && v.is_number_integer()) found = v.get<int>();
-        else self(v, self);
-      }
-    } else if (j.is_array()) {
-      for (const auto& v : j) self(v, self);
-    }
-  };
-  find(scene, find);
+  const int found = find_int(read_json(fs::path(HERITAGE_SOURCE_DIR) / "protocols/scenes" / k.scene), k.key);
   CHECK_GE(found, 0);
   return found;
 }
@@ -113,8 +117,15 @@ fs::path variant(const fs::path& dir, const Knob& knob, int value) {
 
 struct Measured {
   PowerSimResult result;
-  double seconds_per_replicate = 0;
+  double cpu_s_per_replicate = 0;
 };
+
+double process_cpu_s() {
+  rusage u{};
+  ::getrusage(RUSAGE_SELF, &u);
+  auto s = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  return s(u.ru_utime) + s(u.ru_stime);
+}
 
 Measured run(const Knob& knob, int value) {
   const fs::path dir = fs::temp_directory_path() /
@@ -122,28 +133,30 @@ Measured run(const Knob& knob, int value) {
   fs::remove_all(dir);
   study::power::PowerSimOptions o;
   o.protocol_path = variant(dir, knob, value);
-  o.participants = {env_int("HERITAGE_FIDELITY_N", 24, 2, 10000)};
+  o.participants = {env_int("HERITAGE_FIDELITY_N", 48, 2, 10000)};
   o.replicates = env_int("HERITAGE_FIDELITY_R", 20, 1, 100000);
   o.seed = 20261222;
-  o.jobs = 1;
+  o.jobs = 2;
   common::Log quiet([](const common::LogRecord&) {});
-  const auto t0 = std::chrono::steady_clock::now();
+  const double cpu0_s = process_cpu_s();
   auto r = study::power::run_power_sim(o, quiet);
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double cpu_s = process_cpu_s() - cpu0_s;
   fs::remove_all(dir);
   if (!r.ok()) {
     std::fprintf(stderr, "power-sim: %s\n", r.error().message().c_str());
     std::exit(3);
   }
-  return {std::move(r).value(), wall_s / o.replicates};
+  return {std::move(r).value(), cpu_s / o.replicates};
 }
 
-// The index of the embroidery mode effect among the run's planned effects.
+// The index of the embroidery mode effect among the run's planned effects: the mean stitch error's.
+constexpr const char* kEffect = "mean_error_mm: mode [embroidery]";
 std::size_t embroidery_mode(const PowerSimResult& r) {
   const auto& effects = r.identity.effects;
   for (std::size_t i = 0; i < effects.size(); ++i)
-    if (effects[i].effect == "mode" && effects[i].scope == "embroidery") return i;
-  std::fprintf(stderr, "power-sim: the protocol plans no mode effect in the embroidery task\n");
+    if (effects[i].id() == kEffect) return i;
+  std::fprintf(stderr, "power-sim: the protocol plans no effect \"%s\"; it plans:\n", kEffect);
+  for (const auto& e : effects) std::fprintf(stderr, "  %s\n", e.id().c_str());
   std::exit(3);
 }
 
@@ -165,7 +178,7 @@ void BM_PowerFidelity(benchmark::State& state) {
   };
   const Measured& ref = measured(reference);
   const Measured& got = measured(value);
-  for (auto _ : state) state.SetIterationTime(got.seconds_per_replicate);
+  for (auto _ : state) state.SetIterationTime(got.cpu_s_per_replicate);
   const std::size_t e = embroidery_mode(got.result);
   const double alpha = got.result.identity.alpha;
   int flips = 0;
@@ -194,8 +207,8 @@ void BM_PowerFidelity(benchmark::State& state) {
 // Args: knob, setting, reference (the finest setting of the sweep).
 BENCHMARK(BM_PowerFidelity)
     ->ArgNames({"knob", "setting", "reference"})
-    ->Args({0, 32, 1024})->Args({0, 64, 1024})->Args({0, 256, 1024})->Args({0, 1024, 1024})
-    ->Args({1, 9, 33})->Args({1, 13, 33})->Args({1, 21, 33})->Args({1, 33, 33})
+    ->Args({0, 32, 1024})->Args({0, 256, 1024})->Args({0, 1024, 1024})
+    ->Args({1, 9, 33})->Args({1, 21, 33})->Args({1, 33, 33})
     ->Iterations(1)->UseManualTime()->Unit(benchmark::kSecond);
 
 }  // namespace

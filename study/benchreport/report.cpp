@@ -53,11 +53,13 @@ const std::vector<KnobSpec>& knob_catalogue() {
        "a scene fidelity knob in every replicate of `heritage power-sim` on paper-replication.json (series: "
        "contact_segments, ceramic_glazing.json's profile_samples; fabric_grid, silk_embroidery.json's grid_nodes), "
        "the same replicate seeds at every setting; N and R are the benchmark's ($HERITAGE_FIDELITY_N, "
-       "$HERITAGE_FIDELITY_R, default 24 and 20). SimulatedTouch substeps are not a protocol or scene parameter, so "
+       "$HERITAGE_FIDELITY_R, default 48 and 20; the blinn_phong ablation override needs 20 in the multimodal arm). SimulatedTouch substeps are not a protocol or scene parameter, so "
        "power-sim cannot vary them",
-       "|power - power at the finest setting of the sweep| of the embroidery mode effect (the benchmark also "
+       "|power - power at the finest setting of the sweep| of the embroidery mode effect (\"mean_error_mm: mode "
+       "[embroidery]\"; the benchmark also "
        "reports the power, the replicates whose significance flips and the mean |p - p_ref|)",
-       "one replicate: a simulated study and its analysis on the fast path, one core"},
+       "the CPU time of one replicate, a simulated study and its analysis on the fast path (the run's process CPU "
+       "time / R, --jobs 2)"},
   };
   return knobs;
 }
