@@ -129,7 +129,9 @@ common::Status read_benchmark_json(std::string_view text, const std::string& sou
     p.error = b[kErrorCounter].get<double>();
     p.error_unit = label->error_unit;
     p.cost_s = b["real_time"].get<double>() * per;
-    p.cpu_s = b.contains("cpu_time") && b["cpu_time"].is_number() ? b["cpu_time"].get<double>() * per : 0.0;
+    // A manually timed run's cpu_time is only its driving thread's, not the cost's: not shown.
+    const bool manual = name.size() >= 12 && name.compare(name.size() - 12, 12, "/manual_time") == 0;
+    p.cpu_s = !manual && b.contains("cpu_time") && b["cpu_time"].is_number() ? b["cpu_time"].get<double>() * per : 0.0;
     run.points.push_back(std::move(p));
   }
   if (run.points.empty() && run.failure.empty())
@@ -149,9 +151,10 @@ void write_report_markdown(std::ostream& os, const ReportContext& c, const std::
      << "- Load (1, 5, 15 min averages): " << c.load << "\n\n";
   os << "| knob | program | settings measured | shipped default |\n|---|---|---|---|\n";
   for (const auto& r : runs) {
-    std::string def = "-";
+    std::string def;
     for (const auto& p : r.points)
-      if (p.is_default) def = (p.series.empty() ? "" : p.series + ", ") + p.value;
+      if (p.is_default) def += (def.empty() ? "" : "; ") + (p.series.empty() ? "" : p.series + ", ") + p.value;
+    if (def.empty()) def = "-";
     os << "| [" << r.spec.title << "](#" << r.spec.id << ") | `" << r.spec.program << "` | "
        << (r.failure.empty() ? std::to_string(r.points.size()) : "not measured") << " | " << def << " |\n";
   }
@@ -174,7 +177,7 @@ void write_report_markdown(std::ostream& os, const ReportContext& c, const std::
        << (has_series ? "|---" : "") << "|---|---:|---:|---:|---|\n";
     for (const auto& p : r.points) {
       if (has_series) os << "| " << series_name(p) << " ";
-      os << "| " << p.value << " | " << number(p.cost_s * scale.per_s) << " | " << number(p.cpu_s * scale.per_s) << " | "
+      os << "| " << p.value << " | " << number(p.cost_s * scale.per_s) << " | " << (p.cpu_s > 0 ? number(p.cpu_s * scale.per_s) : "-") << " | "
          << number(p.error) << " | " << (p.is_default ? "**shipped default**" : "") << " |\n";
     }
   }

@@ -34,7 +34,8 @@ struct KnobPoint {
   double error = 0;         // in error_unit
   std::string error_unit;
   double cost_s = 0;        // real time per iteration [s]: the cost
-  double cpu_s = 0;         // CPU time per iteration of the benchmark's main thread [s] (0: not reported)
+  double cpu_s = 0;         // CPU time per iteration of the benchmark's main thread [s] (0: not reported, or
+                            // a manually timed run, whose CPU time is not the cost's)
 };
 
 struct KnobRun {

@@ -127,6 +127,23 @@ TEST(WriteReportTest, OneTablePerKnobWithTheDefaultMarkedAndTheFailedKnobSaid) {
   EXPECT_EQ(t.find("65 x 65 nodes | 60 | 60 | 0.75 | **shipped"), std::string::npos);
 }
 
+TEST(WriteReportTest, EverySeriesDefaultIsListedAndAManualTimeRunShowsNoCpuTime) {
+  KnobRun run{spec("power_fidelity"), {}, {}};
+  const std::string text = R"({"benchmarks": [
+    {"name": "BM_PowerFidelity/knob:0/setting:256/reference:1024/iterations:1/manual_time", "run_type": "iteration",
+     "real_time": 6.0, "cpu_time": 1e-5, "time_unit": "s", "error": 0.05,
+     "label": "knob=power_fidelity; series=contact_segments; value=256 segments; default=yes; error_unit=power"},
+    {"name": "BM_PowerFidelity/knob:1/setting:21/reference:33/iterations:1/manual_time", "run_type": "iteration",
+     "real_time": 6.5, "cpu_time": 1e-5, "time_unit": "s", "error": 0.0,
+     "label": "knob=power_fidelity; series=fabric_grid; value=21 nodes per side; default=yes; error_unit=power"}]})";
+  ASSERT_TRUE(read_benchmark_json(text, "p.json", run).ok());
+  std::ostringstream md;
+  write_report_markdown(md, ReportContext{}, {run});
+  const std::string t = md.str();
+  EXPECT_NE(t.find("| contact_segments, 256 segments; fabric_grid, 21 nodes per side |"), std::string::npos) << t;
+  EXPECT_NE(t.find("| contact_segments | 256 segments | 6 | - | 0.05 | **shipped default** |"), std::string::npos) << t;
+}
+
 // Counts of the SVG's marks from a real XML parse: series polylines (and the first one's points), vertical
 // and horizontal reference lines, dots.
 constexpr const char* kSvgMarks = R"PY(
