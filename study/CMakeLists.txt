@@ -8,6 +8,7 @@
 #   questionnaire  <- protocol <- store <- enrollment <- session <- export
 #                                  store <- logger;  session, logger <- participants
 #                                  store, analysis <- dataset
+#                                         analysis <- benchreport
 #             participants, dataset <- power
 #
 # heritage_study is the whole layer, for the programs (CLI, app, tests,
@@ -33,5 +34,6 @@ target_link_libraries(heritage_study INTERFACE
 # study/power (simulation-based power) analyses simulated studies: it needs both.
 if(HERITAGE_WITH_ANALYSIS)
   add_subdirectory(dataset)
+  add_subdirectory(benchreport)  # the accuracy-against-time report (`heritage bench report`)
   add_subdirectory(power)
 endif()

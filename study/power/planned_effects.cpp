@@ -5,12 +5,28 @@
 
 namespace heritage::study::power {
 
-std::vector<PlannedEffect> planned_effects(const nlohmann::json& /*protocol_document*/, const StudyAnalysis& pilot) {
-  std::vector<PlannedEffect> out;
+EffectSelection planned_effects(const std::optional<AnalysisPlan>& plan, const StudyAnalysis& pilot) {
+  EffectSelection out;
+  out.source = plan ? "analysis_plan" : "every ANOVA effect";
+  const auto planned = [&](const std::string& dv, const std::string& effect) {
+    if (!plan) return true;
+    for (const Hypothesis& h : plan->hypotheses) {
+      const PlannedMeasure* m = plan->find_measure(h.measure);
+      if (h.measure == dv && h.effect == effect && m && m->model == MeasureModel::anova) return true;
+    }
+    return false;
+  };
   for (const MeasureAnalysis& m : pilot.analyses) {
     if (!m.output) continue;
-    for (const analysis::Effect& e : m.output->anova.effects) out.push_back(PlannedEffect{m.dv, e.name, m.scope});
+    for (const analysis::Effect& e : m.output->anova.effects)
+      if (planned(m.dv, e.name)) out.effects.push_back(PlannedEffect{m.dv, e.name, m.scope});
   }
+  if (plan)
+    for (const Hypothesis& h : plan->hypotheses) {
+      const PlannedMeasure* m = plan->find_measure(h.measure);
+      if (!m || m->model != MeasureModel::anova)
+        out.not_simulated.push_back(h.id + " (" + h.measure + ": " + (m ? to_string(m->model) : "not a planned measure") + ")");
+    }
   return out;
 }
 

@@ -71,7 +71,8 @@ nlohmann::json to_json(const RunIdentity& id) {
   return {{"protocol_id", id.protocol_id}, {"protocol_sha256", id.protocol_sha256}, {"mode", id.mode},
           {"validate", id.validate},       {"participants", id.participants},      {"replicates", id.replicates},
           {"seed", id.seed},               {"vary", vary},                         {"alpha", id.alpha},
-          {"effects", effects},            {"fast_path", id.fast_path}};
+          {"effects", effects},            {"effects_from", id.effects_from},
+          {"not_simulated", id.not_simulated}, {"fast_path", id.fast_path}};
 }
 
 namespace {
@@ -92,6 +93,8 @@ common::Result<RunIdentity> identity_from_json(const nlohmann::json& j, const st
     for (const auto& e : j.at("effects"))
       id.effects.push_back(PlannedEffect{e.at("dv").get<std::string>(), e.at("effect").get<std::string>(),
                                          e.at("scope").get<std::string>()});
+    id.effects_from = j.at("effects_from").get<std::string>();
+    id.not_simulated = j.at("not_simulated").get<std::vector<std::string>>();
     id.fast_path = j.at("fast_path");
     if (id.replicates < 1 || id.participants.empty()) return common::bad_input(file, "/identity", "has no tasks");
     return id;

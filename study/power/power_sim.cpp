@@ -109,6 +109,7 @@ struct Plan {
   RunIdentity identity;
   std::vector<std::string> texts;  // the varied protocol per vary value (one when nothing varies), target_n unset
   nlohmann::json document;
+  std::optional<AnalysisPlan> analysis_plan;  // the protocol's sealed plan: it names the effects
   std::string file;
   std::filesystem::path base_dir;
   struct Cell {
@@ -155,6 +156,7 @@ Result<Plan> make_plan(const PowerSimOptions& o) {
   HERITAGE_TRY(protocol);
   plan.base_dir = o.protocol_path.parent_path();
   plan.document = nlohmann::json::parse(text);  // parse_protocol has accepted it
+  plan.analysis_plan = protocol->analysis_plan;
   RunIdentity& id = plan.identity;
   id.protocol_id = protocol->id;
   id.protocol_sha256 = sha256_hex(text);
@@ -174,6 +176,7 @@ Result<Plan> make_plan(const PowerSimOptions& o) {
                                  "must be a multiple of the normal model's " + std::to_string(cells(*o.validate)) +
                                      " cells with at least 2 per cell");
     id.effects = normal_model_effects(*o.validate);
+    id.effects_from = "the normal model's factorial effects";
   } else {
     id.mode = "mechanistic";
     id.fast_path = {{"database", "scratch SQLite file per replicate (synchronous=OFF), deleted after its analysis"},
@@ -286,7 +289,10 @@ Result<PowerSimResult> run_power_sim(const PowerSimOptions& options, common::Log
   } else {
     auto sim = simulate_and_analyse(spec_of(pilot));
     HERITAGE_TRY(sim);
-    plan->identity.effects = planned_effects(plan->document, sim->analysis);
+    auto selection = planned_effects(plan->analysis_plan, sim->analysis);
+    plan->identity.effects = std::move(selection.effects);
+    plan->identity.effects_from = std::move(selection.source);
+    plan->identity.not_simulated = std::move(selection.not_simulated);
     if (plan->identity.effects.empty())
       return common::bad_input("--participants", std::to_string(plan->cells[pilot / static_cast<size_t>(R)].participants),
                                "the pilot replicate at this N has no analysable effect; use a larger N");

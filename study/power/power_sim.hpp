@@ -121,6 +121,8 @@ struct RunIdentity {
   std::optional<VarySpec> vary;
   double alpha = 0.05;
   std::vector<PlannedEffect> effects;
+  std::string effects_from;     // "analysis_plan" (the protocol's sealed plan) or "every ANOVA effect"
+  std::vector<std::string> not_simulated;  // plan hypotheses whose model a replicate does not fit
   nlohmann::json fast_path;     // how replicates were stored (recorded in the output)
 };
 

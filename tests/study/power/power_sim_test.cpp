@@ -198,6 +198,39 @@ TEST_F(PowerSimTest, VaryGivesOneCellPerValue) {
   EXPECT_EQ(j["identity"]["vary"]["name"], "simulation.population.depth_sd_mono_mm");
 }
 
+// A protocol with a sealed analysis plan: its ANOVA hypotheses are the
+// effects (in every scope analysed), a hypothesis on another model is named
+// as not simulated, and nothing else is tested.
+TEST_F(PowerSimTest, TheSealedPlansHypothesesAreTheEffects) {
+  std::ifstream in(pilot());
+  nlohmann::json protocol = nlohmann::json::parse(in);
+  for (auto& task : protocol["tasks"])
+    task["scene"] = (testing::source_dir() / "protocols" / task["scene"].get<std::string>()).string();
+  protocol["analysis_plan"] = {
+      {"alpha", 0.05},
+      {"correction", "holm"},
+      {"primary", {{{"measure", "tct_s"}, {"model", "anova"}}}},
+      {"secondary", {{{"measure", "realism"}, {"model", "clmm"}}}},
+      {"hypotheses",
+       {{{"id", "H1"}, {"text", "TCT differs by mode."}, {"measure", "tct_s"}, {"effect", "mode"}},
+        {{"id", "H2"}, {"text", "Realism differs by mode."}, {"measure", "realism"}, {"effect", "mode"}}}}};
+  const auto file = scratch() / "planned.json";
+  std::ofstream(file) << protocol.dump(2);
+  const auto out = scratch() / "planned-power.json";
+  auto r = heritage(" power-sim --protocol " + file.string() + " --participants 8 --replicates 1 --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(slurp(out));
+  EXPECT_EQ(j["identity"]["effects_from"], "analysis_plan");
+  ASSERT_EQ(j["identity"]["effects"].size(), 1u) << j["identity"]["effects"].dump();
+  EXPECT_EQ(j["identity"]["effects"][0]["id"], "tct_s: mode");
+  ASSERT_EQ(j["identity"]["not_simulated"].size(), 1u);
+  EXPECT_EQ(j["identity"]["not_simulated"][0], "H2 (realism: clmm)");
+  // Without a plan every ANOVA effect is tested.
+  const auto all = nlohmann::json::parse(serial());
+  EXPECT_EQ(all["identity"]["effects_from"], "every ANOVA effect");
+  EXPECT_GT(all["identity"]["effects"].size(), 1u);
+}
+
 // The fast path leaves out the fabric's displacement field: only the
 // renderer reads it, so every planned effect's test is the same with it.
 TEST_F(PowerSimTest, LeavingOutVisualOnlyEffectsChangesNoOutcome) {
