@@ -27,6 +27,7 @@
 #include <thread>
 #include <vector>
 
+#include "common/output_file.hpp"
 #include "study/cli/commands.hpp"
 #ifdef HERITAGE_HAVE_ANALYSIS
 #include "study/benchreport/report.hpp"
@@ -205,20 +206,7 @@ void measure(const std::filesystem::path& dir, const std::filesystem::path& scra
 
 // Writes text to path through a temporary beside it and a rename.
 common::Status write_atomically(const std::filesystem::path& path, const std::string& text) {
-  const auto tmp = path.parent_path() / ("." + path.filename().string() + ".tmp-" + std::to_string(::getpid()));
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    f << text;
-    f.flush();
-    if (!f) return common::failure(tmp.string(), "", "cannot write");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    return common::failure(path.string(), "", "cannot replace: " + ec.message());
-  }
-  return {};
+  return common::write_output_file(path, text, /*replace=*/true);
 }
 
 int run_report(const ReportArgs& a, Context& ctx) {

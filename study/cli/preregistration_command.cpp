@@ -22,6 +22,7 @@
 
 #include "analysis/power.hpp"
 #include "common/clock.hpp"
+#include "common/output_file.hpp"
 #include "study/cli/commands.hpp"
 #include "study/protocol/analysis_plan.hpp"
 #include "study/session/trial_metrics.hpp"
@@ -264,16 +265,8 @@ int run_preregistration(const PreregistrationArgs& args, Context& ctx) {
   const std::string text =
       document(*protocol, *protocol->analysis_plan, *seal->plan_sha256, *seal, *sequence, *strata, *provenance);
 
-  const auto tmp = parent / ("." + out.filename().string() + ".writing-" + std::to_string(::getpid()));
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    f << text;
-    f.flush();
-    if (!f) {
-      std::filesystem::remove(tmp, ec);
-      return ctx.fail(common::failure(args.out, "", "cannot write the preregistration"));
-    }
-  }
+  const auto tmp = common::temporary_sibling(out);
+  if (auto w = common::write_temporary(tmp, text, out); !w.ok()) return ctx.fail(w.error());
   const std::string digest = study::store::sha256_hex(text);
   const nlohmann::json details = {{"format", "preregistration"}, {"file", args.out}, {"sha256", digest}, {"bytes", text.size()},
                                   {"analysis_plan_sha256", *seal->plan_sha256},

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <thread>
 
+#include "common/output_file.hpp"
 #include "study/dataset/study_analysis.hpp"
 #include "study/dataset/study_dataset.hpp"
 #include "study/enrollment/random_stream.hpp"
@@ -238,21 +239,7 @@ Result<ReplicateOutcome> run_replicate(const ReplicateSpec& spec, const std::vec
 }
 
 Status write_file_atomically(const std::filesystem::path& path, const std::string& text) {
-  const std::filesystem::path tmp = path.string() + ".tmp-" + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return common::failure(path.string(), "", "cannot write (" + tmp.string() + ")");
-    out << text;
-    out.flush();
-    if (!out) return common::failure(path.string(), "", "write failed");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    return common::failure(path.string(), "", "cannot move the new file into place");
-  }
-  return {};
+  return common::write_output_file(path, text, /*replace=*/true);
 }
 
 void absorb(PowerSimResult& into, const PowerSimResult& part) {

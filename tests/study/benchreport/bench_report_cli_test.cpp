@@ -61,7 +61,7 @@ TEST_F(BenchReportCliTest, WritesTheReportAndOneSvgPerKnobMeasured) {
   EXPECT_FALSE(std::filesystem::exists(scratch() / "docs/r/touch_substeps.svg"));
   EXPECT_FALSE(std::filesystem::exists(scratch() / "docs/r/tangent_map_size.svg"));
   for (const auto& e : std::filesystem::directory_iterator(scratch() / "docs"))
-    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << "temporary left: " << e.path();
+    EXPECT_EQ(e.path().filename().string().find(".writing-"), std::string::npos) << "temporary left: " << e.path();
 
   const auto again = report("--out " + out_.string() + " --knob fabric_grid");
   EXPECT_EQ(again.exit_code, 2) << again.output;
