@@ -44,8 +44,11 @@ TEST_F(OpenHapticsTest, InitialisesRunsTheServoCallbackReadsLimitsAndShutsDown) 
   PushDown step;
   SafetyParams sp = SafetyParams::for_device(dev.limits());
   sp.ramp_s = 0.05;
-  // Scheduler jitter on a shared CI machine must not trip the watchdog here.
-  sp.watchdog_timeout_s = 0.05;
+  // Scheduler jitter on a shared CI machine must not trip the watchdog here:
+  // after a trip the start-up rule waits for a small command, which this
+  // constant push never gives, so the force would stay zero (a 2-core CI run
+  // under ctest -j2 once stalled the fake's thread past 50 ms).
+  sp.watchdog_timeout_s = 0.25;
   ServoCore core(dev, bind_step(step), sp, PassivityParams::for_device(dev.limits(), false));
   ASSERT_TRUE(dev.start(core).ok());
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
