@@ -85,7 +85,10 @@ std::vector<PlannedEffect> normal_model_effects(const NormalModel& model) {
       if (static_cast<size_t>(__builtin_popcount(mask)) != order) continue;
       std::string name;
       for (size_t i = 0; i < k; ++i)
-        if (mask & (1u << i)) name += (name.empty() ? "" : ":") + factor_name(i);
+        if (mask & (1u << i)) {
+          if (!name.empty()) name += ':';
+          name += factor_name(i);
+        }
       out.push_back(PlannedEffect{"y", name, "all"});
     }
   return out;
@@ -142,7 +145,10 @@ common::Result<ReplicateOutcome> run_normal_replicate(const NormalModel& model, 
 
 nlohmann::json to_json(const NormalModel& model) {
   std::string design;
-  for (int k : model.levels) design += (design.empty() ? "" : "x") + std::to_string(k);
+  for (int k : model.levels) {
+    if (!design.empty()) design += 'x';
+    design += std::to_string(k);
+  }
   return {{"f", model.f}, {"design", design}, {"error_sd", 1.0}};
 }
 
