@@ -23,6 +23,7 @@
 #include "analysis/r_script.hpp"
 #include "analysis/report.hpp"
 #include "analysis/svg_plot.hpp"
+#include "common/output_file.hpp"
 #include "study/cli/commands.hpp"
 #include "study/cli/plan_report.hpp"
 #include "study/dataset/planned_analysis.hpp"
@@ -66,12 +67,7 @@ common::Result<SsType> ss_type_of(int t) {
 
 // Writes text to a file; a failure to write is exit 1.
 common::Status write_file(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) return common::failure(path, "", "cannot open for writing");
-  out << text;
-  out.close();
-  if (!out) return common::failure(path, "", "write failed");
-  return {};
+  return common::write_output_file(path, text, /*replace=*/true);
 }
 
 struct AnovaCommandOptions {

@@ -240,11 +240,7 @@ std::string document(const study::Protocol& p, const study::AnalysisPlan& plan, 
 int run_preregistration(const PreregistrationArgs& args, Context& ctx) {
   const std::filesystem::path out(args.out);
   std::error_code ec;
-  if (!args.force && std::filesystem::exists(out, ec))
-    return ctx.fail(common::bad_input(args.out, "--out", "the file exists; pass --force to replace it"));
-  const auto parent = out.has_parent_path() ? out.parent_path() : std::filesystem::path(".");
-  if (!std::filesystem::is_directory(parent, ec))
-    return ctx.fail(common::bad_input("--out", "", "folder '" + parent.string() + "' does not exist"));
+  if (auto st = common::check_output_path(out, args.force, "--out"); !st.ok()) return ctx.fail(st.error());
   if (!std::filesystem::exists(args.db, ec)) return ctx.fail(common::bad_input(args.db, "--db", "no such database"));
   auto db = study::store::open_study(args.db);
   if (!db.ok()) return ctx.fail(db.error());
