@@ -2,12 +2,13 @@
 // Each opens the database, does one thing through the study API and the
 // store's typed queries (no SQL here), and prints a short human report.
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <map>
 #include <set>
+#include <sstream>
 
 #include "common/clock.hpp"
+#include "common/output_file.hpp"
 #include "study/cli/commands.hpp"
 #include "study/enrollment/allocation.hpp"
 #include "study/enrollment/enrollment.hpp"
@@ -75,7 +76,8 @@ struct ExportArgs {
   std::string db;
   std::string format;
   std::string out;
-  std::string r_script;  // written only when named (csv only)
+  std::string provenance;  // the export's provenance file (required)
+  std::string r_script;    // written only when named (csv only)
   bool force = false;    // replace existing files
 };
 
@@ -360,13 +362,19 @@ int run_verify(const VerifyArgs& args, Context& ctx) {
   return 0;
 }
 
+study::ExportTarget export_target(const ExportArgs& args) {
+  return {args.out, args.provenance, common::system_utc_now(), "cli", args.force};
+}
+
 int run_telemetry_export(const ExportArgs& args, Context& ctx) {
+  if (!args.r_script.empty())
+    return ctx.fail(common::bad_input("--r-script", "", "an R script reads the long CSV: use it with --format csv"));
   auto db = study::store::open_study(args.db);
   if (!db.ok()) return ctx.fail(db.error());
-  auto summary = study::export_telemetry_csv(*db, {args.out, common::system_utc_now(), "cli", args.force});
+  auto summary = study::export_telemetry_csv(*db, export_target(args));
   if (!summary.ok()) return ctx.fail(summary.error());
   ctx.out << "wrote " << args.out << " (telemetry-csv, " << summary->rows << " samples of " << summary->trials << " trials, "
-          << summary->bytes << " bytes)\n";
+          << summary->bytes << " bytes) and its provenance " << args.provenance << "\n";
   return 0;
 }
 
@@ -374,7 +382,9 @@ int run_export(const ExportArgs& args, Context& ctx) {
   if (args.format == "telemetry-csv") return run_telemetry_export(args, ctx);
   auto format = study::parse_export_format(args.format);
   if (!format.ok()) return ctx.fail(format.error());
+  const auto target = export_target(args);
   // Everything named is checked before anything is written.
+  if (auto t = study::check_export_target(target); !t.ok()) return ctx.fail(t.error());
   if (!args.r_script.empty()) {
 #ifndef HERITAGE_HAVE_ANALYSIS
     return ctx.fail(common::bad_input("--r-script", "", "this build has no analysis module"));
@@ -382,17 +392,19 @@ int run_export(const ExportArgs& args, Context& ctx) {
     if (*format != study::ExportFormat::csv)
       return ctx.fail(common::bad_input("--r-script", "", "an R script reads the long CSV: use it with --format csv"));
     std::error_code ec;
-    if (!args.force && std::filesystem::exists(args.r_script, ec))
-      return ctx.fail(common::bad_input(args.r_script, "--r-script", "the file exists; pass --force to replace it"));
+    const auto script = std::filesystem::weakly_canonical(args.r_script, ec);
+    if (script == std::filesystem::weakly_canonical(args.out, ec) || script == std::filesystem::weakly_canonical(args.provenance, ec))
+      return ctx.fail(common::bad_input(args.r_script, "--r-script", "names the same file as --out or --provenance"));
+    if (auto c = common::check_output_path(args.r_script, args.force, "--r-script"); !c.ok()) return ctx.fail(c.error());
   }
   auto db = study::store::open_study(args.db);
   if (!db.ok()) return ctx.fail(db.error());
-  auto provenance = study::store::read_provenance(*db);  // as the sidecar has it: before the export's audit row
+  auto provenance = study::store::read_provenance(*db);  // as the provenance file has it: before the export's audit row
   if (!provenance.ok()) return ctx.fail(provenance.error());
-  auto bytes = study::export_study(*db, *format, args.out, common::system_utc_now(), "cli", args.force);
+  auto bytes = study::export_study(*db, *format, target);
   if (!bytes.ok()) return ctx.fail(bytes.error());
-  ctx.out << "wrote " << args.out << " (" << study::to_string(*format) << ", " << bytes->size() << " bytes) and " << args.out
-          << ".provenance.json\n";
+  ctx.out << "wrote " << args.out << " (" << study::to_string(*format) << ", " << bytes->size() << " bytes) and its provenance "
+          << args.provenance << "\n";
   study::store::write_provenance_lines(ctx.out, *provenance, "  ");
 #ifdef HERITAGE_HAVE_ANALYSIS
   if (!args.r_script.empty()) {
@@ -408,12 +420,11 @@ int run_export(const ExportArgs& args, Context& ctx) {
     spec.within = {data->within_factor};
     spec.filter_column = "analysable";
     spec.filter_value = "1";
-    std::ofstream f(script, std::ios::binary | std::ios::trunc);
+    std::ostringstream f;
     f << "# Provenance of the data this script analyses (heritage study export):\n";
     study::store::write_provenance_lines(f, *provenance, "# ");
     analysis::write_r_script(f, spec);
-    f.close();
-    if (!f) return ctx.fail(common::failure(args.r_script, "", "cannot write the R script"));
+    if (auto w = common::write_output_file(script, f.str(), args.force, "--r-script"); !w.ok()) return ctx.fail(w.error());
     ctx.out << "wrote " << args.r_script << " (R cross-check of the " << spec.dv << " ANOVA)\n";
   }
 #endif
@@ -476,7 +487,7 @@ void add_study_commands(CLI::App& app, Context& ctx) {
   verify->add_option("--expect-head", verify_args->expect_head,
                      "A chain head noted earlier (`study status`); fails when the chain does not pass through it");
   verify->add_option("--export", verify_args->export_file,
-                     "An export (or its .provenance.json); fails unless this database's audit log recorded exactly its bytes");
+                     "An export (or its provenance file); fails unless this database's audit log recorded exactly its bytes");
   verify->callback([verify_args, &ctx] { run_verify(*verify_args, ctx); });
 
   auto export_args = std::make_shared<ExportArgs>();
@@ -484,6 +495,9 @@ void add_study_commands(CLI::App& app, Context& ctx) {
   exp->add_option("--db", export_args->db, "Study database")->required();
   exp->add_option("--format", export_args->format, "csv | csv-wide | json | sav | telemetry-csv")->required();
   exp->add_option("--out", export_args->out, "Output file (written atomically; an existing file needs --force)")->required();
+  exp->add_option("--provenance", export_args->provenance,
+                  "File for the export's provenance (JSON: build, protocol and plan hashes, seed, chain head, devices; "
+                  "required, so that every file written is one you named)");
   exp->add_option("--r-script", export_args->r_script,
                   "also write an R (afex/car) script reproducing the tct_s ANOVA from the CSV (--format csv)");
   exp->add_flag("--force", export_args->force, "replace existing output files");

@@ -410,7 +410,8 @@ void write_measure_model(std::ostream& os, const MeasureModelFit& fit, Format fo
 std::string models_r_script(const std::vector<MeasureModelFit>& fits, const std::string& csv) {
   std::ostringstream os;
   os << "# The models of heritage analyze --models, in R (lme4, lmerTest, ordinal), on the\n"
-     << "# long CSV of the study (heritage study export --db DB --format csv --out " << csv << ").\n"
+     << "# long CSV of the study (heritage study export --db DB --format csv --out " << csv
+     << " --provenance P.json).\n"
      << "# Usage: Rscript THIS_FILE [CSV]\n"
      << "args <- commandArgs(trailingOnly = TRUE)\n"
      << "study <- read.csv(if (length(args) > 0) args[1] else " << r_string_literal(csv) << ")\n"

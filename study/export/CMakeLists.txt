@@ -1,3 +1,3 @@
-heritage_study_module(export SOURCES export.cpp sav.cpp telemetry_export.cpp trial_trace.cpp
+heritage_study_module(export SOURCES export.cpp export_target.cpp sav.cpp telemetry_export.cpp trial_trace.cpp
   PUBLIC heritage_study_enrollment heritage_study_logger heritage_study_session heritage_study_store
   PRIVATE heritage_study_questionnaire heritage_readstat nlohmann_json::nlohmann_json)

@@ -14,7 +14,6 @@
 #include "study/store/effective_values.hpp"
 #include "study/store/participants.hpp"
 #include "study/store/protocol_snapshot.hpp"
-#include "study/store/provenance.hpp"
 #include "study/store/questionnaires.hpp"
 #include "study/store/sessions.hpp"
 #include "study/store/study_record.hpp"
@@ -490,8 +489,8 @@ std::string to_json(const ExportData& d) {
   return j.dump(2) + "\n";
 }
 
-common::Result<std::string> export_study(Database& db, ExportFormat format, const std::filesystem::path& out,
-                                         const std::string& at_utc, const std::string& actor, bool replace) {
+common::Result<std::string> export_study(Database& db, ExportFormat format, const ExportTarget& target) {
+  HERITAGE_TRY(check_export_target(target));
   auto data = load_export_data(db);
   HERITAGE_TRY(data);
   std::string bytes;
@@ -514,51 +513,12 @@ common::Result<std::string> export_study(Database& db, ExportFormat format, cons
       break;
     }
   }
-  const std::string file = out.string();
-  std::error_code ec;
-  HERITAGE_TRY(common::check_output_path(out, replace, "--out"));
-  // The provenance goes beside the export (OUT.provenance.json), so the
-  // export's own bytes stay a function of the data alone.
-  auto provenance = store::read_provenance(db);
-  HERITAGE_TRY(provenance);
+  HERITAGE_TRY(common::write_temporary(common::temporary_sibling(target.out), bytes, target.out));
   const std::string digest = store::sha256_hex(bytes);
-  Json sidecar = {{"format", "heritage.provenance.v1"},
-                  {"export", {{"file", out.filename().string()}, {"format", to_string(format)}, {"sha256", digest}, {"bytes", bytes.size()}}},
-                  {"provenance", store::provenance_json(*provenance)}};
-  const std::string sidecar_bytes = sidecar.dump(2) + "\n";
-  const auto sidecar_out = std::filesystem::path(file + ".provenance.json");
-  const auto tmp = common::temporary_sibling(out), sidecar_tmp = common::temporary_sibling(sidecar_out);
-  auto discard = [&] {
-    std::filesystem::remove(tmp, ec);
-    std::filesystem::remove(sidecar_tmp, ec);
-  };
-  using Pending = std::pair<std::filesystem::path, const std::string*>;
-  for (const auto& [path, content] : {Pending{tmp, &bytes}, Pending{sidecar_tmp, &sidecar_bytes}})
-    if (auto w = common::write_temporary(path, *content, out); !w.ok()) {
-      discard();
-      return w.error();
-    }
-  // Audit first: if the audit row cannot be written, no file appears.
-  Json details = {{"format", to_string(format)}, {"file", file}, {"sha256", digest},
+  Json details = {{"format", to_string(format)}, {"file", target.out.string()}, {"sha256", digest},
                   {"bytes", bytes.size()}, {"rows", rows}, {"participants", data->participants.size()},
-                  {"corrected_cells", data->corrected_cells}, {"provenance_sha256", store::sha256_hex(sidecar_bytes)},
-                  {"chain_head", store::describe_head(provenance->chain_head)}};
-  auto tx = store::Transaction::begin(db);
-  if (!tx.ok()) {
-    discard();
-    return tx.error();
-  }
-  if (auto a = store::append_audit(db, {at_utc, actor, "export", out.filename().string(), details.dump()}); !a.ok()) {
-    discard();
-    return a.error();
-  }
-  std::filesystem::rename(tmp, out, ec);
-  if (!ec) std::filesystem::rename(sidecar_tmp, sidecar_out, ec);
-  if (ec) {
-    discard();
-    return failure(file, "", "cannot move the export into place: " + ec.message());
-  }
-  HERITAGE_TRY(tx->commit());
+                  {"corrected_cells", data->corrected_cells}};
+  HERITAGE_TRY(commit_export(db, target, to_string(format), digest, bytes.size(), std::move(details)));
   return bytes;
 }
 

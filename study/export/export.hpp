@@ -5,10 +5,9 @@
 // allocations appear (the sealed rest of the sequence never leaves the
 // database); practice trials and interrupted attempts are left out, so a
 // study resumed after a crash exports the same bytes as one that never
-// crashed. Writing a file appends an audit row with its SHA-256, and writes
-// the file's provenance beside it as OUT.provenance.json (store/provenance.hpp:
-// build, protocol and plan hashes, seed, chain head, session environments;
-// its SHA-256 is in the audit row too). `study verify --export` checks either.
+// crashed. An export is two files the user names, the data and its
+// provenance (export_target.hpp), and an audit row with both SHA-256s;
+// `study verify --export` checks either file.
 //
 // Corrections (study/session/correction.hpp): every export shows a cell's
 // latest corrected value, and says so. The CSV and SAV tables end with a
@@ -29,6 +28,7 @@
 
 #include "common/result.hpp"
 #include "study/enrollment/allocation.hpp"
+#include "study/export/export_target.hpp"
 #include "study/session/correction.hpp"
 #include "study/store/database.hpp"
 
@@ -115,10 +115,9 @@ std::string to_csv(const ExportTable& table);
 std::string to_json(const ExportData& data);
 common::Result<std::string> to_sav(const ExportTable& table, const std::string& file_label);
 
-// Renders `format` and writes it to `out` atomically (temporary file, then
-// rename), then appends the audit row. Returns the bytes written. An
-// existing `out` is bad input (nothing written) unless `replace` (--force).
-common::Result<std::string> export_study(store::Database& db, ExportFormat format, const std::filesystem::path& out,
-                                         const std::string& at_utc, const std::string& actor, bool replace = false);
+// Renders `format`, then writes it and its provenance (export_target.hpp)
+// with the audit row. Returns the data bytes written. A missing or existing
+// file (without target.replace_existing) is bad input, and nothing is written.
+common::Result<std::string> export_study(store::Database& db, ExportFormat format, const ExportTarget& target);
 
 }  // namespace heritage::study

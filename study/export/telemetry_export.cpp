@@ -8,7 +8,6 @@
 
 #include "common/output_file.hpp"
 #include "study/logger/telemetry.hpp"
-#include "study/store/audit.hpp"
 #include "study/store/recordings.hpp"
 #include "study/store/sha256_stream.hpp"
 
@@ -57,10 +56,10 @@ struct Sink {
 
 }  // namespace
 
-common::Result<TelemetryExportSummary> export_telemetry_csv(store::Database& db, const TelemetryExportOptions& o) {
+common::Result<TelemetryExportSummary> export_telemetry_csv(store::Database& db, const ExportTarget& o) {
   const std::string file = o.out.string();
   std::error_code ec;
-  HERITAGE_TRY(common::check_output_path(o.out, o.replace_existing, "--out"));
+  HERITAGE_TRY(check_export_target(o));
   auto trials = store::telemetry_trials(db);
   HERITAGE_TRY(trials);
   auto stored = store::stored_telemetry_samples(db);
@@ -128,16 +127,9 @@ common::Result<TelemetryExportSummary> export_telemetry_csv(store::Database& db,
   summary.bytes = sink.bytes;
   summary.sha256 = sink.digest.hex_final();
 
-  // Audit first: if the audit row cannot be written, no file appears.
-  const nlohmann::ordered_json details = {{"format", "telemetry-csv"}, {"file", file}, {"sha256", summary.sha256},
-                                          {"bytes", summary.bytes}, {"rows", summary.rows}, {"trials", summary.trials}};
-  auto tx = store::Transaction::begin(db);
-  if (!tx.ok()) return fail(tx.error());
-  if (auto a = store::append_audit(db, {o.at_utc, o.actor, "export", o.out.filename().string(), details.dump()}); !a.ok())
-    return fail(a.error());
-  std::filesystem::rename(tmp, o.out, ec);
-  if (ec) return fail(failure(file, "", "cannot move the export into place: " + ec.message()));
-  HERITAGE_TRY(tx->commit());
+  nlohmann::ordered_json details = {{"format", "telemetry-csv"}, {"file", file}, {"sha256", summary.sha256},
+                                    {"bytes", summary.bytes}, {"rows", summary.rows}, {"trials", summary.trials}};
+  HERITAGE_TRY(commit_export(db, o, "telemetry-csv", summary.sha256, summary.bytes, std::move(details)));
   return summary;
 }
 

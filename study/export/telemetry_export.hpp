@@ -8,8 +8,8 @@
 // (empty for samples of v1 chunks, which did not store it),
 // force_sent_{x,y,z}_N, buttons, chunk_dropped_samples (lost before this
 // sample's chunk), trial_dropped_samples (lost in the whole trial).
-// Streamed to a temporary file and renamed into place after its audit row
-// (with the file's SHA-256) is written, as the other exports are.
+// Streamed to a temporary file, then committed with its provenance file and
+// audit row as every export is (export_target.hpp).
 #pragma once
 
 #include <cstdint>
@@ -17,6 +17,7 @@
 #include <string>
 
 #include "common/result.hpp"
+#include "study/export/export_target.hpp"
 #include "study/store/database.hpp"
 
 namespace heritage::study {
@@ -28,13 +29,6 @@ struct TelemetryExportSummary {
   std::string sha256;
 };
 
-struct TelemetryExportOptions {
-  std::filesystem::path out;
-  std::string at_utc;
-  std::string actor;
-  bool replace_existing = false;  // an existing `out` is bad input unless set
-};
-
-common::Result<TelemetryExportSummary> export_telemetry_csv(store::Database& db, const TelemetryExportOptions& options);
+common::Result<TelemetryExportSummary> export_telemetry_csv(store::Database& db, const ExportTarget& target);
 
 }  // namespace heritage::study

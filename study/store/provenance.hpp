@@ -50,7 +50,7 @@ void write_provenance_lines(std::ostream& out, const Provenance& p, std::string_
 struct ExportCheck {
   std::string sha256;                 // of the file as it is now
   std::optional<std::int64_t> audit_seq;  // the export's audit row; empty when no row names this hash
-  bool is_sidecar = false;            // the file is OUT.provenance.json
+  bool is_sidecar = false;            // the file is an export's provenance file
   std::string details_json;           // that audit row's details
 };
 Result<ExportCheck> check_export_file(Database& db, const std::filesystem::path& file);

@@ -154,7 +154,7 @@ TEST_F(SessionPracticeE2E, PracticeTakenForOneTaskAndDeclinedForTheOther) {
   // The export has the two counted trials of this participant, not the practice.
   const auto csv = scratch() / "long.csv";
   const auto exported = run_command(heritage_bin().string() + " study export --format csv --db " + db_.string() +
-                                    " --out " + csv.string() + " 2>&1");
+                                    " --out " + csv.string() + " --provenance " + csv.string() + ".provenance.json 2>&1");
   ASSERT_EQ(exported.exit_code, 0) << exported.output;
   std::ifstream in(csv);
   std::stringstream text;

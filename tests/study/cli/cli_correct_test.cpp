@@ -64,7 +64,7 @@ TEST_F(CliCorrectTest, ACorrectionIsAppendedExportedFlaggedAndVerified) {
   EXPECT_EQ(scalar("SELECT count(*) FROM audit_log WHERE action = 'correction'"), scalar("SELECT count(*) FROM correction"));
 
   const auto out = scratch() / "out.csv";
-  auto e = run("study export --db " + db_ + " --format csv --out " + out.string());
+  auto e = run("study export --db " + db_ + " --format csv --out " + out.string() + " --provenance " + out.string() + ".p.json");
   ASSERT_EQ(e.exit_code, 0) << e.output;
   const std::string csv = slurp(out);
   EXPECT_NE(csv.substr(0, csv.find('\n')).find(",corrected"), std::string::npos);
@@ -72,7 +72,7 @@ TEST_F(CliCorrectTest, ACorrectionIsAppendedExportedFlaggedAndVerified) {
   EXPECT_NE(csv.find(",tct_s\n"), std::string::npos) << csv;
   EXPECT_NE(csv.find(",tlx_mental;tlx_effort;tlx_raw;tlx_weighted;tlx_raw_0_10;tlx_weighted_0_10\n"), std::string::npos) << csv;
   const auto json = scratch() / "out.json";
-  ASSERT_EQ(run("study export --db " + db_ + " --format json --out " + json.string()).exit_code, 0);
+  ASSERT_EQ(run("study export --db " + db_ + " --format json --out " + json.string() + " --provenance " + json.string() + ".p.json").exit_code, 0);
   EXPECT_NE(slurp(json).find("stopwatch misread, see the video"), std::string::npos);
 
   auto v = run("study verify --db " + db_);

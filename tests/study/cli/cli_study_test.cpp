@@ -69,14 +69,21 @@ TEST_F(CliStudyTest, EnrollStatusWithdrawVerifyExport) {
   EXPECT_NE(v.output.find("audit chain: ok"), std::string::npos);
   for (const char* f : {"csv", "sav"}) {  // the other formats: export_test.cpp
     const auto out = scratch() / (std::string("out.") + f);
-    auto e = run("study export --db " + db_ + " --format " + f + " --out " + out.string());
+    auto e = run("study export --db " + db_ + " --format " + f + " --out " + out.string() + " --provenance " + out.string() + ".provenance.json");
     EXPECT_EQ(e.exit_code, 0) << e.output;
     EXPECT_TRUE(std::filesystem::exists(out)) << f;
   }
   EXPECT_FALSE(std::filesystem::exists(scratch() / "analysis.R"));  // written only with --r-script
-  auto bad = run("study export --db " + db_ + " --format xlsx --out " + (scratch() / "x").string());
+  auto bad = run("study export --db " + db_ + " --format xlsx --out " + (scratch() / "x").string() + " --provenance " +
+                 (scratch() / "p.json").string());
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.output.find("--format"), std::string::npos);
+  // Without --provenance: one line naming the flag, exit 2, nothing written.
+  const auto unnamed = scratch() / "unnamed.csv";
+  auto no_provenance = run("study export --db " + db_ + " --format csv --out " + unnamed.string());
+  EXPECT_EQ(no_provenance.exit_code, 2) << no_provenance.output;
+  EXPECT_NE(no_provenance.output.find("--provenance"), std::string::npos) << no_provenance.output;
+  EXPECT_FALSE(std::filesystem::exists(unnamed));
 }
 
 TEST_F(CliStudyTest, BadEnrollmentInputExits2AndEnrollsNobody) {

@@ -140,7 +140,8 @@ TEST_F(PlotTrialTest, BadInputExitsTwoAndWritesNothing) {
 
 TEST_F(PlotTrialTest, TelemetryCsvExportHasOneRowPerStoredSample) {
   const auto out = scratch() / "telemetry.csv";
-  const auto r = heritage("study export --db " + db_.string() + " --format telemetry-csv --out " + out.string());
+  const auto r = heritage("study export --db " + db_.string() + " --format telemetry-csv --out " + out.string() +
+                         " --provenance " + out.string() + ".provenance.json");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   auto db = store::open_study(db_, true);
   ASSERT_TRUE(db.ok());

@@ -247,32 +247,43 @@ TEST_F(SimulatedStudyTest, ReplicationTableNamesEachClaimsSource) {
 
 TEST_F(SimulatedStudyTest, ExportWritesOnlyWhatItIsNamed) {
   const auto out = scratch() / "study.csv";
-  auto e = testing::run_command(heritage("study export --db " + db().string() + " --format csv --out " + out.string()));
+  const std::string export_csv = "study export --db " + db().string() + " --format csv --out " + out.string();
+  const std::string provenance = " --provenance " + (scratch() / "prov.json").string();
+  auto files = [&] {
+    std::set<std::string> names;
+    for (const auto& f : std::filesystem::directory_iterator(scratch()))
+      if (f.is_regular_file()) names.insert(f.path().filename().string());
+    return names;
+  };
+  // The provenance has a file of its own, which the user names too.
+  auto unnamed = testing::run_command(heritage(export_csv));
+  EXPECT_EQ(unnamed.exit_code, 2) << unnamed.output;
+  EXPECT_NE(unnamed.output.find("--provenance"), std::string::npos) << unnamed.output;
+  EXPECT_TRUE(files().empty()) << "nothing written on bad input";
+  auto e = testing::run_command(heritage(export_csv + provenance));
   ASSERT_EQ(e.exit_code, 0) << e.output;
-  // The CSV and its provenance sidecar (issue 17: an export carries its
-  // provenance beside it, so the export's bytes stay a function of the data).
-  std::set<std::string> files;
-  for (const auto& f : std::filesystem::directory_iterator(scratch()))
-    if (f.is_regular_file()) files.insert(f.path().filename().string());
-  EXPECT_EQ(files, (std::set<std::string>{"study.csv", "study.csv.provenance.json"})) << "only the CSV and its provenance";
-  auto again = testing::run_command(heritage("study export --db " + db().string() + " --format csv --out " + out.string()));
+  EXPECT_EQ(files(), (std::set<std::string>{"study.csv", "prov.json"})) << "only the two named files";
+  auto again = testing::run_command(heritage(export_csv + provenance));
   EXPECT_EQ(again.exit_code, 2) << again.output;
   EXPECT_NE(again.output.find("--force"), std::string::npos);
   const auto script = scratch() / "check.R";
-  auto with_r = testing::run_command(heritage("study export --db " + db().string() + " --format csv --out " + out.string() +
-                                              " --force --r-script " + script.string()));
+  auto with_r = testing::run_command(heritage(export_csv + provenance + " --force --r-script " + script.string()));
   ASSERT_EQ(with_r.exit_code, 0) << with_r.output;
+  EXPECT_EQ(files(), (std::set<std::string>{"study.csv", "prov.json", "check.R"}));
   std::ifstream in(script);
   const std::string r_text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(r_text.find("study.csv"), std::string::npos);
-  auto r_again = testing::run_command(heritage("study export --db " + db().string() + " --format csv --out " +
-                                               (scratch() / "other.csv").string() + " --r-script " + script.string()));
+  const std::string other = "study export --db " + db().string() + " --format csv --out " + (scratch() / "other.csv").string() +
+                            " --provenance " + (scratch() / "other.json").string();
+  auto r_again = testing::run_command(heritage(other + " --r-script " + script.string()));
   EXPECT_EQ(r_again.exit_code, 2) << r_again.output;
-  EXPECT_FALSE(std::filesystem::exists(scratch() / "other.csv")) << "nothing written on bad input";
-  auto sav_r = testing::run_command(heritage("study export --db " + db().string() + " --format json --out " +
-                                             (scratch() / "x.json").string() + " --r-script " + (scratch() / "y.R").string()));
-  EXPECT_EQ(sav_r.exit_code, 2);
-  EXPECT_FALSE(std::filesystem::exists(scratch() / "x.json"));
+  auto r_same = testing::run_command(heritage(other + " --r-script " + (scratch() / "other.csv").string()));
+  EXPECT_EQ(r_same.exit_code, 2) << r_same.output;
+  auto json_r = testing::run_command(heritage("study export --db " + db().string() + " --format json --out " +
+                                              (scratch() / "x.json").string() + provenance + "2 --r-script " +
+                                              (scratch() / "y.R").string()));
+  EXPECT_EQ(json_r.exit_code, 2);
+  EXPECT_EQ(files(), (std::set<std::string>{"study.csv", "prov.json", "check.R"})) << "nothing written on bad input";
 }
 
 }  // namespace

@@ -270,7 +270,7 @@ TEST_F(StudyModelsTest, AgreesWithROnTheExportedCsv) {
   const auto script = scratch() / "models.R";
   const auto db = testing::copy_simulated_study(db_, scratch() / "db");  // an export writes its audit row
   auto r = testing::run_command(testing::heritage_bin().string() + " study export --db " + db.string() +
-                                " --format csv --out " + csv.string());
+                                " --format csv --out " + csv.string() + " --provenance " + csv.string() + ".provenance.json");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   r = testing::run_command(testing::heritage_bin().string() + " analyze --db " + db_.string() +
                            " --models --format json --r-script " + script.string() + " > " +

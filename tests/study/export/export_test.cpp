@@ -3,7 +3,12 @@
 // per participant; JSON the whole record; SAV carries variable and value
 // labels; practice and interrupted attempts are left out; the sealed part
 // of the allocation never appears; each export is audited.
+#include <filesystem>
+#include <fstream>
+#include <set>
 #include <sstream>
+
+#include <nlohmann/json.hpp>
 
 #include "study/export/export.hpp"
 #include "study/store/audit.hpp"
@@ -112,7 +117,7 @@ TEST_F(ExportTest, SavHasVariableAndValueLabels) {
 
 TEST_F(ExportTest, WritingAnExportIsAtomicAndAudited) {
   const auto out = scratch() / "out.csv";
-  auto bytes = export_study(*db_, ExportFormat::csv, out, common::virtual_utc(100), "test");
+  auto bytes = export_study(*db_, ExportFormat::csv, {out, scratch() / "out.provenance.json", common::virtual_utc(100), "test"});
   ASSERT_TRUE(bytes.ok()) << bytes.error().message();
   std::ifstream in(out, std::ios::binary);
   std::stringstream ss;
@@ -125,12 +130,56 @@ TEST_F(ExportTest, WritingAnExportIsAtomicAndAudited) {
   EXPECT_EQ(details["sha256"], store::sha256_hex(*bytes));
   EXPECT_EQ(details["format"], "csv");
   for (auto f : {ExportFormat::csv_wide, ExportFormat::json, ExportFormat::sav})
-    EXPECT_TRUE(export_study(*db_, f, scratch() / ("out." + std::string(to_string(f))), common::virtual_utc(101), "test").ok());
-  EXPECT_FALSE(export_study(*db_, ExportFormat::csv, scratch() / "missing" / "x.csv", common::virtual_utc(102), "test").ok());
+    EXPECT_TRUE(export_study(*db_, f, {scratch() / ("out." + std::string(to_string(f))), scratch() / ("out." + std::string(to_string(f)) + ".provenance.json"), common::virtual_utc(101), "test"}).ok());
+  EXPECT_FALSE(export_study(*db_, ExportFormat::csv, {scratch() / "missing" / "x.csv", scratch() / "x.provenance.json", common::virtual_utc(102), "test"}).ok());
   EXPECT_FALSE(parse_export_format("xlsx").ok());
   auto v = store::verify_audit(*db_);
   ASSERT_TRUE(v.ok());
   EXPECT_TRUE(v->ok());
+}
+
+// Issue 15 item 5: an export writes exactly the two files it is given, and a
+// bad target (no provenance file, the same file twice, an existing file)
+// writes nothing at all.
+TEST_F(ExportTest, WritesOnlyTheTwoNamedFilesAndNothingOnBadTarget) {
+  const auto dir = scratch() / "only";
+  std::filesystem::create_directories(dir);
+  auto files = [&] {
+    std::set<std::string> names;
+    for (const auto& e : std::filesystem::directory_iterator(dir)) names.insert(e.path().filename().string());
+    return names;
+  };
+  auto audit_rows = [&] {
+    auto q = db_->prepare("SELECT count(*) FROM audit_log WHERE action = 'export'");
+    return q.ok() && *q->step() ? q->column_int(0) : -1;
+  };
+  auto no_provenance = export_study(*db_, ExportFormat::csv, {dir / "a.csv", {}, common::virtual_utc(1), "test"});
+  ASSERT_FALSE(no_provenance.ok());
+  EXPECT_EQ(no_provenance.error().exit_code(), 2);
+  EXPECT_EQ(no_provenance.error().file, "--provenance");
+  auto same = export_study(*db_, ExportFormat::csv, {dir / "a.csv", dir / "." / "a.csv", common::virtual_utc(1), "test"});
+  ASSERT_FALSE(same.ok());
+  EXPECT_EQ(same.error().exit_code(), 2);
+  EXPECT_TRUE(files().empty());
+  EXPECT_EQ(audit_rows(), 0);
+
+  ASSERT_TRUE(export_study(*db_, ExportFormat::json, {dir / "a.json", dir / "p.json", common::virtual_utc(2), "test"}).ok());
+  EXPECT_EQ(files(), (std::set<std::string>{"a.json", "p.json"}));
+  std::ifstream in(dir / "p.json");
+  const auto provenance = nlohmann::json::parse(in);
+  EXPECT_EQ(provenance["export"]["file"], "a.json");
+  EXPECT_TRUE(provenance["provenance"].contains("chain_head"));
+
+  // An existing provenance file is not replaced, and the new data file is not written either.
+  const auto before = files();
+  auto clash = export_study(*db_, ExportFormat::csv, {dir / "b.csv", dir / "p.json", common::virtual_utc(3), "test"});
+  ASSERT_FALSE(clash.ok());
+  EXPECT_EQ(clash.error().exit_code(), 2);
+  EXPECT_EQ(files(), before);
+  EXPECT_EQ(audit_rows(), 1);
+  // With replace_existing both are rewritten.
+  EXPECT_TRUE(export_study(*db_, ExportFormat::csv, {dir / "b.csv", dir / "p.json", common::virtual_utc(4), "test", true}).ok());
+  EXPECT_EQ(files(), (std::set<std::string>{"a.json", "b.csv", "p.json"}));
 }
 
 }  // namespace

@@ -62,7 +62,7 @@ TEST_F(TelemetryExportTest, OneRowPerStoredSampleWithV1ChunksReadable) {
   const std::int64_t stored = scalar("SELECT sum(sample_count) FROM telemetry_chunk");
   EXPECT_GT(stored, 1000);
   const auto out = scratch() / "telemetry.csv";
-  auto summary = export_telemetry_csv(*db_, {out, "2026-01-01T00:00:00Z", "test"});
+  auto summary = export_telemetry_csv(*db_, {out, scratch() / "telemetry.provenance.json", "2026-01-01T00:00:00Z", "test"});
   ASSERT_TRUE(summary.ok()) << summary.error().message();
   EXPECT_EQ(summary->rows, stored);
   EXPECT_EQ(summary->trials, 4);
@@ -101,7 +101,7 @@ TEST_F(TelemetryExportTest, OneRowPerStoredSampleWithV1ChunksReadable) {
   EXPECT_EQ(scalar("SELECT count(*) FROM audit_log WHERE action = 'export' AND details_json LIKE '%telemetry-csv%'"), 1);
 
   // An existing file is bad input and stays as it was.
-  auto again = export_telemetry_csv(*db_, {out, "2026-01-01T00:00:01Z", "test"});
+  auto again = export_telemetry_csv(*db_, {out, scratch() / "again.provenance.json", "2026-01-01T00:00:01Z", "test"});
   ASSERT_FALSE(again.ok());
   EXPECT_EQ(again.error().exit_code(), 2);
   EXPECT_EQ(std::filesystem::file_size(out), text.size());

@@ -138,7 +138,7 @@ TEST_F(CorrectionTest, AMetricCorrectionAppendsChainsAndShowsInEveryExport) {
   EXPECT_EQ(history[1]["new_value"], "51");
   EXPECT_TRUE(j["participants"][1]["corrections"].empty());
   // The export's audit row counts the corrected cells.
-  ASSERT_TRUE(export_study(*db_, ExportFormat::csv, scratch() / "out.csv", common::virtual_utc(2e6), "test").ok());
+  ASSERT_TRUE(export_study(*db_, ExportFormat::csv, {scratch() / "out.csv", scratch() / "out.provenance.json", common::virtual_utc(2e6), "test"}).ok());
   auto q = db_->prepare("SELECT details_json FROM audit_log WHERE action = 'export'");
   ASSERT_TRUE(q.ok() && *q->step());
   EXPECT_EQ(nlohmann::json::parse(q->column_text(0))["corrected_cells"], 1);

@@ -260,11 +260,12 @@ TEST_F(RowChainTest, TruncationIsCaughtWithTheNotedHead) {
 TEST_F(RowChainTest, AnExportEditedByOneByteIsCaught) {
   build();
   const auto out = scratch() / "out.csv";
-  auto e = run("study export --db " + db_path_.string() + " --format csv --out " + out.string());
+  const auto sidecar = scratch() / "out.csv.provenance.json";
+  auto e = run("study export --db " + db_path_.string() + " --format csv --out " + out.string() + " --provenance " +
+               sidecar.string());
   ASSERT_EQ(e.exit_code, 0) << e.output;
   EXPECT_TRUE(has_head_after(e.output, "chain head ")) << e.output;
   EXPECT_NE(e.output.find("seed "), std::string::npos) << e.output;
-  const auto sidecar = scratch() / "out.csv.provenance.json";
   ASSERT_TRUE(std::filesystem::exists(sidecar));
   {
     std::ifstream in(sidecar);
@@ -352,7 +353,7 @@ TEST_F(RowChainTest, EveryCommandThatOpensAStudyRefusesACorruptedFileInOneLine) 
       "study enroll" + d + " --gender F --age 30",
       "study withdraw" + d + " --participant " + code_ + " --reason x",
       "study correct" + d + " --table participant --row " + code_ + " --column age_years --value 40 --reason x",
-      "study export" + d + " --format csv --out " + (scratch() / "c.csv").string(),
+      "study export" + d + " --format csv --out " + (scratch() / "c.csv").string() + " --provenance " + (scratch() / "c.json").string(),
       "analyze" + d,
       "session run" + d + " --participant " + code_,
   };
