@@ -14,6 +14,7 @@
 #include "study/dataset/study_analysis.hpp"
 #include "study/dataset/study_dataset.hpp"
 #include "study/participants/simulate.hpp"
+#include "study/store/study_store.hpp"
 
 namespace {
 
@@ -73,5 +74,30 @@ void BM_LoadAndAnalyse(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_LoadAndAnalyse)->Unit(benchmark::kMillisecond);
+
+// Issue 15's goal: the database already open (store::open_study and its
+// integrity check, outside the loop); each iteration reads every measure's
+// rows from it and analyses them.
+void BM_QueryAndAnalyseOpenDatabase(benchmark::State& state) {
+  const auto cl = claims();
+  auto db = study::store::open_study(simulated_db(), /*read_only=*/true);
+  CHECK(db.ok());
+  for (auto _ : state) {
+    auto data = study::load_study_data(*db, simulated_db().string());
+    CHECK(data.ok());
+    analyse_all(*data, cl, state);
+  }
+}
+BENCHMARK(BM_QueryAndAnalyseOpenDatabase)->Unit(benchmark::kMillisecond);
+
+// Opening alone: store::open_study's integrity check of the whole file
+// (issue 17 item 6), which `analyze` runs before it reads anything.
+void BM_OpenStudyDatabase(benchmark::State& state) {
+  for (auto _ : state) {
+    auto db = study::store::open_study(simulated_db(), /*read_only=*/true);
+    CHECK(db.ok());
+  }
+}
+BENCHMARK(BM_OpenStudyDatabase)->Unit(benchmark::kMillisecond);
 
 }  // namespace

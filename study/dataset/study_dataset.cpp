@@ -90,20 +90,24 @@ common::Result<StudyData> load_study_data(const std::filesystem::path& path, con
   if (!std::filesystem::exists(path, ec)) return common::failure(file, "", "no such database");
   auto db = store::open_study(path, /*read_only=*/true);
   HERITAGE_TRY(db);
+  return load_study_data(*db, file, exclusions);
+}
+
+common::Result<StudyData> load_study_data(store::Database& db, const std::string& file, const DataExclusions& exclusions) {
   StudyData out;
   out.db_file = file;
-  auto design = design_of(*db);
+  auto design = design_of(db);
   HERITAGE_TRY(design);
   out.design = std::move(*design);
-  auto effective = store::EffectiveValues::load(*db);
+  auto effective = store::EffectiveValues::load(db);
   HERITAGE_TRY(effective);
   // One row per completed counted trial and metric, ordered by participant,
   // within level and metric, so each group's replicates are adjacent.
-  auto rows = store::counted_trial_metrics(*db);
+  auto rows = store::counted_trial_metrics(db);
   HERITAGE_TRY(rows);
   std::map<std::string, std::optional<std::string>> sub_arms;
   if (!out.design.overrides.empty()) {
-    auto enrolled = store::enrolled_participants(*db);
+    auto enrolled = store::enrolled_participants(db);
     HERITAGE_TRY(enrolled);
     for (const auto& p : *enrolled) sub_arms[p.participant.code] = p.allocation.sub_arm;
   }
@@ -149,7 +153,7 @@ common::Result<StudyData> load_study_data(const std::filesystem::path& path, con
     out.trials.push_back(std::move(trial));
   }
   close_group();
-  HERITAGE_TRY(add_questionnaire_rows(*db, *effective, out, metrics, exclusions.participants));
+  HERITAGE_TRY(add_questionnaire_rows(db, *effective, out, metrics, exclusions.participants));
   out.metrics.assign(metrics.begin(), metrics.end());
   return out;
 }

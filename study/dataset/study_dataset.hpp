@@ -25,6 +25,7 @@
 
 #include "analysis/dataset.hpp"
 #include "common/result.hpp"
+#include "study/store/database.hpp"
 
 namespace heritage::study {
 
@@ -78,6 +79,8 @@ struct DataExclusions {
 // Failure (exit 1) when the database cannot be opened or has no protocol;
 // an empty `rows` when no trial has been completed yet (the caller says so).
 common::Result<StudyData> load_study_data(const std::filesystem::path& db, const DataExclusions& exclusions = {});
+// The same from a database already opened (and checked) by store::open_study.
+common::Result<StudyData> load_study_data(store::Database& db, const std::string& file, const DataExclusions& exclusions = {});
 
 // The dataset of one metric: dv = metric, subject = participant, between and
 // within as the design declares. Bad input when the metric is not present.
