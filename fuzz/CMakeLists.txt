@@ -38,6 +38,4 @@ heritage_fuzz_target(scene scene_fuzz.cpp heritage_engine)
 heritage_fuzz_target(csv csv_fuzz.cpp heritage_analysis)
 heritage_fuzz_target(decimal decimal_fuzz.cpp heritage_analysis)
 heritage_fuzz_target(study_db study_db_fuzz.cpp heritage_study)
-# The formula parser (issue 17 item 5), once it exists, is one line here, e.g.
-#   heritage_fuzz_text_parser(formula analysis/formula.hpp heritage::analysis::parse_formula heritage_analysis)
-# plus a few seed formulas in corpus/formula/.
+heritage_fuzz_target(formula formula_fuzz.cpp heritage_models)

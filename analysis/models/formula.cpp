@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
+#include <limits>
 #include <memory>
 #include <set>
 
@@ -94,7 +96,18 @@ struct Node {
   Token token;                         // the name, number or operator
   std::unique_ptr<Node> left, right;   // binary: both; bar: effects (left), group (right); neg: left
   bool double_bar = false;
+  int depth = 1;                       // of the tree below, this node included
 };
+
+// Bounds that keep parsing and expansion linear in the input and their
+// recursion within the stack: a formula whose tree is deeper, whose
+// parentheses nest deeper, or that expands to more terms (a product of more
+// than nine variables does) is refused with a reason, not parsed.
+constexpr int kMaxDepth = 1024;
+constexpr int kMaxNesting = 64;
+constexpr std::size_t kMaxTerms = 512;
+
+int depth_of(const std::unique_ptr<Node>& n) { return n ? n->depth : 0; }
 using NodePtr = std::unique_ptr<Node>;
 
 class Parser {
@@ -111,6 +124,7 @@ class Parser {
       lhs->kind = Node::Kind::neg;
       lhs->token = op;
       lhs->left = std::move(*operand);
+      lhs->depth = 1 + depth_of(lhs->left);
     } else {
       auto first = product(allow_bar);
       if (!first) return first.error();
@@ -120,7 +134,9 @@ class Parser {
       Token op = next();
       auto rhs = product(allow_bar);
       if (!rhs) return rhs.error();
-      lhs = binary(op, std::move(lhs), std::move(*rhs));
+      auto joined = binary(op, std::move(lhs), std::move(*rhs));
+      if (!joined) return joined.error();
+      lhs = std::move(*joined);
     }
     return lhs;
   }
@@ -129,9 +145,12 @@ class Parser {
   Token next() { return t_[pos_ < t_.size() - 1 ? pos_++ : pos_]; }
 
  private:
-  static NodePtr binary(Token op, NodePtr l, NodePtr r) {
+  static common::Result<NodePtr> binary(Token op, NodePtr l, NodePtr r) {
     auto n = std::make_unique<Node>();
     n->kind = Node::Kind::binary;
+    n->depth = 1 + std::max(depth_of(l), depth_of(r));
+    if (n->depth > kMaxDepth)
+      return formula_error("more than " + std::to_string(kMaxDepth) + " operators in a chain at " + describe(op));
     n->token = std::move(op);
     n->left = std::move(l);
     n->right = std::move(r);
@@ -146,7 +165,9 @@ class Parser {
       Token op = next();
       auto rhs = interaction(allow_bar);
       if (!rhs) return rhs.error();
-      n = binary(op, std::move(n), std::move(*rhs));
+      auto joined = binary(op, std::move(n), std::move(*rhs));
+      if (!joined) return joined.error();
+      n = std::move(*joined);
     }
     return n;
   }
@@ -159,7 +180,9 @@ class Parser {
       Token op = next();
       auto rhs = power(allow_bar);
       if (!rhs) return rhs.error();
-      n = binary(op, std::move(n), std::move(*rhs));
+      auto joined = binary(op, std::move(n), std::move(*rhs));
+      if (!joined) return joined.error();
+      n = std::move(*joined);
     }
     return n;
   }
@@ -174,7 +197,9 @@ class Parser {
       auto rhs = std::make_unique<Node>();
       rhs->kind = Node::Kind::number;
       rhs->token = next();
-      n = binary(op, std::move(n), std::move(rhs));
+      auto joined = binary(op, std::move(n), std::move(rhs));
+      if (!joined) return joined.error();
+      n = std::move(*joined);
     }
     return n;
   }
@@ -194,6 +219,9 @@ class Parser {
     }
     if (t.kind == Tok::lparen) {
       const Token open = next();
+      if (++nesting_ > kMaxNesting)
+        return formula_error("parentheses nested more than " + std::to_string(kMaxNesting) + " deep at column " +
+                             std::to_string(open.column));
       auto inner = sum(false);
       if (!inner) return inner.error();
       NodePtr n = std::move(*inner);
@@ -210,12 +238,14 @@ class Parser {
         b->double_bar = bar.kind == Tok::dbar;
         b->left = std::move(n);
         b->right = std::move(*group);
+        b->depth = 1 + std::max(depth_of(b->left), depth_of(b->right));
         n = std::move(b);
       }
       if (peek().kind != Tok::rparen)
         return formula_error("expected ')' to close '(' at column " + std::to_string(open.column) + ", got " +
                              describe(peek()));
       next();
+      --nesting_;
       return n;
     }
     return formula_error("unexpected " + describe(t));
@@ -223,6 +253,7 @@ class Parser {
 
   std::vector<Token> t_;
   size_t pos_ = 0;
+  int nesting_ = 0;
 };
 
 // R's expansion of a bar-free expression into terms over variable ids.
@@ -268,30 +299,50 @@ class Expander {
     auto l = expand(*n.left);
     if (!l) return l.error();
     if (n.token.kind == Tok::caret) {
-      const int k = std::atoi(n.right->token.text.c_str());
+      // The power, saturated: a number too large for a long long is as good
+      // as one at least the number of variables, beyond which no new term
+      // appears, so the loop is bounded by that count.
+      const std::string& digits = n.right->token.text;
+      long long k = 0;
+      const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), k);
+      if (ec == std::errc::result_out_of_range) k = std::numeric_limits<long long>::max();
+      else if (ec != std::errc() || end != digits.data() + digits.size() || k < 1)
+        return formula_error("invalid power " + describe(n.right->token) + " (a whole number of at least 1)");
+      std::set<int> variables;
+      for (const auto& t : l->terms) variables.insert(t.begin(), t.end());
+      const long long rounds = std::min<long long>(k, static_cast<long long>(std::max<std::size_t>(variables.size(), 1)));
       Expansion acc = *l;
-      for (int i = 1; i < k; ++i) acc = add(acc, cross(acc, *l));
+      for (long long i = 1; i < rounds; ++i) {
+        acc = add(acc, cross(acc, *l));
+        if (acc.terms.size() > kMaxTerms) return bounded(std::move(acc), n.token);
+      }
       // Keep terms of degree <= k only (R's (a+b+c)^2).
-      std::erase_if(acc.terms, [&](const VarSet& v) { return static_cast<int>(v.size()) > k; });
+      std::erase_if(acc.terms, [&](const VarSet& v) { return static_cast<long long>(v.size()) > k; });
       return acc;
     }
     auto r = expand(*n.right);
     if (!r) return r.error();
     switch (n.token.kind) {
-      case Tok::plus: return add(*l, *r);
+      case Tok::plus: return bounded(add(*l, *r), n.token);
       case Tok::minus: return subtract(*l, *r, n.token);
-      case Tok::colon: return cross(*l, *r);
-      case Tok::star: return add(add(*l, *r), cross(*l, *r));
+      case Tok::colon: return bounded(cross(*l, *r), n.token);
+      case Tok::star: return bounded(add(add(*l, *r), cross(*l, *r)), n.token);
       case Tok::slash: {  // a/b = a + (all of a):b
         Expansion all_of_left;
         VarSet u;
         for (const auto& t : l->terms) u.insert(u.end(), t.begin(), t.end());
         all_of_left.terms.push_back(normalise(u));
-        return add(*l, cross(all_of_left, *r));
+        return bounded(add(*l, cross(all_of_left, *r)), n.token);
       }
       default:
         return formula_error("unexpected " + describe(n.token));
     }
+  }
+
+  static common::Result<Expansion> bounded(Expansion e, const Token& op) {
+    if (e.terms.size() > kMaxTerms)
+      return formula_error("the formula expands to more than " + std::to_string(kMaxTerms) + " terms at " + describe(op));
+    return e;
   }
 
   static VarSet normalise(VarSet v) {
@@ -318,6 +369,7 @@ class Expander {
         VarSet u = x;
         u.insert(u.end(), y.begin(), y.end());
         push_unique(e.terms, normalise(u));
+        if (e.terms.size() > kMaxTerms) return e;  // refused by bounded()
       }
     return e;
   }
@@ -397,16 +449,27 @@ common::Result<std::vector<std::vector<std::string>>> grouping(const Node& g) {
   return out;
 }
 
-}  // namespace
+// A name as R deparses it: backquoted unless the lexer above reads it as a
+// plain name (so every printed formula parses back to the same variables).
+std::string r_name(const std::string& name) {
+  auto plain_start = [](char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '.' || c == '_'; };
+  auto plain = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_'; };
+  if (!name.empty() && plain_start(name[0]) && std::all_of(name.begin(), name.end(), plain)) return name;
+  return "`" + name + "`";
+}
 
-std::string Term::label() const {
+std::string joined(const std::vector<std::string>& names) {
   std::string s;
-  for (const auto& v : variables) {
+  for (const auto& v : names) {
     if (!s.empty()) s += ':';
-    s += v;
+    s += r_name(v);
   }
   return s;
 }
+
+}  // namespace
+
+std::string Term::label() const { return joined(variables); }
 
 std::string TermList::text() const {
   std::string s = intercept ? "1" : "0";
@@ -414,14 +477,7 @@ std::string TermList::text() const {
   return s;
 }
 
-std::string RandomTerm::group_label() const {
-  std::string s;
-  for (const auto& g : group) {
-    if (!s.empty()) s += ':';
-    s += g;
-  }
-  return s;
-}
+std::string RandomTerm::group_label() const { return joined(group); }
 
 std::string RandomTerm::text() const {
   std::string lhs;
@@ -432,7 +488,7 @@ std::string RandomTerm::text() const {
 }
 
 std::string Formula::fixed_text() const {
-  std::string lhs = response_transform.empty() ? response : response_transform + "(" + response + ")";
+  std::string lhs = response_transform.empty() ? r_name(response) : response_transform + "(" + r_name(response) + ")";
   std::string rhs;
   for (const auto& t : fixed.terms) rhs += (rhs.empty() ? "" : " + ") + t.label();
   if (!fixed.intercept) rhs = rhs.empty() ? "0" : "0 + " + rhs;
@@ -535,6 +591,8 @@ common::Result<Formula> parse_formula(std::string_view text) {
   for (const auto& rt : f.random)
     if (!rt.effects.intercept && rt.effects.terms.empty())
       return formula_error("the random-effects term " + rt.text() + " has no effects");
+  if (f.fixed.terms.size() + f.random.size() > kMaxTerms)
+    return formula_error("the formula expands to more than " + std::to_string(kMaxTerms) + " fixed and random terms");
   return f;
 }
 

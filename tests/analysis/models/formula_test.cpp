@@ -156,6 +156,60 @@ TEST(ModelFrame, DependentColumnsAreDroppedAndNamed) {
   EXPECT_EQ(mf->fixed.dropped, (std::vector<std::string>{"z"}));
 }
 
+// Regressions from fuzz/formula_fuzz.cpp (issue 17 item 5).
+TEST(FormulaFuzzRegressions, AHugePowerSaturatesInsteadOfLooping) {
+  // Found as a timeout: the power was a loop of that many rounds (and atoi overflowed).
+  auto f = parse_formula("y ~ (a+b+c)^22222222222222222223 - 1");
+  ASSERT_TRUE(f.ok()) << f.error().message();
+  EXPECT_EQ(labels(f->fixed), (std::vector<std::string>{"a", "b", "c", "a:b", "a:c", "b:c", "a:b:c"}));
+  auto zero = parse_formula("y ~ (a+b)^0");
+  ASSERT_FALSE(zero.ok());
+  EXPECT_NE(zero.error().message().find("invalid power"), std::string::npos) << zero.error().message();
+}
+
+TEST(FormulaFuzzRegressions, NonSyntacticNamesPrintBackquotedAndParseBack) {
+  // Found as "an accepted formula's lme4_text parses": `a b` printed bare.
+  auto f = parse_formula("`my y` ~ `a b` * c + (1 | `sub ject`)");
+  ASSERT_TRUE(f.ok()) << f.error().message();
+  EXPECT_EQ(f->response, "my y");
+  EXPECT_EQ(f->lme4_text(), "`my y` ~ `a b` + c + `a b`:c + (1 | `sub ject`)");
+  auto again = parse_formula(f->lme4_text());
+  ASSERT_TRUE(again.ok()) << again.error().message();
+  EXPECT_EQ(again->lme4_text(), f->lme4_text());
+}
+
+TEST(FormulaFuzzRegressions, ReprintingKeepsTheTermsAsVariableSets) {
+  // As in R, an interaction's label follows its variables' first appearance,
+  // which printing can change; the terms themselves stay the same.
+  auto f = parse_formula("y ~ (a/b+c)^22 - 1");
+  ASSERT_TRUE(f.ok()) << f.error().message();
+  EXPECT_EQ(labels(f->fixed), (std::vector<std::string>{"a", "c", "a:b", "a:c", "a:b:c"}));
+  auto again = parse_formula(f->lme4_text());
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(labels(again->fixed), (std::vector<std::string>{"a", "c", "a:b", "a:c", "a:c:b"}));
+}
+
+TEST(FormulaFuzzRegressions, DeepOrHugeFormulasAreRefusedNotOverflowed) {
+  // Found as a stack overflow: a 13-variable product printed as 2^13 terms
+  // whose parse tree was thousands of nodes deep.
+  std::string sum = "y ~ x0";
+  for (int i = 1; i < 3000; ++i) sum += " + x" + std::to_string(i);
+  auto long_sum = parse_formula(sum);
+  ASSERT_FALSE(long_sum.ok());
+  EXPECT_EQ(long_sum.error().exit_code(), 2);
+  EXPECT_EQ(long_sum.error().message().find('\n'), std::string::npos);
+  auto nested = parse_formula("y ~ " + std::string(100, '(') + "a" + std::string(100, ')'));
+  ASSERT_FALSE(nested.ok());
+  EXPECT_NE(nested.error().message().find("nested"), std::string::npos) << nested.error().message();
+  auto product10 = parse_formula("y ~ a*b*c*d*e*f*g*h*i*j");  // 1023 terms
+  ASSERT_FALSE(product10.ok());
+  EXPECT_NE(product10.error().message().find("512 terms"), std::string::npos) << product10.error().message();
+  auto product9 = parse_formula("y ~ a*b*c*d*e*f*g*h*i");  // 511 terms: allowed, and it prints and parses back
+  ASSERT_TRUE(product9.ok()) << product9.error().message();
+  EXPECT_EQ(product9->fixed.terms.size(), 511u);
+  EXPECT_TRUE(parse_formula(product9->lme4_text()).ok());
+}
+
 TEST(ModelFrame, BadInputNamesTheColumnOrLine) {
   const DataFrame d = frame("y,a\n1,p\n-1,q\n");
   auto f = parse_formula("log(y) ~ a");
