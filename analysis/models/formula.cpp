@@ -313,11 +313,14 @@ class Expander {
       const long long rounds = std::min<long long>(k, static_cast<long long>(std::max<std::size_t>(variables.size(), 1)));
       Expansion acc = *l;
       for (long long i = 1; i < rounds; ++i) {
+        const std::size_t before = acc.terms.size();
         acc = add(acc, cross(acc, *l));
         if (acc.terms.size() > kMaxTerms) return bounded(std::move(acc), n.token);
+        if (acc.terms.size() == before) break;  // a fixed point: further rounds add nothing
       }
-      // Keep terms of degree <= k only (R's (a+b+c)^2).
-      std::erase_if(acc.terms, [&](const VarSet& v) { return static_cast<long long>(v.size()) > k; });
+      // No filter by degree: R keeps a base term's own high-order terms
+      // ((a:b:c + d)^2 is d + a:b:c + a:b:c:d); main effects alone cross to
+      // degree k at most, as (a+b+c)^2 does.
       return acc;
     }
     auto r = expand(*n.right);
@@ -364,11 +367,13 @@ class Expander {
   static Expansion cross(const Expansion& a, const Expansion& b) {
     Expansion e;
     e.no_intercept = a.no_intercept || b.no_intercept;
+    std::set<VarSet> seen;  // at most |a| x |b| lookups of log(kMaxTerms) each (a linear search was a fuzz timeout)
     for (const auto& x : a.terms)
       for (const auto& y : b.terms) {
         VarSet u = x;
         u.insert(u.end(), y.begin(), y.end());
-        push_unique(e.terms, normalise(u));
+        u = normalise(std::move(u));
+        if (seen.insert(u).second) e.terms.push_back(std::move(u));
         if (e.terms.size() > kMaxTerms) return e;  // refused by bounded()
       }
     return e;

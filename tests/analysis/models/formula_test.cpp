@@ -167,6 +167,26 @@ TEST(FormulaFuzzRegressions, AHugePowerSaturatesInsteadOfLooping) {
   EXPECT_NE(zero.error().message().find("invalid power"), std::string::npos) << zero.error().message();
 }
 
+TEST(FormulaFuzzRegressions, APowerOfAManyTermSumIsQuick) {
+  // Found as a 23 s timeout: the power's rounds deduplicated terms by linear search.
+  auto f = parse_formula("y ~ ( (a+bh+ghc+_+hb+hhhhhhh+gg)^9 -a+bhh+gc)^6 - 1");
+  ASSERT_TRUE(f.ok()) << f.error().message();
+  // As R's terms() (R 4.2): 507 terms, by degree 8 34 83 126 126 84 36 9 1
+  // (every union of the base terms; 'a' comes only with a variable of the
+  // first sum, so a, a:bhh, a:gc and a:bhh:gc never form).
+  std::vector<int> by_degree(10, 0);
+  for (const auto& t : f->fixed.terms) ++by_degree[t.variables.size()];
+  EXPECT_EQ(by_degree, (std::vector<int>{0, 8, 34, 83, 126, 126, 84, 36, 9, 1}));
+  EXPECT_FALSE(f->fixed.intercept);
+}
+
+TEST(FormulaFuzzRegressions, APowerKeepsTheBaseTermsOwnHighOrderTermsAsR) {
+  // R: attr(terms(y ~ (a:b:c + d)^2), "term.labels") is d, a:b:c, a:b:c:d.
+  auto f = parse_formula("y ~ (a:b:c + d)^2");
+  ASSERT_TRUE(f.ok()) << f.error().message();
+  EXPECT_EQ(labels(f->fixed), (std::vector<std::string>{"d", "a:b:c", "a:b:c:d"}));
+}
+
 TEST(FormulaFuzzRegressions, NonSyntacticNamesPrintBackquotedAndParseBack) {
   // Found as "an accepted formula's lme4_text parses": `a b` printed bare.
   auto f = parse_formula("`my y` ~ `a b` * c + (1 | `sub ject`)");
