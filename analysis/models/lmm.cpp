@@ -2,6 +2,7 @@
 
 #include <nlopt.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -89,7 +90,76 @@ common::Result<std::shared_ptr<const LmmProblem>> LmmProblem::create(const Model
   pr->Zty_ = pr->Z_.transpose() * yc;
   pr->Xty_ = pr->X_.transpose() * yc;
   pr->yc_ = yc;
+
+  // The workspace: the patterns, where each value of Lambda and Lambda' comes
+  // from (a Lambda whose values are theta's indices), and the product plans.
+  Workspace& w = pr->ws_;
+  Eigen::VectorXd index(static_cast<Eigen::Index>(pr->n_theta_));
+  for (Eigen::Index k = 0; k < index.size(); ++k) index(k) = static_cast<double>(k);
+  w.Lambda = pr->lambda(index);
+  w.Lt = w.Lambda.transpose();
+  for (Eigen::Index i = 0; i < w.Lambda.nonZeros(); ++i) w.lambda_theta.push_back(static_cast<int>(w.Lambda.valuePtr()[i]));
+  for (Eigen::Index i = 0; i < w.Lt.nonZeros(); ++i) w.lt_theta.push_back(static_cast<int>(w.Lt.valuePtr()[i]));
+  w.LtB = w.Lt * pr->ZtZ_;
+  w.A = w.LtB * w.Lambda;
+  w.lt_b = ProductPlan::of(w.Lt, pr->ZtZ_, w.LtB);
+  w.ltb_l = ProductPlan::of(w.LtB, w.Lambda, w.A);
+  // Every diagonal entry of A is stored (Z'Z has a positive diagonal and
+  // Lambda stores its diagonal), so A + I has A's pattern.
+  for (Eigen::Index j = 0; j < w.A.outerSize(); ++j) {
+    const int* begin = w.A.innerIndexPtr() + w.A.outerIndexPtr()[j];
+    const int* end = w.A.innerIndexPtr() + w.A.outerIndexPtr()[j + 1];
+    const int* at = std::lower_bound(begin, end, static_cast<int>(j));
+    if (at == end || *at != j) return common::failure(frame.source, "", "internal: Lambda' Z'Z Lambda lacks a diagonal entry");
+    w.a_diagonal.push_back(static_cast<int>(at - w.A.innerIndexPtr()));
+  }
   return std::shared_ptr<const LmmProblem>(std::move(pr));
+}
+
+LmmProblem::ProductPlan LmmProblem::ProductPlan::of(const Eigen::SparseMatrix<double>& L,
+                                                    const Eigen::SparseMatrix<double>& R,
+                                                    const Eigen::SparseMatrix<double>& C) {
+  // Eigen's conservative_sparse_sparse_product_impl: column j of C is the sum,
+  // over the stored (k, j) of R in order, of column k of L times R(k, j).
+  ProductPlan plan;
+  std::vector<char> seen(static_cast<size_t>(L.rows()), 0);
+  std::vector<int> touched;
+  for (Eigen::Index j = 0; j < R.outerSize(); ++j) {
+    const int* c_begin = C.innerIndexPtr() + C.outerIndexPtr()[j];
+    const int* c_end = C.innerIndexPtr() + C.outerIndexPtr()[j + 1];
+    for (int rb = R.outerIndexPtr()[j]; rb < R.outerIndexPtr()[j + 1]; ++rb) {
+      const int k = R.innerIndexPtr()[rb];
+      for (int la = L.outerIndexPtr()[k]; la < L.outerIndexPtr()[k + 1]; ++la) {
+        const int i = L.innerIndexPtr()[la];
+        plan.target.push_back(static_cast<int>(std::lower_bound(c_begin, c_end, i) - C.innerIndexPtr()));
+        plan.lhs.push_back(la);
+        plan.rhs.push_back(rb);
+        plan.first.push_back(seen[static_cast<size_t>(i)] ? 0 : 1);
+        if (!seen[static_cast<size_t>(i)]) touched.push_back(i);
+        seen[static_cast<size_t>(i)] = 1;
+      }
+    }
+    for (int i : touched) seen[static_cast<size_t>(i)] = 0;
+    touched.clear();
+  }
+  return plan;
+}
+
+void LmmProblem::ProductPlan::run(const double* l, const double* r, double* c) const {
+  for (size_t o = 0; o < target.size(); ++o) {
+    const double x = l[lhs[o]] * r[rhs[o]];
+    if (first[o]) c[target[o]] = x;
+    else c[target[o]] += x;
+  }
+}
+
+void LmmProblem::set_lambda(const Eigen::VectorXd& theta) const {
+  Workspace& w = ws_;
+  for (size_t i = 0; i < w.lambda_theta.size(); ++i) w.Lambda.valuePtr()[i] = theta(w.lambda_theta[i]);
+  for (size_t i = 0; i < w.lt_theta.size(); ++i) w.Lt.valuePtr()[i] = theta(w.lt_theta[i]);
+  w.lt_b.run(w.Lt.valuePtr(), ZtZ_.valuePtr(), w.LtB.valuePtr());
+  w.ltb_l.run(w.LtB.valuePtr(), w.Lambda.valuePtr(), w.A.valuePtr());
+  for (int d : w.a_diagonal) w.A.valuePtr()[d] += 1.0;
 }
 
 Eigen::VectorXd LmmProblem::initial_theta() const {
@@ -138,14 +208,12 @@ Eigen::SparseMatrix<double> LmmProblem::lambda(const Eigen::VectorXd& theta) con
 
 LmmProblem::Solution LmmProblem::solve(const Eigen::VectorXd& theta, bool want_modes) const {
   Solution s;
-  const Eigen::SparseMatrix<double> Lambda = lambda(theta);
-  const Eigen::SparseMatrix<double> Lt = Lambda.transpose();
-  Eigen::SparseMatrix<double> A = Lt * ZtZ_ * Lambda;
-  Eigen::SparseMatrix<double> I(A.rows(), A.cols());
-  I.setIdentity();
-  A += I;
-  // The pattern of A does not depend on theta (lambda() stores explicit
-  // zeros), so the fill-reducing order and symbolic factor are computed once.
+  set_lambda(theta);
+  const Eigen::SparseMatrix<double>& Lambda = ws_.Lambda;
+  const Eigen::SparseMatrix<double>& Lt = ws_.Lt;
+  const Eigen::SparseMatrix<double>& A = ws_.A;
+  // The pattern of A does not depend on theta, so the fill-reducing order
+  // and symbolic factor are computed once.
   if (!ldlt_) {
     ldlt_ = std::make_unique<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>>();
     ldlt_->analyzePattern(A);
@@ -182,24 +250,21 @@ LmmProblem::Solution LmmProblem::solve(const Eigen::VectorXd& theta, bool want_m
   return s;
 }
 
-double LmmProblem::objective(const Eigen::VectorXd& theta, bool reml) const {
-  const Solution s = solve(theta);
+double LmmProblem::objective(const Solution& s, bool reml) const {
   const double n_eff = static_cast<double>(reml ? n() - p() : n());
   double dev = s.ldL2 + n_eff * (1.0 + std::log(kTwoPi * s.pwrss / n_eff));
   if (reml) dev += s.ldRX2;
   return dev;
 }
 
-double LmmProblem::deviance(const Eigen::VectorXd& theta, double sigma, bool reml) const {
-  const Solution s = solve(theta);
+double LmmProblem::deviance(const Solution& s, double sigma, bool reml) const {
   const double s2 = sigma * sigma;
   double dev = s.ldL2 + s.pwrss / s2 + static_cast<double>(n()) * std::log(kTwoPi * s2);
   if (reml) dev += s.ldRX2 - static_cast<double>(p()) * std::log(kTwoPi * s2);
   return dev;
 }
 
-Eigen::MatrixXd LmmProblem::vcov_beta(const Eigen::VectorXd& theta, double sigma) const {
-  const Solution s = solve(theta);
+Eigen::MatrixXd LmmProblem::vcov_beta(const Solution& s, double sigma) const {
   const auto p_ = static_cast<Eigen::Index>(p());
   return sigma * sigma * s.RXtRX.llt().solve(Eigen::MatrixXd::Identity(p_, p_));
 }
@@ -222,7 +287,9 @@ double nlopt_objective(unsigned k, const double* x, double* grad, void* data) {
 
 // lme4's checkConv: the gradient scaled by the Hessian (central differences,
 // step 1e-4) over the parameters that are not on their bound.
-void check_convergence(const LmmProblem& pr, const Eigen::VectorXd& theta, bool reml, std::vector<std::string>& warnings) {
+// f0: the criterion at theta.
+void check_convergence(const LmmProblem& pr, const Eigen::VectorXd& theta, double f0, bool reml,
+                       std::vector<std::string>& warnings) {
   const Eigen::VectorXd lb = pr.lower_bounds();
   std::vector<Eigen::Index> free;
   for (Eigen::Index i = 0; i < theta.size(); ++i)
@@ -230,7 +297,6 @@ void check_convergence(const LmmProblem& pr, const Eigen::VectorXd& theta, bool 
   const auto m = static_cast<Eigen::Index>(free.size());
   if (m == 0) return;
   const double h = 1e-4;
-  const double f0 = pr.objective(theta, reml);
   Eigen::VectorXd g(m);
   Eigen::MatrixXd H(m, m);
   auto at = [&](Eigen::Index a, double da, Eigen::Index b, double db) {
@@ -310,8 +376,8 @@ common::Result<LmmFit> fit_lmm(const ModelFrame& frame, const LmmOptions& option
   const double n = static_cast<double>(pr.n()), p = static_cast<double>(pr.p());
   fit.sigma = std::sqrt(s.pwrss / (options.reml ? n - p : n));
   fit.beta = s.beta;
-  fit.vcov_beta = pr.vcov_beta(fit.theta, fit.sigma);
-  fit.criterion = pr.objective(fit.theta, options.reml);
+  fit.vcov_beta = pr.vcov_beta(s, fit.sigma);
+  fit.criterion = pr.objective(s, options.reml);
   fit.loglik = -fit.criterion / 2;
   fit.n_parameters = pr.p() + pr.n_theta() + 1;
   fit.aic = fit.criterion + 2.0 * static_cast<double>(fit.n_parameters);
@@ -329,7 +395,7 @@ common::Result<LmmFit> fit_lmm(const ModelFrame& frame, const LmmOptions& option
   for (Eigen::Index i = 0; i < fit.theta.size(); ++i)
     if (lower(i) == 0 && fit.theta(i) < 1e-4) fit.singular = true;
   if (fit.singular) fit.warnings.push_back("boundary (singular) fit: a random-effects covariance matrix is singular (see lme4's ?isSingular)");
-  check_convergence(pr, fit.theta, options.reml, fit.warnings);
+  check_convergence(pr, fit.theta, fit.criterion, options.reml, fit.warnings);
   return fit;
 }
 

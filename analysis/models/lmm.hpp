@@ -66,11 +66,16 @@ class LmmProblem {
 
   Solution solve(const Eigen::VectorXd& theta, bool want_modes = false) const;
   // The profiled criterion BOBYQA minimises: REML criterion or -2 log L.
-  double objective(const Eigen::VectorXd& theta, bool reml) const;
+  double objective(const Eigen::VectorXd& theta, bool reml) const { return objective(solve(theta), reml); }
   // The deviance at (theta, sigma), sigma not profiled (lmerTest's devfun_vp).
-  double deviance(const Eigen::VectorXd& theta, double sigma, bool reml) const;
+  double deviance(const Eigen::VectorXd& theta, double sigma, bool reml) const { return deviance(solve(theta), sigma, reml); }
   // sigma^2 (RX'RX)^-1 at theta (lmerTest's get_covbeta).
-  Eigen::MatrixXd vcov_beta(const Eigen::VectorXd& theta, double sigma) const;
+  Eigen::MatrixXd vcov_beta(const Eigen::VectorXd& theta, double sigma) const { return vcov_beta(solve(theta), sigma); }
+  // The same from the solution at theta, so that callers evaluating several
+  // of them (or several sigmas) at one theta solve once.
+  double objective(const Solution& s, bool reml) const;
+  double deviance(const Solution& s, double sigma, bool reml) const;
+  Eigen::MatrixXd vcov_beta(const Solution& s, double sigma) const;
 
  private:
   LmmProblem() = default;
@@ -81,7 +86,29 @@ class LmmProblem {
   Eigen::VectorXd yc_, Zty_, Xty_;
   std::vector<TermLayout> terms_;
   size_t n_theta_ = 0;
-  // The symbolic factorisation, reused by every solve(): a problem is not for concurrent use.
+  // C = L R of sparse matrices with fixed patterns, as Eigen's conservative
+  // sparse product computes it: the same products summed in the same order
+  // (so the same bits) without its allocations and index sorting.
+  struct ProductPlan {
+    std::vector<int> target, lhs, rhs;  // C.value[target] = (or +=) L.value[lhs] * R.value[rhs]
+    std::vector<char> first;            // 1: assign, 0: add
+    static ProductPlan of(const Eigen::SparseMatrix<double>& L, const Eigen::SparseMatrix<double>& R,
+                          const Eigen::SparseMatrix<double>& C);
+    void run(const double* l, const double* r, double* c) const;
+  };
+  // solve()'s sparse matrices at the theta of the last solve, their patterns
+  // fixed by create() (lambda() stores explicit zeros): Lambda, Lambda',
+  // Lambda' Z'Z and A = Lambda' Z'Z Lambda + I, with the theta index of each
+  // stored value of Lambda and Lambda'.
+  struct Workspace {
+    Eigen::SparseMatrix<double> Lambda, Lt, LtB, A;
+    std::vector<int> lambda_theta, lt_theta;
+    ProductPlan lt_b, ltb_l;
+    std::vector<int> a_diagonal;        // the stored positions of A's diagonal
+  };
+  void set_lambda(const Eigen::VectorXd& theta) const;  // Lambda, Lt and A of ws_ at theta
+  // The workspace and the symbolic factorisation, reused by every solve(): a problem is not for concurrent use.
+  mutable Workspace ws_;
   mutable std::unique_ptr<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>> ldlt_;
 };
 

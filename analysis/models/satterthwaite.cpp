@@ -1,9 +1,11 @@
 #include "analysis/models/satterthwaite.hpp"
 
 #include <cmath>
+#include <deque>
 #include <functional>
 #include <limits>
 #include <sstream>
+#include <utility>
 
 namespace heritage::analysis::models {
 
@@ -88,6 +90,24 @@ std::vector<Eigen::MatrixXd> jacobian(const std::function<Eigen::MatrixXd(const 
   return out;
 }
 
+// The solutions at the thetas the derivatives visit. Only theta needs a
+// solve (sigma enters the deviance and vcov(beta) in closed form), and the
+// steps in sigma, alone or with one theta, revisit the thetas of the other
+// steps bit for bit: with three thetas 49 solves serve the 113 evaluations.
+class SolutionCache {
+ public:
+  explicit SolutionCache(const LmmProblem& pr) : pr_(pr) {}
+  const LmmProblem::Solution& at(const Eigen::VectorXd& theta) {
+    for (const auto& [t, s] : entries_)
+      if (t == theta) return s;
+    return entries_.emplace_back(theta, pr_.solve(theta)).second;
+  }
+
+ private:
+  const LmmProblem& pr_;
+  std::deque<std::pair<Eigen::VectorXd, LmmProblem::Solution>> entries_;  // stable references
+};
+
 std::string eigen_list(const std::vector<double>& v) {
   std::ostringstream os;
   os.precision(1);
@@ -126,7 +146,8 @@ VarparCovariance varpar_covariance(const LmmFit& fit) {
   v.varpar.resize(k + 1);
   v.varpar << fit.theta, fit.sigma;
   const bool reml = fit.reml;
-  v.hessian = hessian([&](const Eigen::VectorXd& x) { return pr.deviance(x.head(k), x(k), reml); }, v.varpar);
+  SolutionCache solutions(pr);
+  v.hessian = hessian([&](const Eigen::VectorXd& x) { return pr.deviance(solutions.at(x.head(k)), x(k), reml); }, v.varpar);
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(v.hessian);
   const double tol = 1e-8;
   std::vector<double> neg, zero;
@@ -144,7 +165,7 @@ VarparCovariance varpar_covariance(const LmmFit& fit) {
     v.warnings.push_back("Model may not have converged with " + std::to_string(zero.size()) +
                          " eigenvalue(s) of the deviance Hessian close to zero: " + eigen_list(zero));
   v.vcov_varpar = 2 * inv;
-  v.jacobian = jacobian([&](const Eigen::VectorXd& x) { return pr.vcov_beta(x.head(k), x(k)); }, v.varpar);
+  v.jacobian = jacobian([&](const Eigen::VectorXd& x) { return pr.vcov_beta(solutions.at(x.head(k)), x(k)); }, v.varpar);
   return v;
 }
 
