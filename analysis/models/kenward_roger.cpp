@@ -161,13 +161,22 @@ common::Result<KenwardRogerAdjustment> kenward_roger_adjustment(const LmmFit& fi
   for (size_t r = 0; r < g; ++r)
     for (size_t s = r; s < g; ++s) Q[r][s] = alg.cross(O[r], VO[s]);
 
-  // Traces tr(G_r V^-1 G_s V^-1).
-  const MatrixXd B = MatrixXd(pr.ZtZ());
+  // Traces tr(G_r V^-1 G_s V^-1), with B = Z'Z kept sparse (block diagonal
+  // for one grouping factor): no q x q x q product.
+  const Eigen::SparseMatrix<double>& B = pr.ZtZ();
   const MatrixXd HB = alg.H() * B;
-  const MatrixXd M = (B - B * HB) / s2;                           // Z' V^-1 Z
+  const MatrixXd M = (MatrixXd(B) - B * HB) / s2;                 // Z' V^-1 Z
   const MatrixXd G1 = MatrixXd::Identity(q, q) - HB;
-  const MatrixXd N2 = G1.transpose() * B * G1 / (s2 * s2);         // Z' V^-2 Z
-  const double trV2 = (n - 2 * HB.trace() + (HB * HB).trace()) / (s2 * s2);
+  const MatrixXd BG1 = B * G1;                                     // Z' V^-2 Z = G1' B G1 / sigma^4
+  const double trV2 = (n - 2 * HB.trace() + (HB.array() * HB.transpose().array()).sum()) / (s2 * s2);
+  // tr(E_r Z'V^-2 Z) over the stored entries of E_r.
+  auto trace_E_N2 = [&](const Eigen::SparseMatrix<double>& e) {
+    double t = 0;
+    for (Index c = 0; c < e.outerSize(); ++c)
+      for (Eigen::SparseMatrix<double>::InnerIterator it(e, c); it; ++it)
+        t += it.value() * G1.col(it.row()).dot(BG1.col(c));
+    return t / (s2 * s2);
+  };
   std::vector<MatrixXd> EM;
   for (const auto& e : E) EM.push_back(e * M);
   MatrixXd K(g, g);
@@ -175,7 +184,7 @@ common::Result<KenwardRogerAdjustment> kenward_roger_adjustment(const LmmFit& fi
     for (size_t s = r; s < g; ++s) {
       double v;
       if (s + 1 < g) v = (EM[r].array() * EM[s].transpose().array()).sum();
-      else if (r + 1 < g) v = (E[r] * N2).trace();
+      else if (r + 1 < g) v = trace_E_N2(E[r]);
       else v = trV2;
       K(static_cast<Index>(r), static_cast<Index>(s)) = K(static_cast<Index>(s), static_cast<Index>(r)) = v;
     }

@@ -10,6 +10,7 @@
 // theta is itself only good to about 1e-6; that is what limits agreement.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -145,6 +146,91 @@ TEST(LmmReference, SleepstudyPublishedValues) {
   EXPECT_NEAR(days.t, 6.771, 5e-4);
   EXPECT_TRUE(f.fit.warnings.empty());
   EXPECT_FALSE(f.fit.singular);
+}
+
+// lmerTest's own comparisons with SAS PROC MIXED (its tests/test_compare_sas.R),
+// with the numbers and tolerances written there: R's all.equal(), the mean
+// relative difference over the vector.
+double mean_relative_difference(const std::vector<double>& target, const std::vector<double>& current) {
+  double diff = 0, sum = 0;
+  for (size_t i = 0; i < target.size(); ++i) {
+    diff += std::abs(target[i] - current[i]);
+    sum += std::abs(target[i]);
+  }
+  return diff / sum;
+}
+
+struct Published {
+  DataFrame data;
+  ModelFrame frame;
+  LmmTests tests;
+};
+
+// lmer(formula, data = carrots) with Satterthwaite tests; the factors named
+// in `sas_coded` get SAS's coding (contr.SAS: the last level is the
+// reference), by moving their last level first.
+Published carrots_published(const std::string& formula_text, const std::vector<std::string>& factors,
+                            const std::vector<std::string>& sas_coded = {}) {
+  Published out;
+  auto table = read_csv(kDir + "carrots.csv");
+  EXPECT_TRUE(table.ok());
+  auto data = data_frame_from_csv(*table, {}, factors);
+  EXPECT_TRUE(data.ok());
+  out.data = std::move(*data);
+  for (auto& c : out.data.columns) {
+    if (std::find(sas_coded.begin(), sas_coded.end(), c.name) == sas_coded.end()) continue;
+    const auto last = static_cast<std::int32_t>(c.levels.size()) - 1;
+    std::rotate(c.levels.begin(), c.levels.end() - 1, c.levels.end());
+    for (auto& code : c.codes)
+      if (code >= 0) code = code == last ? 0 : code + 1;
+  }
+  auto formula = parse_formula(formula_text);
+  EXPECT_TRUE(formula.ok());
+  auto frame = build_model_frame(*formula, out.data);
+  EXPECT_TRUE(frame.ok()) << frame.error().message();
+  out.frame = std::move(*frame);
+  auto fit = fit_lmm(out.frame);
+  EXPECT_TRUE(fit.ok()) << fit.error().message();
+  auto tests = test_lmm(*fit, out.frame, out.data, DfMethod::satterthwaite);
+  EXPECT_TRUE(tests.ok());
+  out.tests = std::move(*tests);
+  return out;
+}
+
+TEST(LmmReference, CarrotsSasProcMixedPublished) {
+  const Published m = carrots_published("Preference ~ sens2 * Frequency * Income + (1 + sens2 | Consumer)",
+                                        {"Frequency", "Income"}, {"Frequency", "Income"});
+  std::vector<double> p_anova, p_fixed;
+  for (const auto& row : m.tests.anova) {
+    p_anova.push_back(row.p.p);
+    EXPECT_EQ(std::round(row.df2), 83) << row.effect;
+  }
+  for (const auto& row : m.tests.fixed) p_fixed.push_back(row.p.p);
+  const std::vector<double> sas_anova{2e-5, 0.15512, 0.06939, 0.08223, 0.52459, 0.03119, 0.48344};
+  const std::vector<double> sas_fixed{1e-10,    0.005061, 0.6865554, 0.342613, 0.129157, 0.088231, 0.846000,
+                                      0.354472, 0.526318, 0.020646,  0.010188, 0.031242, 0.055356, 0.694689,
+                                      0.099382, 0.28547,  0.977774,  0.855653, 0.427737, 0.321086, 0.417465,
+                                      0.204385, 0.784437, 0.681434,  0.106180, 0.149122, 0.390870, 0.273686};
+  ASSERT_EQ(p_anova.size(), sas_anova.size());
+  ASSERT_EQ(p_fixed.size(), sas_fixed.size());
+  EXPECT_LE(mean_relative_difference(sas_anova, p_anova), 1e-4);
+  EXPECT_LE(mean_relative_difference(sas_fixed, p_fixed), 1e-4);
+}
+
+TEST(LmmReference, CarrotsTypeThreeFPublished) {
+  const Published homesize = carrots_published("Preference ~ 0 + sens2 + Homesize + (1 + sens2 | Consumer)", {"Homesize"});
+  const Published product = carrots_published("Preference ~ sens2 * Homesize * sens1 + (1 | Product)", {"Homesize"});
+  auto F = [](const Published& m) {
+    std::vector<double> f;
+    for (const auto& row : m.tests.anova) f.push_back(row.F);
+    return f;
+  };
+  const std::vector<double> homesize_F{54.8206, 4169.87};
+  const std::vector<double> product_F{16.9140, 14.0010, .481148, 1.18144, .074201, .335177, 1.05946};
+  ASSERT_EQ(F(homesize).size(), homesize_F.size());
+  ASSERT_EQ(F(product).size(), product_F.size());
+  EXPECT_LE(mean_relative_difference(homesize_F, F(homesize)), 1e-5);
+  EXPECT_LE(mean_relative_difference(product_F, F(product)), 1e-4);
 }
 
 TEST(LmmReference, Sleepstudy) { compare_case("sleepstudy"); }
