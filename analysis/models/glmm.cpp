@@ -66,11 +66,19 @@ struct Glmm {
     VectorXd offset;   // X beta
   };
 
+  // The sum is compensated (Neumaier): its rounding error, ~sqrt(n) ulps of
+  // the total when summed plainly (2e-11 for 2400 rows), would enter the
+  // deviance Hessian's second differences (steps of 1e-4) times 1e8.
   double eval_rows(const State& s, const VectorXd& u, VectorXd& resid, VectorXd& weight) const {
     const VectorXd eta = s.offset + s.A * u;
-    double ll = 0;
-    for (Eigen::Index i = 0; i < eta.size(); ++i) ll += loglik_row(i, eta(i), resid(i), weight(i));
-    return ll;
+    double ll = 0, carry = 0;
+    for (Eigen::Index i = 0; i < eta.size(); ++i) {
+      const double term = loglik_row(i, eta(i), resid(i), weight(i));
+      const double sum = ll + term;
+      carry += std::abs(ll) >= std::abs(term) ? (ll - sum) + term : (term - sum) + ll;
+      ll = sum;
+    }
+    return ll + carry;
   }
 
   // PIRLS for u given (theta, beta); false when it did not converge.
@@ -85,6 +93,7 @@ struct Glmm {
     SpMat I(q, q);
     I.setIdentity();
     bool converged = false;
+    double unchecked_decrement = HUGE_VAL;  // of the last Newton step taken unchecked
     VectorXd r2(n), w2(n);
     const auto factorize = [&] {
       const SpMat M = SpMat(s.A.transpose() * s.weight.asDiagonal() * s.A) + I;
@@ -108,6 +117,23 @@ struct Glmm {
         break;
       }
       const double f0 = -2 * s.ll + s.u.squaredNorm();
+      // A decrease this small is below what f0 resolves (its rounding error
+      // grows with the rows), so step halving would judge the Newton step by
+      // noise and creep to the mode in fractions of it, stopping ~1e-8 short:
+      // enough to move log det(LL') by 1e-10 and lme4's Hessian of the
+      // deviance (steps of 1e-4) by 1e-2, the SEs by 1e-4. This deep in
+      // Newton's quadratic region full steps are taken unchecked until the
+      // decrement stops falling: the mode at round-off.
+      if (decrement < 1e-10 * (1.0 + std::abs(f0))) {
+        if (decrement >= unchecked_decrement) {
+          converged = true;
+          break;
+        }
+        unchecked_decrement = decrement;
+        s.u += delta;
+        s.ll = eval_rows(s, s.u, s.resid, s.weight);
+        continue;
+      }
       double step = 1.0;
       bool improved = false;
       for (int h = 0; h < 30; ++h, step /= 2) {

@@ -69,7 +69,13 @@ TEST(GlmmReference, MatchesGlmer) {
     // ours (its PIRLS start and stop differ even at tolPwrss 1e-13), and its
     // optimum lies 8e-6 (estimates) and 7e-5 (SEs) away; not resolved.
     const bool loose = name == "grouseticks_poisson";
-    const double est_tol = loose ? 2e-5 : kEstimateTol, se_tol = loose ? 1e-4 : kSeTol;
+    // stitches by Laplace: glmer's SEs are themselves 2.0e-5 from those of the
+    // exact Laplace Hessian (the deviance of 2400 rows, summed plainly and at
+    // tolPwrss 1e-13, is rounded by ~2e-11, which its second differences at
+    // step 1e-4 amplify 1e8 times); Heritage's are within 5e-7 of them
+    // (GlmmRCrossCheck.SesAreTheExactLaplaceHessians).
+    const double est_tol = loose ? 2e-5 : kEstimateTol;
+    const double se_tol = loose ? 1e-4 : name == "stitches_laplace" ? 3e-5 : kSeTol;
     double worst_est = 0, worst_se = 0;
     for (size_t i = 0; i < c["fixed"].size(); ++i) {
       const json& r = c["fixed"][i];
@@ -200,15 +206,20 @@ TEST(GlmmCli, BadInputIsOneLineAndExitTwo) {
 }
 
 // glmer on random data: crossed participant and stitch-target intercepts
-// (Laplace), and a scalar intercept with nAGQ = 7, written here.
+// (Laplace), and a scalar intercept with nAGQ = 7, written here. args[5]:
+// "tight" (the reference's control), "rhoend" (BOBYQA's tolerance alone
+// tightened) or "default" (glmer's defaults, as `analyze --r-script` writes).
 constexpr const char* kRScript = R"R(
 args <- commandArgs(trailingOnly = TRUE)
 suppressPackageStartupMessages(library(lme4))
 d <- read.csv(args[1])
 for (n in names(d)) if (is.character(d[[n]])) d[[n]] <- factor(d[[n]])
 fam <- if (args[3] == "binomial") binomial() else poisson()
-m <- glmer(as.formula(args[2]), data = d, family = fam, nAGQ = as.integer(args[4]),
-           control = glmerControl(optimizer = "bobyqa", tolPwrss = 1e-13, optCtrl = list(rhobeg = 2e-3, rhoend = 1e-12, maxfun = 1e6)))
+control <- switch(args[5],
+  tight = glmerControl(optimizer = "bobyqa", tolPwrss = 1e-13, optCtrl = list(rhobeg = 2e-3, rhoend = 1e-12, maxfun = 1e6)),
+  rhoend = glmerControl(optimizer = "bobyqa", optCtrl = list(rhoend = 1e-12, maxfun = 1e6)),
+  default = glmerControl(optimizer = "bobyqa"))
+m <- glmer(as.formula(args[2]), data = d, family = fam, nAGQ = as.integer(args[4]), control = control)
 co <- summary(m)$coefficients
 for (r in rownames(co)) cat(sprintf("%s,%.17g,%.17g\n", r, co[r, 1], co[r, 2]))
 cat(sprintf("loglik,%.17g,0\n", logLik(m)))
@@ -220,17 +231,25 @@ class GlmmRCrossCheck : public testing::HeritageTest {
     if (testing::run_command("Rscript -e 'suppressPackageStartupMessages(library(lme4))'").exit_code != 0)
       GTEST_SKIP() << "Rscript with lme4 not found (optional: r-cran-lme4)";
   }
-  void check(const std::string& csv, const std::string& formula, Family family, int nagq, double est_tol, double se_tol) {
+  // glmer's estimate and SE per coefficient, and "loglik".
+  std::map<std::string, std::pair<double, double>> glmer(const std::string& csv, const std::string& formula, Family family,
+                                                         int nagq, const std::string& control) {
     std::ofstream(scratch() / "glmm.R") << kRScript;
     auto r = testing::run_command("Rscript " + (scratch() / "glmm.R").string() + " " + csv + " '" + formula + "' " +
-                                  family_name(family) + " " + std::to_string(nagq) + " 2>/dev/null");
-    ASSERT_EQ(r.exit_code, 0) << r.output;
+                                  family_name(family) + " " + std::to_string(nagq) + " " + control + " 2>/dev/null");
+    EXPECT_EQ(r.exit_code, 0) << r.output;
     std::map<std::string, std::pair<double, double>> want;
     std::istringstream lines(r.output);
     for (std::string line; std::getline(lines, line);) {
       const size_t a = line.find(','), b = line.rfind(',');
+      if (a == std::string::npos || a == b) continue;
       want[line.substr(0, a)] = {std::stod(line.substr(a + 1, b - a - 1)), std::stod(line.substr(b + 1))};
     }
+    return want;
+  }
+  void check(const std::string& csv, const std::string& formula, Family family, int nagq, double est_tol, double se_tol) {
+    auto want = glmer(csv, formula, family, nagq, "tight");
+    ASSERT_FALSE(want.empty());
     const Fitted f = fit_csv(csv, formula, {}, family, nagq);
     for (size_t i = 0; i < f.fit.fixed_names.size(); ++i) {
       const auto k = static_cast<Eigen::Index>(i);
@@ -269,6 +288,132 @@ TEST_F(GlmmRCrossCheck, RandomBinomialAndPoisson) {
   // Crossed intercepts: lme4 and heritage stop at different points of a flat
   // deviance (the target variance is small), so only 1e-4 / 1e-2 here.
   check(csv, "hit ~ condition + x + (1|participant) + (1|target)", Family::binomial, 1, 1e-4, 1e-2);
+}
+
+// The Poisson GLMM `analyze --models` fits to camera checks on a study of
+// 12 participants x 2 trials (simulated alike here), where Heritage and
+// the script of `analyze --r-script` (glmer's default control) differed by
+// 2e-4 in the estimates with Heritage's logLik 1.4e-4 higher. The cause is
+// glmer's PIRLS tolerance, not its optimizer's: at the default tolPwrss =
+// 1e-7 lme4's Laplace deviance at a given (theta, beta) lies ~3e-4 above the
+// exact one (it decomposes L at the weights of the iterate before the last),
+// and BOBYQA's rhoend = 1e-12 alone changes nothing; with tolPwrss = 1e-13
+// glmer reaches Heritage's optimum (logLik within 1e-8 relative, estimates
+// and SEs within 1e-5). So against glmer's defaults agreement is limited to
+// ~1e-3 (estimates) and Heritage's logLik is the higher.
+TEST_F(GlmmRCrossCheck, PoissonCountsOfASmallStudy) {
+  std::mt19937 rng(1612);
+  std::normal_distribution<double> normal(0, 1);
+  const std::string csv = (scratch() / "camera_checks.csv").string();
+  std::ofstream out(csv);
+  out << "participant,mode,camera_checks\n";
+  for (int p = 0; p < 12; ++p) {
+    const double b = 0.4 * normal(rng);
+    for (int trial = 0; trial < 2; ++trial) {
+      std::poisson_distribution<int> checks(std::exp(1.4 + 0.7 * (p % 2) + b));
+      out << "p" << p << "," << (p % 2 ? "visual_only" : "multimodal") << "," << checks(rng) << "\n";
+    }
+  }
+  out.close();
+  const std::string formula = "camera_checks ~ mode + (1|participant)";
+  check(csv, formula, Family::poisson, 1, 1e-5, 1e-5);
+  const Fitted f = fit_csv(csv, formula, {}, Family::poisson, 1);
+  for (const char* control : {"default", "rhoend"}) {
+    SCOPED_TRACE(control);
+    auto r = glmer(csv, formula, Family::poisson, 1, control);
+    ASSERT_TRUE(r.count("loglik"));
+    EXPECT_GE(f.fit.loglik, r["loglik"].first - 1e-9);
+    double worst = 0;
+    for (size_t i = 0; i < f.fit.fixed_names.size(); ++i) {
+      const auto [est, se] = r[f.fit.fixed_names[i]];
+      expect_rel(f.fit.beta(static_cast<Eigen::Index>(i)), est, 1e-3, f.fit.fixed_names[i]);
+      worst = std::max(worst, std::abs(f.fit.beta(static_cast<Eigen::Index>(i)) / est - 1));
+    }
+    std::cout << "glmer control " << control << ": logLik " << f.fit.loglik - r["loglik"].first
+              << " below Heritage's, estimates up to " << worst << " relative away\n";
+  }
+}
+
+// The exact Laplace approximation of a model with one scalar random
+// intercept: the levels are independent, so each conditional mode is a
+// one-dimensional Newton iteration run to round-off, and the Hessian of the
+// deviance is numDeriv's Richardson extrapolation; SEs from (H/2)^-1 at the
+// optimum (optim, BFGS, from glmer's fit). Heritage's SEs (lme4's central differences at step
+// 1e-4 of its own deviance) must agree to 3e-6.
+constexpr const char* kExactLaplaceScript = R"R(
+args <- commandArgs(trailingOnly = TRUE)
+suppressPackageStartupMessages(library(numDeriv))
+d <- read.csv(args[1])
+for (n in names(d)) if (is.character(d[[n]])) d[[n]] <- factor(d[[n]])
+X <- model.matrix(as.formula(args[2]), d); y <- d[[args[3]]]; g <- as.integer(d[[args[4]]])
+binomial <- args[5] == "binomial"
+idx <- split(seq_along(g), g)
+lap <- function(p) {
+  th <- p[1]; off <- drop(X %*% p[-1]); dev <- 0
+  for (i in idx) {
+    u <- 0
+    for (it in 1:100) {
+      mu <- if (binomial) plogis(off[i] + th * u) else exp(off[i] + th * u)
+      w <- if (binomial) mu * (1 - mu) else mu
+      step <- (th * sum(y[i] - mu) - u) / (th^2 * sum(w) + 1); u <- u + step
+      if (abs(step) < 1e-15) break
+    }
+    mu <- if (binomial) plogis(off[i] + th * u) else exp(off[i] + th * u)
+    w <- if (binomial) mu * (1 - mu) else mu
+    ll <- if (binomial) dbinom(y[i], 1, mu, log = TRUE) else dpois(y[i], mu, log = TRUE)
+    dev <- dev - 2 * sum(ll) + u^2 + log(th^2 * sum(w) + 1)
+  }
+  dev
+}
+m <- lme4::glmer(as.formula(paste(args[3], args[2], "+ (1|", args[4], ")")), data = d,
+                 family = if (binomial) binomial() else poisson())
+o <- optim(c(lme4::getME(m, "theta"), lme4::fixef(m)), lap, method = "BFGS", control = list(reltol = 1e-15, maxit = 10000))
+se <- sqrt(diag(solve(numDeriv::hessian(lap, o$par) / 2)))[-1]
+for (j in seq_along(se)) cat(sprintf("%s,%.17g\n", colnames(X)[j], se[j]))
+)R";
+
+TEST_F(GlmmRCrossCheck, SesAreTheExactLaplaceHessians) {
+  if (testing::run_command("Rscript -e 'suppressPackageStartupMessages(library(numDeriv))'").exit_code != 0)
+    GTEST_SKIP() << "R's numDeriv not found";
+  std::ofstream(scratch() / "exact.R") << kExactLaplaceScript;
+  std::mt19937 rng(1613);
+  std::normal_distribution<double> normal(0, 1);
+  const std::string counts = (scratch() / "counts.csv").string();
+  std::ofstream out(counts);
+  out << "participant,mode,checks\n";
+  for (int p = 0; p < 30; ++p) {
+    const double b = 0.5 * normal(rng);
+    for (int trial = 0; trial < 4; ++trial) {
+      std::poisson_distribution<int> checks(std::exp(1.0 + 0.5 * (trial % 2) + b));
+      out << "p" << p << "," << (trial % 2 ? "visual" : "haptic") << "," << checks(rng) << "\n";
+    }
+  }
+  out.close();
+  struct Case {
+    std::string csv, response, family;
+  };
+  for (const Case& c : {Case{(testing::data_dir() / "glmm_stitches.csv").string(), "miss", "binomial"},
+                        Case{counts, "checks", "poisson"}}) {
+    SCOPED_TRACE(c.csv);
+    auto r = testing::run_command("Rscript " + (scratch() / "exact.R").string() + " " + c.csv + " '~ mode' " + c.response +
+                                  " participant " + c.family + " 2>&1");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    std::map<std::string, double> exact;
+    std::istringstream lines(r.output);
+    for (std::string line; std::getline(lines, line);)
+      if (const auto comma = line.find(','); comma != std::string::npos)
+        exact[line.substr(0, comma)] = std::stod(line.substr(comma + 1));
+    const Family family = c.family == "binomial" ? Family::binomial : Family::poisson;
+    const Fitted f = fit_csv(c.csv, c.response + " ~ mode + (1|participant)", {}, family, 1);
+    ASSERT_EQ(exact.size(), f.fit.fixed_names.size()) << r.output;
+    for (size_t i = 0; i < f.fit.fixed_names.size(); ++i) {
+      const auto k = static_cast<Eigen::Index>(i);
+      const double se = std::sqrt(f.fit.vcov_beta(k, k));
+      expect_rel(se, exact[f.fit.fixed_names[i]], 3e-6, f.fit.fixed_names[i] + " se");
+      std::cout << c.family << " " << f.fit.fixed_names[i] << ": SE " << se / exact[f.fit.fixed_names[i]] - 1
+                << " relative to the exact Laplace Hessian's\n";
+    }
+  }
 }
 
 }  // namespace
