@@ -290,6 +290,31 @@ TEST_F(GlmmRCrossCheck, RandomBinomialAndPoisson) {
   check(csv, "hit ~ condition + x + (1|participant) + (1|target)", Family::binomial, 1, 1e-4, 1e-2);
 }
 
+// Poisson counts ("participant,mode,checks"): log mean intercept + effect in
+// mode visual_only + a participant intercept ~ N(0, sd^2); the mode is per
+// participant (between) or alternates over a participant's trials.
+struct CountsSpec {
+  unsigned seed;
+  int participants, trials;
+  double sd, intercept, effect;
+  bool between;
+};
+std::string write_counts(const std::filesystem::path& path, const CountsSpec& c) {
+  std::mt19937 rng(c.seed);
+  std::normal_distribution<double> normal(0, 1);
+  std::ofstream out(path);
+  out << "participant,mode,checks\n";
+  for (int p = 0; p < c.participants; ++p) {
+    const double b = c.sd * normal(rng);
+    for (int trial = 0; trial < c.trials; ++trial) {
+      const bool visual = (c.between ? p : trial) % 2 == 1;
+      std::poisson_distribution<int> checks(std::exp(c.intercept + c.effect * (visual ? 1 : 0) + b));
+      out << "p" << p << "," << (visual ? "visual_only" : "multimodal") << "," << checks(rng) << "\n";
+    }
+  }
+  return path.string();
+}
+
 // The Poisson GLMM `analyze --models` fits to camera checks on a study of
 // 12 participants x 2 trials (simulated alike here), where Heritage and
 // the script of `analyze --r-script` (glmer's default control) differed by
@@ -302,20 +327,8 @@ TEST_F(GlmmRCrossCheck, RandomBinomialAndPoisson) {
 // and SEs within 1e-5). So against glmer's defaults agreement is limited to
 // ~1e-3 (estimates) and Heritage's logLik is the higher.
 TEST_F(GlmmRCrossCheck, PoissonCountsOfASmallStudy) {
-  std::mt19937 rng(1612);
-  std::normal_distribution<double> normal(0, 1);
-  const std::string csv = (scratch() / "camera_checks.csv").string();
-  std::ofstream out(csv);
-  out << "participant,mode,camera_checks\n";
-  for (int p = 0; p < 12; ++p) {
-    const double b = 0.4 * normal(rng);
-    for (int trial = 0; trial < 2; ++trial) {
-      std::poisson_distribution<int> checks(std::exp(1.4 + 0.7 * (p % 2) + b));
-      out << "p" << p << "," << (p % 2 ? "visual_only" : "multimodal") << "," << checks(rng) << "\n";
-    }
-  }
-  out.close();
-  const std::string formula = "camera_checks ~ mode + (1|participant)";
+  const std::string csv = write_counts(scratch() / "camera_checks.csv", {1612, 12, 2, 0.4, 1.4, 0.7, true});
+  const std::string formula = "checks ~ mode + (1|participant)";
   check(csv, formula, Family::poisson, 1, 1e-5, 1e-5);
   const Fitted f = fit_csv(csv, formula, {}, Family::poisson, 1);
   for (const char* control : {"default", "rhoend"}) {
@@ -376,19 +389,7 @@ TEST_F(GlmmRCrossCheck, SesAreTheExactLaplaceHessians) {
   if (testing::run_command("Rscript -e 'suppressPackageStartupMessages(library(numDeriv))'").exit_code != 0)
     GTEST_SKIP() << "R's numDeriv not found";
   std::ofstream(scratch() / "exact.R") << kExactLaplaceScript;
-  std::mt19937 rng(1613);
-  std::normal_distribution<double> normal(0, 1);
-  const std::string counts = (scratch() / "counts.csv").string();
-  std::ofstream out(counts);
-  out << "participant,mode,checks\n";
-  for (int p = 0; p < 30; ++p) {
-    const double b = 0.5 * normal(rng);
-    for (int trial = 0; trial < 4; ++trial) {
-      std::poisson_distribution<int> checks(std::exp(1.0 + 0.5 * (trial % 2) + b));
-      out << "p" << p << "," << (trial % 2 ? "visual" : "haptic") << "," << checks(rng) << "\n";
-    }
-  }
-  out.close();
+  const std::string counts = write_counts(scratch() / "counts.csv", {1613, 30, 4, 0.5, 1.0, 0.5, false});
   struct Case {
     std::string csv, response, family;
   };
