@@ -101,17 +101,25 @@ common::Result<std::shared_ptr<const LmmProblem>> LmmProblem::create(const Model
   for (Eigen::Index i = 0; i < w.Lambda.nonZeros(); ++i) w.lambda_theta.push_back(static_cast<int>(w.Lambda.valuePtr()[i]));
   for (Eigen::Index i = 0; i < w.Lt.nonZeros(); ++i) w.lt_theta.push_back(static_cast<int>(w.Lt.valuePtr()[i]));
   w.LtB = w.Lt * pr->ZtZ_;
-  w.A = w.LtB * w.Lambda;
+  const Eigen::SparseMatrix<double> product = w.LtB * w.Lambda;
+  Eigen::SparseMatrix<double> I(product.rows(), product.cols());
+  I.setIdentity();
+  w.A = product + I;  // the pattern of A + I: the product's and the diagonal
   w.lt_b = ProductPlan::of(w.Lt, pr->ZtZ_, w.LtB);
   w.ltb_l = ProductPlan::of(w.LtB, w.Lambda, w.A);
-  // Every diagonal entry of A is stored (Z'Z has a positive diagonal and
-  // Lambda stores its diagonal), so A + I has A's pattern.
-  for (Eigen::Index j = 0; j < w.A.outerSize(); ++j) {
-    const int* begin = w.A.innerIndexPtr() + w.A.outerIndexPtr()[j];
-    const int* end = w.A.innerIndexPtr() + w.A.outerIndexPtr()[j + 1];
+  // A diagonal entry the product stores gets 1 added at each solve; one it
+  // lacks (an effect whose column of Z is all zero, such as a slope on a
+  // covariate that is 0 in every row of a level) is 1, and no plan writes it.
+  auto position = [](const Eigen::SparseMatrix<double>& m, Eigen::Index j) -> const int* {
+    const int* begin = m.innerIndexPtr() + m.outerIndexPtr()[j];
+    const int* end = m.innerIndexPtr() + m.outerIndexPtr()[j + 1];
     const int* at = std::lower_bound(begin, end, static_cast<int>(j));
-    if (at == end || *at != j) return common::failure(frame.source, "", "internal: Lambda' Z'Z Lambda lacks a diagonal entry");
-    w.a_diagonal.push_back(static_cast<int>(at - w.A.innerIndexPtr()));
+    return at != end && *at == j ? at : nullptr;
+  };
+  for (Eigen::Index j = 0; j < w.A.outerSize(); ++j) {
+    const auto at = static_cast<int>(position(w.A, j) - w.A.innerIndexPtr());
+    if (position(product, j)) w.a_diagonal.push_back(at);
+    else w.A.valuePtr()[at] = 1.0;
   }
   return std::shared_ptr<const LmmProblem>(std::move(pr));
 }

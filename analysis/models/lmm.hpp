@@ -104,7 +104,7 @@ class LmmProblem {
     Eigen::SparseMatrix<double> Lambda, Lt, LtB, A;
     std::vector<int> lambda_theta, lt_theta;
     ProductPlan lt_b, ltb_l;
-    std::vector<int> a_diagonal;        // the stored positions of A's diagonal
+    std::vector<int> a_diagonal;        // the stored positions of the diagonal entries the product has
   };
   void set_lambda(const Eigen::VectorXd& theta) const;  // Lambda, Lt and A of ws_ at theta
   // The workspace and the symbolic factorisation, reused by every solve(): a problem is not for concurrent use.

@@ -233,6 +233,44 @@ TEST(LmmReference, CarrotsTypeThreeFPublished) {
   EXPECT_LE(mean_relative_difference(product_F, F(product)), 1e-4);
 }
 
+// A level whose slope covariate is 0 in every row has an empty column of Z
+// (no diagonal entry of Z'Z): the fit is that of the same data with the
+// column present, as lme4 would fit it (the penalty keeps that slope at 0).
+TEST(LmmReference, SlopeCovariateZeroInALevel) {
+  auto table = read_csv(kDir + "sleepstudy.csv");
+  ASSERT_TRUE(table.ok());
+  auto data = data_frame_from_csv(*table, {}, {});
+  ASSERT_TRUE(data.ok());
+  const DataColumn* subject = data->find("Subject");
+  ASSERT_NE(subject, nullptr);
+  auto set_days_of_308 = [&](double days) {
+    for (auto& c : data->columns)
+      if (c.name == "Days")
+        for (size_t r = 0; r < data->rows; ++r)
+          if (subject->is_factor ? subject->levels[static_cast<size_t>(subject->codes[r])] == "308" : subject->values[r] == 308)
+            c.values[r] = days;
+  };
+  set_days_of_308(0);
+  auto formula = parse_formula("Reaction ~ Days + (Days | Subject)");
+  ASSERT_TRUE(formula.ok());
+  auto frame = build_model_frame(*formula, *data);
+  ASSERT_TRUE(frame.ok());
+  auto fit = fit_lmm(*frame);
+  ASSERT_TRUE(fit.ok()) << fit.error().message();
+  auto tests = test_lmm(*fit, *frame, *data, DfMethod::satterthwaite);
+  ASSERT_TRUE(tests.ok());
+  // The same data with Subject 308's Days at 1e-150 instead of 0: a
+  // stored, negligible column of Z.
+  set_days_of_308(1e-150);
+  auto frame2 = build_model_frame(*formula, *data);
+  ASSERT_TRUE(frame2.ok());
+  auto fit2 = fit_lmm(*frame2);
+  ASSERT_TRUE(fit2.ok());
+  EXPECT_NEAR(fit->loglik, fit2->loglik, 1e-9 * std::abs(fit2->loglik));
+  for (Eigen::Index j = 0; j < fit->beta.size(); ++j) EXPECT_NEAR(fit->beta(j), fit2->beta(j), 1e-9 * std::abs(fit2->beta(j)));
+  for (const auto& row : tests->fixed) EXPECT_TRUE(std::isfinite(row.df) && row.df > 0) << row.term;
+}
+
 TEST(LmmReference, Sleepstudy) { compare_case("sleepstudy"); }
 TEST(LmmReference, SleepstudyUncorrelated) { compare_case("sleepstudy_uncorrelated"); }
 TEST(LmmReference, SleepstudyMl) { compare_case("sleepstudy_ml"); }
