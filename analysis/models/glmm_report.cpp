@@ -127,7 +127,9 @@ std::string glmm_r_script(const GlmmRScriptSpec& s, const std::vector<std::strin
   for (const auto& f : s.factors) os << "d[[" << quoted(f) << "]] <- factor(d[[" << quoted(f) << "]])\n";
   os << "m <- glmer(" << s.formula << ", data = d, family = " << family_name(s.family) << "(link = \""
      << link_name(s.family) << "\"), nAGQ = " << s.nagq << ",\n"
-     << "           control = glmerControl(optimizer = \"bobyqa\"))\n"
+     << "           # tolPwrss: glmer's default PIRLS tolerance (1e-7) leaves its deviance ~1e-4 off the\n"
+     << "           # Laplace optimum; at 1e-13 it agrees with Heritage to about 1e-6\n"
+     << "           control = glmerControl(optimizer = \"bobyqa\", tolPwrss = 1e-13))\n"
      << "print(summary(m))\n";
   return os.str();
 }
