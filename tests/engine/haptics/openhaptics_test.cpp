@@ -2,6 +2,7 @@
 // dlopen, dlsym, frame and scheduler path.
 #include "engine/haptics/openhaptics_device.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <thread>
@@ -9,6 +10,7 @@
 #include <dlfcn.h>
 
 #include "engine/haptics/detail/hd_api.hpp"  // the HD codes, to check their messages
+#include "common/seqlock.hpp"
 #include "engine/haptics/servo_loop.hpp"
 #include "tests/support/fixture.hpp"
 
@@ -49,9 +51,18 @@ TEST_F(OpenHapticsTest, InitialisesRunsTheServoCallbackReadsLimitsAndShutsDown) 
   // constant push never gives, so the force would stay zero (a 2-core CI run
   // under ctest -j2 once stalled the fake's thread past 50 ms).
   sp.watchdog_timeout_s = 0.25;
-  ServoCore core(dev, bind_step(step), sp, PassivityParams::for_device(dev.limits(), false));
+  common::Seqlock<ServoSnapshot> snapshot;
+  ServoCore core(dev, bind_step(step), sp, PassivityParams::for_device(dev.limits(), false), nullptr, &snapshot);
   ASSERT_TRUE(dev.start(core).ok());
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // Watch what the servo sends while it runs, as the session's UI thread does:
+  // on a loaded machine a stall longer than the watchdog can still zero the
+  // force and re-arm the start-up rule just before the end (CI, load 16).
+  double most_negative_sent_z_N = 0.0;
+  const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(300);
+  while (std::chrono::steady_clock::now() < until) {
+    most_negative_sent_z_N = std::min(most_negative_sent_z_N, snapshot.load().sent_force_N.z);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
   dev.stop();
   const std::uint64_t calls = step.calls;
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -63,10 +74,14 @@ TEST_F(OpenHapticsTest, InitialisesRunsTheServoCallbackReadsLimitsAndShutsDown) 
   const engine::DeviceSample s = core.last().sample;
   EXPECT_NEAR(s.position_m.x, 0.01, 0.005);
   EXPECT_EQ(s.buttons, 1u);
-  // Engaged and ramping in (a scheduler hiccup on a loaded machine may have
-  // re-armed the ramp, so only the sign and the bound are certain).
-  EXPECT_LT(core.last().sent_force_N.z, 0.0);
-  EXPECT_GE(core.last().sent_force_N.z, -0.05 - 1e-12);
+  // Engaged and pushing down, within the commanded force (a scheduler
+  // hiccup may have re-armed the ramp, so only the sign and the bound are
+  // certain), at some time during the run; the counters say why if not.
+  const SafetyCounters& c = core.last().safety;
+  EXPECT_LT(most_negative_sent_z_N, 0.0) << "watchdog gaps " << c.watchdog_tick_gap << ", stale " << c.watchdog_stale_sample
+                                         << ", start-up holds " << c.startup_hold << ", safe states " << c.safe_state_entries;
+  EXPECT_GE(most_negative_sent_z_N, -0.05 - 1e-12);
+  EXPECT_LE(core.last().sent_force_N.z, 0.0);
 }
 
 TEST_F(OpenHapticsTest, InitFailureGivesTheClearMessage) {
