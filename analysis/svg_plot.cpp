@@ -207,8 +207,15 @@ common::Status write_xy_svg(std::ostream& os, const XyPlot& plot) {
       }
   if (!(xr.hi >= xr.lo)) return common::bad_input("", "plot", "'" + plot.title + "' has no finite point to plot");
   for (const auto& m : plot.horizontal) yr.add(m.at);
-  const double W = plot.width_px, H = plot.height_px;
-  const Frame f{80, 46, W - 80 - 170, H - 46 - 56, xr.nice(), yr.nice()};
+  // The legend right of the plot: 170 px, widened (the picture with it) to
+  // its longest entry so that no name is cut off. 7 px per character is a
+  // generous average for a 12 px sans-serif.
+  std::size_t longest = 0;
+  for (const auto& s : plot.series) longest = std::max(longest, s.name.size());
+  for (const auto& sp : plot.spans) longest = std::max(longest, sp.kind.size());
+  const double legend_px = std::max(170.0, 46.0 + 7.0 * static_cast<double>(longest) + 12.0);
+  const double W = plot.width_px - 170 + legend_px, H = plot.height_px;
+  const Frame f{80, 46, plot.width_px - 80 - 170, H - 46 - 56, xr.nice(), yr.nice()};
   svg_begin(os, W, H, plot.title, f.left + f.pw / 2);
   std::vector<std::string> kinds;
   for (const auto& sp : plot.spans)

@@ -1,10 +1,18 @@
-// The power-sim fidelity knob (issue 19 item 6): how much simulator fidelity
+// The power-sim fidelity knobs (issue 19 item 6): how much simulator fidelity
 // does the power conclusion need? Each run is `heritage power-sim` (the
 // library's run_power_sim, fast path) on protocols/paper-replication.json at
-// one sample size, R replicates, with one fidelity knob of the scenes the
-// protocol's tasks use changed:
+// one sample size, R replicates, with one fidelity knob changed:
 //   - contact_segments: ceramic_glazing.json's profile_samples;
-//   - fabric_grid: silk_embroidery.json's grid_nodes.
+//   - fabric_grid: silk_embroidery.json's grid_nodes (the fast path leaves
+//     the fabric's displacement field out, so this knob should change
+//     neither the cost nor the power: the bench shows that it does not);
+//   - touch_substeps: the simulated Touch's integration steps per servo
+//     period, the protocol's simulation.fidelity.touch_substeps.
+// At the seed's parameters the embroidery mode effect has a power of 1 at
+// N = 48, where no knob can move it. Every run therefore weakens it with
+// --vary simulation.population.depth_sd_mono_mm=V (the visual arm's depth
+// noise, closer to the stereo arm's 0.47 mm than the seed's 0.66 mm), V from
+// $HERITAGE_FIDELITY_MONO_SD_MM (default 0.5), so that the power is mid-range.
 // Every setting runs the same replicate seeds (common random numbers), so the
 // change against the reference setting (the finest in the sweep) is the
 // knob's own, not Monte Carlo noise between independent runs. Reported for
@@ -12,13 +20,14 @@
 // [embroidery]", the stitches' mean error):
 //   error           |power(setting) - power(reference)|, the knob's label
 //                   power_fidelity (series: the knob);
-//   power           the estimated power at the setting;
+//   power, power_ci_low, power_ci_high
+//                   the estimated power at the setting, Clopper-Pearson 95 %;
 //   decision_flips  replicates whose significance (p < alpha) differs from
 //                   the reference's same replicate;
 //   mean_abs_dp     mean |p - p_reference| over the replicates.
 // The time is the CPU time of one replicate (the run's process CPU time / R,
 // run with --jobs 2): less sensitive than wall time to other processes.
-// $HERITAGE_FIDELITY_N (default 48) and $HERITAGE_FIDELITY_R (default 20) set
+// $HERITAGE_FIDELITY_N (default 48) and $HERITAGE_FIDELITY_R (default 30) set
 // the size and the replicates, so the whole sweep runs in minutes.
 #include <sys/resource.h>
 #include <unistd.h>
@@ -36,6 +45,7 @@
 #include "bench/knob.hpp"
 #include "common/check.hpp"
 #include "common/log.hpp"
+#include "engine/haptics/simulated_touch.hpp"
 #include "study/power/power_sim.hpp"
 
 namespace heritage::bench {
@@ -67,14 +77,21 @@ void set_every(nlohmann::json& j, const std::string& key, int value) {
   }
 }
 
+double env_double(const char* name, double fallback, double lo, double hi) {
+  const char* e = std::getenv(name);
+  const double v = e ? std::atof(e) : fallback;
+  return v >= lo && v <= hi ? v : fallback;
+}
+
 struct Knob {
   const char* id;          // the series
-  const char* scene;       // the scene file it lives in
+  const char* scene;       // the scene file it lives in; null: the protocol's simulation.fidelity
   const char* key;         // its member there
   const char* unit;        // the setting's unit in the label
 };
 const Knob kKnobs[] = {{"contact_segments", "ceramic_glazing.json", "profile_samples", "segments"},
-                       {"fabric_grid", "silk_embroidery.json", "grid_nodes", "nodes per side"}};
+                       {"fabric_grid", "silk_embroidery.json", "grid_nodes", "nodes per side"},
+                       {"touch_substeps", nullptr, "touch_substeps", "substeps"}};
 
 // The first integer member named `key` (at any depth); -1 when none.
 int find_int(const nlohmann::json& j, const std::string& key) {
@@ -90,8 +107,9 @@ int find_int(const nlohmann::json& j, const std::string& key) {
   return -1;
 }
 
-// The shipped value of a knob: its member in the shipped scene.
+// The shipped value of a knob: its member in the shipped scene, or the simulated Touch's default.
 int shipped_value(const Knob& k) {
+  if (!k.scene) return engine::haptics::SimulatedTouchParams{}.substeps;
   const int found = find_int(read_json(fs::path(HERITAGE_SOURCE_DIR) / "protocols/scenes" / k.scene), k.key);
   CHECK_GE(found, 0);
   return found;
@@ -107,10 +125,11 @@ fs::path variant(const fs::path& dir, const Knob& knob, int value) {
     const std::string name = fs::path(task["scene"].get<std::string>()).filename().string();
     nlohmann::json scene = read_json(src / "scenes" / name);
     scene.erase("$schema");
-    if (name == knob.scene) set_every(scene, knob.key, value);
+    if (knob.scene && name == knob.scene) set_every(scene, knob.key, value);
     std::ofstream(dir / "scenes" / name) << scene.dump(2);
     task["scene"] = "scenes/" + name;
   }
+  if (!knob.scene) protocol["simulation"]["fidelity"][knob.key] = value;
   std::ofstream(dir / "paper-replication.json") << protocol.dump(2);
   return dir / "paper-replication.json";
 }
@@ -134,8 +153,10 @@ Measured run(const Knob& knob, int value) {
   study::power::PowerSimOptions o;
   o.protocol_path = variant(dir, knob, value);
   o.participants = {env_int("HERITAGE_FIDELITY_N", 48, 2, 10000)};
-  o.replicates = env_int("HERITAGE_FIDELITY_R", 20, 1, 100000);
+  o.replicates = env_int("HERITAGE_FIDELITY_R", 30, 1, 100000);
   o.seed = 20261222;
+  o.vary = study::power::VarySpec{"simulation.population.depth_sd_mono_mm",
+                                  {env_double("HERITAGE_FIDELITY_MONO_SD_MM", 0.5, 0.0, 10.0)}};
   o.jobs = 2;
   common::Log quiet([](const common::LogRecord&) {});
   const double cpu0_s = process_cpu_s();
@@ -160,10 +181,10 @@ std::size_t embroidery_mode(const PowerSimResult& r) {
   std::exit(3);
 }
 
-double power_of(const PowerSimResult& r, std::size_t e) {
+study::power::EffectPower power_of(const PowerSimResult& r, std::size_t e) {
   const auto cells = study::power::summarise(r);
   CHECK_EQ(cells.size(), 1u);
-  return cells.front().effects.at(e).power;
+  return cells.front().effects.at(e);
 }
 
 void BM_PowerFidelity(benchmark::State& state) {
@@ -192,9 +213,13 @@ void BM_PowerFidelity(benchmark::State& state) {
       ++n;
     }
   }
-  const double power = power_of(got.result, e), power_ref = power_of(ref.result, e);
-  state.counters["power"] = power;
+  const study::power::EffectPower power = power_of(got.result, e);
+  const double power_ref = power_of(ref.result, e).power;
+  state.counters["power"] = power.power;
+  state.counters["power_ci_low"] = power.ci_low;
+  state.counters["power_ci_high"] = power.ci_high;
   state.counters["power_reference"] = power_ref;
+  state.counters["depth_sd_mono_mm"] = got.result.identity.vary->values.front();
   state.counters["decision_flips"] = flips;
   state.counters["mean_abs_dp"] = n ? sum_dp / n : NAN;
   state.counters["participants"] = got.result.identity.participants.front();
@@ -202,13 +227,14 @@ void BM_PowerFidelity(benchmark::State& state) {
   report_knob(state,
               {.knob = "power_fidelity", .series = knob.id, .value = std::to_string(value) + " " + knob.unit,
                .is_default = value == shipped_value(knob), .error_unit = "power"},
-              std::fabs(power - power_ref));
+              std::fabs(power.power - power_ref));
 }
 // Args: knob, setting, reference (the finest setting of the sweep).
 BENCHMARK(BM_PowerFidelity)
     ->ArgNames({"knob", "setting", "reference"})
     ->Args({0, 32, 1024})->Args({0, 256, 1024})->Args({0, 1024, 1024})
-    ->Args({1, 9, 33})->Args({1, 21, 33})->Args({1, 33, 33})
+    ->Args({1, 21, 33})->Args({1, 33, 33})
+    ->Args({2, 2, 16})->Args({2, 4, 16})->Args({2, 8, 16})->Args({2, 16, 16})
     ->Iterations(1)->UseManualTime()->Unit(benchmark::kSecond);
 
 }  // namespace

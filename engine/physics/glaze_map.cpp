@@ -24,11 +24,28 @@ GlazeMap GlazeMap::build(const VaseSurface& surface, const GlazingTaskSpec& task
   m.target_row_end_ = std::clamp(static_cast<int>(std::lround(task.target_band_end * m.height_)), m.target_row_begin_ + 1,
                                  m.height_);
   for (int j = m.target_row_begin_; j < m.target_row_end_; ++j) m.target_area_m2_ += m.texel_area_m2(j) * m.width_;
+  // The footprint's columns per row (see column_gauss).
+  const double reach = 3.0 * m.sigma_m_;
+  const double inv2s2 = 0.5 / (m.sigma_m_ * m.sigma_m_);
+  const double col_angle = 2.0 * M_PI / m.width_;
+  for (int j = 0; j < m.height_; ++j) {
+    const double radius = m.row_radius_m_[static_cast<std::size_t>(j)];
+    const int half = std::min(m.width_ / 2, static_cast<int>(std::ceil(reach / std::max(radius * col_angle, 1e-12))));
+    const double column_m = col_angle * radius;
+    const double scale = column_m * column_m * inv2s2;
+    m.column_half_.push_back(half);
+    m.column_scale_.push_back(scale);
+    m.column_gauss_begin_.push_back(m.column_gauss_.size());
+    for (int k = 0; k <= half; ++k) m.column_gauss_.push_back(std::exp(-scale * k * k));
+  }
   return m;
 }
 
 std::size_t GlazeMap::memory_bytes() const {
-  return sizeof(*this) + (row_arc_m_.capacity() + row_radius_m_.capacity() + texel_area_m2_.capacity()) * sizeof(double);
+  return sizeof(*this) +
+         (row_arc_m_.capacity() + row_radius_m_.capacity() + texel_area_m2_.capacity() + column_scale_.capacity() +
+          column_gauss_.capacity()) * sizeof(double) +
+         column_half_.capacity() * sizeof(int) + column_gauss_begin_.capacity() * sizeof(std::size_t);
 }
 
 GlazeState make_glaze_state(const GlazeMap& map) {
@@ -63,24 +80,57 @@ void glaze_deposit(const VaseSurface& surface, const GlazeMap& map, GlazeState& 
   const double threshold = map.coverage_threshold_m();
   const int w = map.width();
   const double inv2s2 = 0.5 / (sigma * sigma);
+  const double col_angle = 2.0 * M_PI / w;
+  // Columns are counted from the foot point's column: ci = base + m, at
+  // (m - phi) columns from the foot point, phi in [0, 1). The texel weight
+  // exp(-dl^2 / 2 sigma^2), dl = (m - phi) x column width, factors as
+  // exp(-a phi^2) * exp(2 a phi)^m * exp(-a m^2) with a = column_scale(j):
+  // the last factor is the map's table, the middle one a running product
+  // from the row's first column m0 (its start folded into the row's
+  // amplitude), recomputed every kExact columns so that its rounding stays a
+  // few ulps. A row whose columns are far wider than the footprint (a above
+  // kMaxFactoredScale, where exp(2 a phi) could overflow) takes an exp per
+  // texel instead.
+  constexpr int kExact = 32;
+  constexpr double kMaxFactoredScale = 50.0;
+  const double foot_col = body * w - 0.5;
+  const double base = std::floor(foot_col);
+  const double phi = foot_col - base;
+  const int base_col = static_cast<int>(base);
+  const double rate_dt = rate * dt_s;
   for (int j = j0; j <= j1; ++j) {
     const double da = map.row_arc_m(j) - foot_arc;
     if (std::fabs(da) > reach) continue;
     const double radius = map.row_radius_m(j);
-    const double row_weight = std::exp(-da * da * inv2s2);
     // Columns within reach around the circumference (at most the whole row).
-    const double col_angle = 2.0 * M_PI / w;
-    const int half = std::min(w / 2, static_cast<int>(std::ceil(reach / std::max(radius * col_angle, 1e-12))));
-    const double foot_col = body * w - 0.5;
-    const int c0 = static_cast<int>(std::floor(foot_col)) - half + 1;
-    for (int ci = c0; ci < c0 + 2 * half; ++ci) {
-      const double dl = (ci - foot_col) * col_angle * radius;
-      if (std::fabs(dl) > reach) continue;
-      const int col = ((ci % w) + w) % w;
-      double& t = s.thickness_m[static_cast<std::size_t>(j * w + col)];
+    const int half = map.column_half(j);
+    const int m0 = 1 - half;
+    const double a = map.column_scale(j);
+    const bool factored = a <= kMaxFactoredScale;
+    const double* gauss = map.column_gauss(j);
+    const double amplitude =
+        rate_dt * std::exp(-(da * da * inv2s2 + (factored ? a * phi * phi - 2.0 * a * phi * m0 : 0.0)));
+    const double step = factored ? std::exp(2.0 * a * phi) : 1.0;
+    // The columns within reach: dl grows with m (every operation in it is
+    // monotonic), so they are the contiguous run [first, last].
+    auto dl_of = [&](int m) { return (base_col + m - foot_col) * col_angle * radius; };
+    int first = m0, last = half;
+    while (first <= last && std::fabs(dl_of(first)) > reach) ++first;
+    while (last >= first && std::fabs(dl_of(last)) > reach) --last;
+    if (first > last) continue;
+    double running = 1.0;
+    for (int m = m0; m < first; ++m) running *= step;
+    int col = ((base_col + first) % w + w) % w;
+    const double row_area = map.texel_area_m2(j);
+    const bool target_row = map.in_target(j);
+    double* row = s.thickness_m.data() + static_cast<std::size_t>(j) * static_cast<std::size_t>(w);
+    for (int m = first; m <= last; ++m, running *= step, col = col + 1 == w ? 0 : col + 1) {
+      if (factored && m != m0 && (m - m0) % kExact == 0) running = std::exp(2.0 * a * phi * (m - m0));
+      double& t = row[col];
       const double before = t;
-      t += rate * row_weight * std::exp(-dl * dl * inv2s2) * dt_s;
-      if (before < threshold && t >= threshold && map.in_target(j)) s.covered_target_area_m2 += map.texel_area_m2(j);
+      const double dl = factored ? 0.0 : dl_of(m);
+      t += amplitude * (factored ? running * gauss[m < 0 ? -m : m] : std::exp(-dl * dl * inv2s2));
+      if (before < threshold && t >= threshold && target_row) s.covered_target_area_m2 += row_area;
     }
   }
 }

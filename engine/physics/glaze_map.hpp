@@ -32,6 +32,17 @@ class GlazeMap {
   double target_area_m2() const { return target_area_m2_; }
   double row_arc_m(int row) const { return row_arc_m_[static_cast<std::size_t>(row)]; }
   double row_radius_m(int row) const { return row_radius_m_[static_cast<std::size_t>(row)]; }
+  // The footprint along row j, in columns m from the foot point's column: it
+  // spans at most `column_half(j)` columns either side, the Gaussian's scale
+  // per squared column is `column_scale(j)` = (column width / sigma)^2 / 2, and
+  // column_gauss(j)[m] = exp(-column_scale(j) m^2) for m = 0..column_half(j).
+  // Deposition factors the per-texel exp into these constants and two exps
+  // per row (the texel weights are the same to rounding).
+  int column_half(int row) const { return column_half_[static_cast<std::size_t>(row)]; }
+  double column_scale(int row) const { return column_scale_[static_cast<std::size_t>(row)]; }
+  const double* column_gauss(int row) const {
+    return column_gauss_.data() + column_gauss_begin_[static_cast<std::size_t>(row)];
+  }
   const GlazingTaskSpec& task() const { return task_; }
   double footprint_sigma_m() const { return sigma_m_; }
   double coverage_threshold_m() const { return task_.coverage_threshold_fraction * task_.target_thickness_m; }
@@ -42,6 +53,10 @@ class GlazeMap {
   int width_ = 0, height_ = 0;
   double sigma_m_ = 0;
   std::vector<double> row_arc_m_, row_radius_m_, texel_area_m2_;
+  std::vector<int> column_half_;
+  std::vector<double> column_scale_;
+  std::vector<double> column_gauss_;             // every row's table, one after the other
+  std::vector<std::size_t> column_gauss_begin_;  // where row j's table starts
   int target_row_begin_ = 0, target_row_end_ = 0;
   double target_area_m2_ = 0;
 };

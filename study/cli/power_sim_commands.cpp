@@ -163,6 +163,7 @@ int run_power_sim_on_rank(const PowerSimArgs& args, const power::MpiWorld& world
   o.keep_telemetry = args.keep_telemetry;
   o.rank = world.rank;
   o.ranks = world.size;
+  if (world.size > 1) o.broadcast = power::mpi_broadcast;
   std::string checkpoint = args.checkpoint.empty() ? args.out + ".checkpoint" : args.checkpoint;
   if (world.size > 1) checkpoint += ".rank" + std::to_string(world.rank) + "of" + std::to_string(world.size);
   o.checkpoint_path = checkpoint;

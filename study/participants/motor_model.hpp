@@ -73,17 +73,76 @@ struct Tremor {
   double frequency_Hz = 9.5;    // [Hz] centre
   std::array<double, 9> phase_rad{};  // three components x three axes
 
-  glm::dvec3 offset_m(double t_s) const {
-    constexpr double kRatios[3] = {1.0, 1.137, 0.891};
+  static constexpr double kRatios[3] = {1.0, 1.137, 0.891};
+  // Three equal sinusoids of amplitude A have RMS A*sqrt(3/2); scale to the requested RMS.
+  double component_amplitude_m() const { return amplitude_m / std::sqrt(1.5); }
+  // Component k of an axis (index 3 * axis + k): its angular frequency and its phase at t.
+  double rate_rad_per_s(int index) const {
     constexpr double kTwoPi = 6.283185307179586;
-    // Three equal sinusoids of amplitude A have RMS A*sqrt(3/2); scale to the requested RMS.
-    const double a = amplitude_m / std::sqrt(1.5);
+    return kTwoPi * frequency_Hz * kRatios[index % 3];
+  }
+  double angle_rad(int index, double t_s) const {
+    return rate_rad_per_s(index) * t_s + phase_rad[static_cast<size_t>(index)];
+  }
+  glm::dvec3 offset_m(double t_s) const {
+    const double a = component_amplitude_m();
     glm::dvec3 out(0.0);
     for (int axis = 0; axis < 3; ++axis)
-      for (int k = 0; k < 3; ++k)
-        out[axis] += a * std::sin(kTwoPi * frequency_Hz * kRatios[k] * t_s + phase_rad[static_cast<size_t>(3 * axis + k)]);
+      for (int k = 0; k < 3; ++k) out[axis] += a * std::sin(angle_rad(3 * axis + k, t_s));
     return out;
   }
+};
+
+// Tremor::offset_m at successive servo ticks, t, t + dt, t + 2 dt, ...: each
+// sinusoid is advanced by a rotation of its (sin, cos) pair instead of a sin
+// call per component and tick. The pairs are recomputed exactly every
+// kExactTicks calls and whenever t is not the previous t + dt, so the offset
+// equals Tremor::offset_m to rounding.
+class TremorTrack {
+ public:
+  explicit TremorTrack(const Tremor& tremor) : tremor_(tremor) {}
+
+  glm::dvec3 offset_m(double t_s, double dt_s) {
+    const bool next_tick = calls_since_exact_ > 0 && calls_since_exact_ < kExactTicks && dt_s == dt_s_ &&
+                           std::fabs(t_s - (t_s_ + dt_s)) <= kSameTick_s;
+    if (next_tick) {
+      for (size_t i = 0; i < 9; ++i) {
+        const double s = sin_[i] * step_cos_[i] + cos_[i] * step_sin_[i];
+        cos_[i] = cos_[i] * step_cos_[i] - sin_[i] * step_sin_[i];
+        sin_[i] = s;
+      }
+      ++calls_since_exact_;
+    } else {
+      for (int i = 0; i < 9; ++i) {
+        const double angle = tremor_.angle_rad(i, t_s);
+        sin_[static_cast<size_t>(i)] = std::sin(angle);
+        cos_[static_cast<size_t>(i)] = std::cos(angle);
+      }
+      if (dt_s != dt_s_) {
+        dt_s_ = dt_s;
+        for (int i = 0; i < 9; ++i) {
+          const double step = tremor_.rate_rad_per_s(i) * dt_s;
+          step_sin_[static_cast<size_t>(i)] = std::sin(step);
+          step_cos_[static_cast<size_t>(i)] = std::cos(step);
+        }
+      }
+      calls_since_exact_ = 1;
+    }
+    t_s_ = t_s;
+    const double a = tremor_.component_amplitude_m();
+    glm::dvec3 out(0.0);
+    for (int axis = 0; axis < 3; ++axis)
+      for (int k = 0; k < 3; ++k) out[axis] += a * sin_[static_cast<size_t>(3 * axis + k)];
+    return out;
+  }
+
+ private:
+  static constexpr int kExactTicks = 64;
+  static constexpr double kSameTick_s = 1e-12;  // [s] t within this of the previous t + dt is the next tick
+  const Tremor& tremor_;
+  std::array<double, 9> sin_{}, cos_{}, step_sin_{}, step_cos_{};
+  double t_s_ = 0, dt_s_ = -1;
+  int calls_since_exact_ = 0;
 };
 
 }  // namespace heritage::study::participants

@@ -4,6 +4,7 @@
 #include <boost/random/uniform_real_distribution.hpp>
 
 #include <algorithm>
+#include <cmath>
 
 #include "common/json_reader.hpp"
 
@@ -96,6 +97,19 @@ common::Result<Population> parse_population(const nlohmann::json& simulation, co
     HERITAGE_TRY(dn);
     p.depth_noise_scale = *dn;
     HERITAGE_TRY(ab->no_unknown_keys());
+  }
+  if (sim.has("fidelity")) {
+    auto fi = sim.object("fidelity");
+    HERITAGE_TRY(fi);
+    if (fi->has("touch_substeps")) {
+      // A number, so that --vary (which writes numbers) can set it; it must be whole.
+      auto n = fi->number("touch_substeps", 1, 64);
+      HERITAGE_TRY(n);
+      if (*n != std::floor(*n))
+        return common::bad_input(file, "/simulation/fidelity/touch_substeps", "must be a whole number of steps");
+      p.touch_substeps = static_cast<int>(*n);
+    }
+    HERITAGE_TRY(fi->no_unknown_keys());
   }
   if (sim.has("notes")) (void)sim.string("notes");
   HERITAGE_TRY(sim.no_unknown_keys());

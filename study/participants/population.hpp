@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "common/result.hpp"
@@ -59,10 +60,14 @@ struct Population {
   Trait realism_bias{0.0, 0.5, -7.0};              // [Likert points]
   bool haptic_detection = true;                    // ablation: false = no force perception (neither the contact nor the pop is felt)
   double depth_noise_scale = 1.0;                  // ablation: 0 = perfect depth perception
+  // Fidelity of the simulation, not of the people: the simulated Touch's
+  // integration steps per servo period (unset: SimulatedTouchParams' default).
+  std::optional<int> touch_substeps;
 };
 
-// Reads `simulation.population` (every key optional, each {"mean","sd"}), and
-// the ablation switches `simulation.ablation.{haptic_detection,depth_noise_scale}`.
+// Reads `simulation.population` (every key optional, each {"mean","sd"}), the
+// ablation switches `simulation.ablation.{haptic_detection,depth_noise_scale}`
+// and the fidelity knob `simulation.fidelity.touch_substeps` (an integer in [1, 64]).
 common::Result<Population> parse_population(const nlohmann::json& simulation, const std::string& file);
 
 struct Traits {

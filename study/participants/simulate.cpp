@@ -114,6 +114,7 @@ void simulate_participant(Work& w, const ModelCache& models, const Protocol& pro
     setup.traits = traits;
     setup.telemetry_rate_Hz = protocol.telemetry_rate_Hz;
     setup.record_telemetry = record_telemetry;
+    setup.touch_substeps = population.touch_substeps;
     for (int t = 0; t < task.total_trials(); ++t) {
       // Keyed by (task, trial), not by attempt: a rerun after a crash replays the same trial.
       Rng rng = participant_stream(seed, index, kTrialStreamBase + 100 * p + static_cast<std::uint64_t>(t));

@@ -65,7 +65,7 @@ struct Command {
 class EmbroideryController {
  public:
   EmbroideryController(const engine::Model& model, const ArmConditions& arm, const Traits& traits, Rng& rng)
-      : model_(model), arm_(arm), t_(traits), streams_seed_(rng()) {
+      : model_(model), arm_(arm), t_(traits), tremor_(traits.tremor), streams_seed_(rng()) {
     const auto& hoop = *model.scene().hoop;
     plane_y_m_ = hoop.center_m.y;
     center_m_ = hoop.center_m;
@@ -100,7 +100,7 @@ class EmbroideryController {
       case Phase::idle: velocity_ = dvec3(0.0); break;
     }
     Command c;
-    c.hand_m = hand_m_ + t_.tremor.offset_m(o.t_s);
+    c.hand_m = hand_m_ + tremor_.offset_m(o.t_s, dt_s);
     c.hand_velocity_m_per_s = velocity_;
     return c;
   }
@@ -247,6 +247,7 @@ class EmbroideryController {
   const engine::Model& model_;
   ArmConditions arm_;
   const Traits& t_;
+  TremorTrack tremor_;
   // Common random numbers: each stitch draws its aim, endpoint and depth
   // noise from its own stream, and each push its hand drift, all keyed by
   // the trial's stream. The k-th stitch sees the same noise whatever happened
@@ -285,7 +286,7 @@ class EmbroideryController {
 class GlazingController {
  public:
   GlazingController(const engine::Model& model, const ArmConditions& arm, const Traits& traits, Rng& rng)
-      : model_(model), arm_(arm), t_(traits), rng_(rng) {
+      : model_(model), arm_(arm), t_(traits), tremor_(traits.tremor), rng_(rng) {
     const auto& surface = *model.vase_surface();
     const auto& task = *model.scene().glazing;
     // A careful glazer starts and stops a brush half-width beyond the band so
@@ -327,7 +328,7 @@ class GlazingController {
     const double sweep = t_.glaze_sweep_speed_m_per_s / t_.pace_factor * (reference_radius_m_ / rho);
     arc_m_ = std::min(arc_end_m_ + kOvershoot_m, arc_m_ + sweep * dt_s);
     if (arc_m_ < arc_begin_m_) arc_m_ = arc_begin_m_;
-    c.hand_m = surface_point(arc_m_, distance_m_ + error_.value) + t_.tremor.offset_m(o.t_s);
+    c.hand_m = surface_point(arc_m_, distance_m_ + error_.value) + tremor_.offset_m(o.t_s, dt_s);
     c.hand_velocity_m_per_s = dvec3(0.0, t_.glaze_sweep_speed_m_per_s / t_.pace_factor, 0.0);
     if (arc_m_ >= arc_end_m_ + kOvershoot_m) c.buttons = engine::button_done;
     return c;
@@ -354,6 +355,7 @@ class GlazingController {
   const engine::Model& model_;
   ArmConditions arm_;
   const Traits& t_;
+  TremorTrack tremor_;
   Rng& rng_;
   double arc_begin_m_ = 0, arc_end_m_ = 0, arc_m_ = 0, distance_m_ = 0, reference_radius_m_ = 0.04;
   OuNoise error_;
@@ -407,6 +409,7 @@ TrialOutcome run(const TrialSetup& setup, Controller& controller, double time_li
   // visual arm. Either way the tick is ServoCore::tick, as in a live session.
   engine::haptics::SimulatedTouchParams touch_params;
   touch_params.home_position_m = controller.start_position();
+  if (setup.touch_substeps) touch_params.substeps = *setup.touch_substeps;
   engine::haptics::SimulatedTouch touch(touch_params);
   touch.set_hand_target(touch_params.home_position_m);
   SimulatedMouse mouse;

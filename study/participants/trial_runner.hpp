@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -68,6 +69,7 @@ struct TrialSetup {
   Traits traits;
   double telemetry_rate_Hz = 100;
   bool record_telemetry = true;  // false: no samples (a power-sim replicate stores none)
+  std::optional<int> touch_substeps;  // the simulated Touch's integration steps per period (unset: its default)
   // When set, every tick is appended here (tests replay it through the live
   // engine). The servo period is the device's (engine/haptics/device_limits).
   std::vector<TickTrace>* trace = nullptr;

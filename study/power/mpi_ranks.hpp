@@ -21,8 +21,14 @@ bool mpi_built();
 MpiWorld mpi_start();
 
 // Every rank calls it with its part; rank 0 gets every rank's part in rank
-// order, the others an empty list.
+// order, the others an empty list. A rank that gets here first waits without
+// spinning (it sleeps between polls), so that it leaves the core to the
+// ranks still computing on an oversubscribed machine; so does a broadcast.
 std::vector<std::string> mpi_gather(const std::string& mine);
+
+// Every rank calls it; each gets rank 0's `text` (the others' argument is
+// ignored).
+std::string mpi_broadcast(const std::string& text);
 
 // Rank 0's exit code, on every rank.
 int mpi_agree_exit_code(int rank0_code);

@@ -75,8 +75,6 @@ nlohmann::json to_json(const RunIdentity& id) {
           {"not_simulated", id.not_simulated}, {"fast_path", id.fast_path}};
 }
 
-namespace {
-
 common::Result<RunIdentity> identity_from_json(const nlohmann::json& j, const std::string& file) {
   try {
     RunIdentity id;
@@ -102,6 +100,8 @@ common::Result<RunIdentity> identity_from_json(const nlohmann::json& j, const st
     return common::bad_input(file, "/identity", std::string("is not a power-sim run identity: ") + e.what());
   }
 }
+
+namespace {
 
 EffectPower summarise_effect(const PowerSimResult& result, size_t cell, size_t effect) {
   const RunIdentity& id = result.identity;

@@ -91,6 +91,15 @@ Result<Simulated> simulate_and_analyse(const ReplicateSpec& spec) {
   return Simulated{std::move(*analysis), report->ticks, report->simulated_s};
 }
 
+// A simulated replicate's outcome for each planned effect.
+ReplicateOutcome outcome_of(const Simulated& sim, const std::vector<PlannedEffect>& effects) {
+  ReplicateOutcome out;
+  for (const auto& e : effects) out.effects.push_back(effect_outcome(sim.analysis, e));
+  out.ticks = sim.ticks;
+  out.simulated_s = sim.simulated_s;
+  return out;
+}
+
 std::string sha256_hex(const std::string& text) {
   store::Sha256Stream s;
   s.update(text);
@@ -231,11 +240,7 @@ std::uint64_t replicate_seed(std::uint64_t seed, int participants, std::optional
 Result<ReplicateOutcome> run_replicate(const ReplicateSpec& spec, const std::vector<PlannedEffect>& effects) {
   auto sim = simulate_and_analyse(spec);
   HERITAGE_TRY(sim);
-  ReplicateOutcome out;
-  for (const auto& e : effects) out.effects.push_back(effect_outcome(sim->analysis, e));
-  out.ticks = sim->ticks;
-  out.simulated_s = sim->simulated_s;
-  return out;
+  return outcome_of(*sim, effects);
 }
 
 Status write_file_atomically(const std::filesystem::path& path, const std::string& text) {
@@ -266,30 +271,94 @@ Result<PowerSimResult> run_power_sim(const PowerSimOptions& options, common::Log
   size_t pilot = 0;
   for (size_t c = 0; c < options.participants.size(); ++c)
     if (plan->cells[c].participants > plan->cells[pilot / static_cast<size_t>(R)].participants) pilot = c * static_cast<size_t>(R);
+  const int pilot_n = plan->cells[pilot / static_cast<size_t>(R)].participants;
+  // Under MPI with a broadcast only rank 0 runs the pilot; the planned
+  // effects it fixes are sent to the other ranks.
+  const bool shared_pilot = options.broadcast && options.ranks > 1;
+  const bool runs_pilot = !shared_pilot || options.rank == 0;
+  const bool sends_effects = shared_pilot && !options.validate;
+
+  // This process's tasks: those of its shard, dealt round the ranks from the
+  // pilot's position, so that the rank that runs the pilot owns it.
+  const auto shards = static_cast<size_t>(options.shard_count), ranks = static_cast<size_t>(options.ranks);
+  const size_t pilot_turn = pilot % shards == static_cast<size_t>(options.shard_index) ? (pilot / shards) % ranks : 0;
+  std::vector<size_t> mine;
+  size_t position = 0;
+  for (size_t k = static_cast<size_t>(options.shard_index); k < tasks; k += shards)
+    if ((position++ + ranks - pilot_turn) % ranks == static_cast<size_t>(options.rank)) mine.push_back(k);
+
+  // The checkpoint, read before the pilot (it is checked against the run's
+  // identity once the effects are known). Under a shared pilot a rank whose
+  // checkpoint is bad still takes part in the broadcast, then fails.
+  std::optional<PowerSimResult> saved;
+  Status saved_status;
+  if (!options.checkpoint_path.empty()) {
+    std::error_code ec;
+    if (std::filesystem::exists(options.checkpoint_path, ec)) {
+      const std::string file = options.checkpoint_path.string();
+      std::ifstream in(options.checkpoint_path, std::ios::binary);
+      const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+      if (j.is_discarded()) {
+        saved_status = common::bad_input(file, "", "checkpoint is not valid JSON (delete it to start over)");
+      } else if (auto read = shard_from_json(j, file); read) {
+        saved = std::move(*read);
+      } else {
+        saved_status = read.error();
+      }
+    }
+  }
+  if (!sends_effects) HERITAGE_TRY(saved_status);
+  auto first_pending = [&]() -> std::optional<size_t> {
+    for (size_t k : mine)
+      if (k != pilot && !(saved && k < saved->outcomes.size() && saved->outcomes[k])) return k;
+    return std::nullopt;
+  };
+
   const auto pilot_start = std::chrono::steady_clock::now();
   std::optional<ReplicateOutcome> pilot_outcome;
-  if (options.validate) {
-    auto o = run_normal_replicate(*options.validate, plan->cells[pilot / static_cast<size_t>(R)].participants,
-                                  seed_of(pilot), plan->identity.effects);
+  Status pilot_status = saved_status;  // under a shared pilot, an error here goes to the other ranks
+  if (pilot_status && runs_pilot && options.validate) {
+    auto o = run_normal_replicate(*options.validate, pilot_n, seed_of(pilot), plan->identity.effects);
     HERITAGE_TRY(o);
     pilot_outcome = std::move(*o);
-  } else {
+  } else if (pilot_status && runs_pilot) {
     auto sim = simulate_and_analyse(spec_of(pilot));
-    HERITAGE_TRY(sim);
-    auto selection = planned_effects(plan->analysis_plan, sim->analysis);
-    plan->identity.effects = std::move(selection.effects);
-    plan->identity.effects_from = std::move(selection.source);
-    plan->identity.not_simulated = std::move(selection.not_simulated);
-    if (plan->identity.effects.empty())
-      return common::bad_input("--participants", std::to_string(plan->cells[pilot / static_cast<size_t>(R)].participants),
-                               "the pilot replicate at this N has no analysable effect; use a larger N");
-    ReplicateOutcome o;
-    for (const auto& e : plan->identity.effects) o.effects.push_back(effect_outcome(sim->analysis, e));
-    o.ticks = sim->ticks;
-    o.simulated_s = sim->simulated_s;
-    pilot_outcome = std::move(o);
+    if (sim) {
+      auto selection = planned_effects(plan->analysis_plan, sim->analysis);
+      plan->identity.effects = std::move(selection.effects);
+      plan->identity.effects_from = std::move(selection.source);
+      plan->identity.not_simulated = std::move(selection.not_simulated);
+      if (plan->identity.effects.empty())
+        pilot_status = common::bad_input("--participants", std::to_string(pilot_n),
+                                         "the pilot replicate at this N has no analysable effect; use a larger N");
+      else
+        pilot_outcome = outcome_of(*sim, plan->identity.effects);
+    } else {
+      pilot_status = sim.error();
+    }
   }
   const double pilot_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - pilot_start).count();
+
+  // Under a shared pilot the other ranks run their first replicate meanwhile,
+  // then take the effects from rank 0.
+  std::optional<std::pair<size_t, Result<Simulated>>> early;
+  if (sends_effects) {
+    if (options.rank == 0) {
+      options.broadcast(pilot_status ? to_json(plan->identity).dump() : "error:" + pilot_status.error().message());
+    } else {
+      if (const auto k = first_pending(); k && saved_status) early.emplace(*k, simulate_and_analyse(spec_of(*k)));
+      const std::string text = options.broadcast("");
+      if (text.rfind("error:", 0) == 0) return common::failure("mpi", "rank 0", text.substr(6));
+      auto id = identity_from_json(nlohmann::json::parse(text), "mpi rank 0");
+      HERITAGE_TRY(id);
+      plan->identity.effects = std::move(id->effects);
+      plan->identity.effects_from = std::move(id->effects_from);
+      plan->identity.not_simulated = std::move(id->not_simulated);
+      if (to_json(plan->identity) != to_json(*id))
+        return common::failure("mpi", "rank " + std::to_string(options.rank), "rank 0 has a different run identity");
+    }
+  }
+  HERITAGE_TRY(pilot_status);
 
   PowerSimResult result;
   result.identity = plan->identity;
@@ -298,40 +367,30 @@ Result<PowerSimResult> run_power_sim(const PowerSimOptions& options, common::Log
   result.outcomes.resize(tasks);
 
   // Resume from the checkpoint: it must be of this run and shard.
-  if (!options.checkpoint_path.empty()) {
-    std::error_code ec;
-    if (std::filesystem::exists(options.checkpoint_path, ec)) {
-      const std::string file = options.checkpoint_path.string();
-      std::ifstream in(options.checkpoint_path, std::ios::binary);
-      const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
-      if (j.is_discarded()) return common::bad_input(file, "", "checkpoint is not valid JSON (delete it to start over)");
-      auto saved = shard_from_json(j, file);
-      HERITAGE_TRY(saved);
-      if (to_json(saved->identity) != to_json(result.identity) ||
-          saved->shard_index != result.shard_index || saved->shard_count != result.shard_count)
-        return common::bad_input(file, "", "checkpoint is of a different run or shard (delete it to start over)");
-      absorb(result, *saved);
-    }
+  if (saved) {
+    const std::string file = options.checkpoint_path.string();
+    if (to_json(saved->identity) != to_json(result.identity) || saved->shard_index != result.shard_index ||
+        saved->shard_count != result.shard_count)
+      return common::bad_input(file, "", "checkpoint is of a different run or shard (delete it to start over)");
+    absorb(result, *saved);
   }
-
-  // This process's tasks: those of its shard, divided over the MPI ranks.
-  std::vector<size_t> mine;
-  size_t position = 0;
-  for (size_t k = static_cast<size_t>(options.shard_index); k < tasks; k += static_cast<size_t>(options.shard_count))
-    if (position++ % static_cast<size_t>(options.ranks) == static_cast<size_t>(options.rank)) mine.push_back(k);
   int resumed = 0;
   for (size_t k : mine) resumed += result.outcomes[k] ? 1 : 0;
+  if (early) {
+    HERITAGE_TRY(early->second);
+    if (!result.outcomes[early->first]) result.outcomes[early->first] = outcome_of(*early->second, result.identity.effects);
+  }
   std::vector<size_t> pending;
   for (size_t k : mine)
     if (!result.outcomes[k]) {
-      if (k == pilot) result.outcomes[k] = pilot_outcome;
+      if (k == pilot && pilot_outcome) result.outcomes[k] = pilot_outcome;
       else pending.push_back(k);
     }
   const int total = static_cast<int>(mine.size());
   std::atomic<int> done{total - static_cast<int>(pending.size())};
 
-  if (options.announce) {
-    const double per_participant_s = pilot_s / plan->cells[pilot / static_cast<size_t>(R)].participants;
+  if (options.announce && runs_pilot) {
+    const double per_participant_s = pilot_s / pilot_n;
     double cost_s = 0;
     for (size_t k : pending) cost_s += per_participant_s * plan->cells[k / static_cast<size_t>(R)].participants;
     const int jobs = std::max(1, std::min<int>(options.jobs, static_cast<int>(pending.size())));
@@ -339,8 +398,7 @@ Result<PowerSimResult> run_power_sim(const PowerSimOptions& options, common::Log
     std::snprintf(line, sizeof line,
                   "%zu replicates to run here (%d resumed from the checkpoint), estimated %s with %d job(s): one "
                   "replicate of N = %d took %.2f s",
-                  pending.size(), resumed, seconds_text(cost_s / jobs).c_str(), jobs,
-                  plan->cells[pilot / static_cast<size_t>(R)].participants, pilot_s);
+                  pending.size(), resumed, seconds_text(cost_s / jobs).c_str(), jobs, pilot_n, pilot_s);
     options.announce(line);
   }
 

@@ -64,9 +64,17 @@ struct PowerSimOptions {
   int checkpoint_every = 10;                // replicates between checkpoints
   std::optional<NormalModel> validate;      // --validate-normal
   bool keep_telemetry = false;              // fast path off for telemetry (a bench's comparison)
-  // Distributed runs: this process is rank `rank` of `ranks` (MPI). Each rank
-  // runs the tasks k of its shard with k % ranks == rank.
+  // Distributed runs: this process is rank `rank` of `ranks` (MPI). The
+  // shard's tasks are dealt round the ranks, starting with the pilot's on
+  // rank 0.
   int rank = 0, ranks = 1;
+  // Every rank calls it once with the same order of calls; it returns rank
+  // 0's argument on every rank (MPI_Bcast, study/power/mpi_ranks.hpp). When
+  // set, only rank 0 runs the pilot of a mechanistic run and broadcasts the
+  // planned effects it fixed, while each other rank runs its first replicate;
+  // when empty (ranks == 1, or a caller without MPI) every rank runs the
+  // pilot itself.
+  std::function<std::string(const std::string&)> broadcast;
   // Told, before the first replicate, what the run will cost (one timed
   // replicate, extrapolated). May be empty.
   std::function<void(const std::string&)> announce;
@@ -165,6 +173,7 @@ std::uint64_t replicate_seed(std::uint64_t seed, int participants, std::optional
 std::vector<CellResult> summarise(const PowerSimResult& result);
 
 nlohmann::json to_json(const RunIdentity& identity);
+common::Result<RunIdentity> identity_from_json(const nlohmann::json& j, const std::string& file);
 // A complete run: identity and the cells' summaries (no per-replicate data,
 // no timings): byte-identical whatever the parallelism.
 nlohmann::json to_json(const PowerSimResult& result);

@@ -99,6 +99,27 @@ TEST_F(ReportTest, InteractionPlotIsLabelledSvg) {
   EXPECT_FALSE(write_interaction_svg(bad, one, PlotSpec{}).ok());
 }
 
+// A long legend entry widens the picture instead of running off its edge;
+// short ones keep the default width.
+TEST_F(ReportTest, XyLegendFitsItsLongestName) {
+  auto width_of = [](const std::string& name) {
+    XyPlot plot;
+    plot.series.push_back(XySeries{name, {{0.0, 0.0}, {1.0, 1.0}}});
+    std::ostringstream os;
+    EXPECT_TRUE(write_xy_svg(os, plot).ok());
+    const std::string svg = os.str();
+    const auto at = svg.find("<svg");
+    const auto w = svg.find("width=\"", at) + 7;
+    EXPECT_NE(svg.find(">" + name + "</text>"), std::string::npos);
+    return std::stod(svg.substr(w, svg.find('"', w) - w));
+  };
+  EXPECT_DOUBLE_EQ(width_of("arm"), 760.0);
+  const std::string long_name = "stitch_error_mm: mode [embroidery] CI high";
+  const double w = width_of(long_name);
+  // The legend text starts 46 px right of the plot area, which ends 170 px before the default width.
+  EXPECT_GE(w, 760.0 - 170.0 + 46.0 + 6.5 * static_cast<double>(long_name.size()));
+}
+
 TEST_F(ReportTest, RScriptUsesAfexAndCar) {
   RScriptSpec spec;
   spec.csv_path = "data.csv";

@@ -2,6 +2,7 @@
 // uniform pass giving 0 % uneven, coverage-based completion and the TCT.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "engine/physics/glaze_map.hpp"
@@ -13,6 +14,45 @@ namespace heritage::engine {
 namespace {
 
 using namespace testing_scenes;
+
+// The deposition kernel as first written, with an exp per texel: the
+// reference the factored kernel must match to rounding.
+void reference_deposit(const physics::VaseSurface& surface, const physics::GlazeMap& map, physics::GlazeState& s,
+                       const glm::dvec3& brush_m, double vase_angle_rad, double dt_s) {
+  const glm::dvec2 q = surface.to_meridian(brush_m);
+  const physics::VaseSurface::Closest c = surface.closest_local(q, s.surface_hint_edge);
+  s.surface_hint_edge = c.edge;
+  const double distance = surface.inside(q) ? -c.distance_m : c.distance_m;
+  const GlazingTaskSpec& task = map.task();
+  const double z = (distance - task.target_distance_m) / task.distance_sigma_m;
+  if (std::fabs(z) > 3.0 || !surface.is_side_edge(c.edge)) return;
+  const double rate = task.deposition_rate_m_per_s * std::exp(-0.5 * z * z);
+  const glm::dvec3 r = brush_m - surface.base_center_m();
+  double body = (std::atan2(r.z, r.x) - vase_angle_rad) / (2.0 * M_PI);
+  body -= std::floor(body);
+  const double foot_arc = surface.side_arc_m(c.edge, c.point);
+  const double sigma = map.footprint_sigma_m();
+  const double reach = 3.0 * sigma;
+  const int w = map.width();
+  for (int j = 0; j < map.height(); ++j) {
+    const double da = map.row_arc_m(j) - foot_arc;
+    if (std::fabs(da) > reach) continue;
+    const double radius = map.row_radius_m(j);
+    const double col_angle = 2.0 * M_PI / w;
+    const int half = std::min(w / 2, static_cast<int>(std::ceil(reach / std::max(radius * col_angle, 1e-12))));
+    const double foot_col = body * w - 0.5;
+    const int c0 = static_cast<int>(std::floor(foot_col)) - half + 1;
+    for (int ci = c0; ci < c0 + 2 * half; ++ci) {
+      const double dl = (ci - foot_col) * col_angle * radius;
+      if (std::fabs(dl) > reach) continue;
+      double& t = s.thickness_m[static_cast<std::size_t>(j * w + ((ci % w) + w) % w)];
+      const double before = t;
+      t += rate * std::exp(-da * da / (2 * sigma * sigma)) * std::exp(-dl * dl / (2 * sigma * sigma)) * dt_s;
+      if (before < map.coverage_threshold_m() && t >= map.coverage_threshold_m() && map.in_target(j))
+        s.covered_target_area_m2 += map.texel_area_m2(j);
+    }
+  }
+}
 
 class GlazingTaskTest : public testing::HeritageTest {
  protected:
@@ -128,6 +168,40 @@ TEST_F(GlazingTaskTest, DoneAtCoverageOrByTheParticipant) {
   step(model, quit, sample({0.1, 0.05, 0.0}, glm::dvec3(0.0), button_done), 1e-3);
   EXPECT_TRUE(quit.glazing->done);
   EXPECT_DOUBLE_EQ(glazing_metrics(model, quit).tct_s, 0.002);
+}
+
+// The factored deposition (a table per row and a running product instead of
+// an exp per texel) lays the same glaze as an exp per texel, to rounding: on
+// a vase with a shoulder and a neck, a fine map and a coarse one whose
+// columns are far wider than the brush (the per-texel fallback).
+TEST_F(GlazingTaskTest, FactoredDepositionMatchesAnExpPerTexel) {
+  for (const int width : {128, 4}) {
+    Scene s = scene();
+    s.vase->profile = {{0.04, 0.0}, {0.04, 0.05}, {0.02, 0.06}, {0.02, 0.1}};
+    s.glazing->map_width = width;
+    s.tool.tip_radius_m = width == 4 ? 0.004 : 0.01;
+    const Model model = build(s);
+    const auto& surface = *model.vase_surface();
+    const auto& map = *model.glaze_map();
+    physics::GlazeState fast = physics::make_glaze_state(map), slow = physics::make_glaze_state(map);
+    double angle = 0;
+    for (int i = 0; i < 20000; ++i) {
+      const double h = 0.045 + 0.03 * std::sin(i * 3e-4);
+      const double r = (h < 0.05 ? 0.04 : 0.02) + 0.002 * (1 + std::sin(i * 1.3e-3));
+      const glm::dvec3 brush{r * std::cos(i * 1e-3), h, r * std::sin(i * 1e-3)};
+      angle = std::fmod(angle + 2e-3, 2 * M_PI);
+      physics::glaze_deposit(surface, map, fast, brush, angle, 1e-3);
+      reference_deposit(surface, map, slow, brush, angle, 1e-3);
+    }
+    double largest = 0, worst = 0;
+    for (std::size_t k = 0; k < fast.thickness_m.size(); ++k) {
+      largest = std::max(largest, slow.thickness_m[k]);
+      worst = std::max(worst, std::fabs(fast.thickness_m[k] - slow.thickness_m[k]));
+    }
+    ASSERT_GT(largest, 0.0) << width;
+    EXPECT_LT(worst, 1e-12 * largest) << width;
+    EXPECT_NEAR(fast.covered_target_area_m2, slow.covered_target_area_m2, 1e-12 * map.target_area_m2()) << width;
+  }
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 // models, each against its defining property.
 #include <boost/random/normal_distribution.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 #include <glm/geometric.hpp>
@@ -60,6 +61,28 @@ TEST_F(ParticipantModelTest, TremorHasTheRequestedRms) {
   EXPECT_NEAR(std::sqrt(sum2 / n), 0.1e-3, 0.05e-3 * 0.1);
 }
 
+// The per-tick rotation gives Tremor::offset_m to rounding over a long trial,
+// across a pause in the calls (the glazing reach) and after a change of dt.
+TEST_F(ParticipantModelTest, TremorTrackFollowsTheTremorToRounding) {
+  Tremor t;
+  t.amplitude_m = 0.1e-3;
+  for (size_t i = 0; i < t.phase_rad.size(); ++i) t.phase_rad[i] = 0.7 * static_cast<double>(i) - 2.0;
+  TremorTrack track(t);
+  double worst_m = 0;
+  auto check = [&](double t_s, double dt_s) {
+    const glm::dvec3 d = track.offset_m(t_s, dt_s) - t.offset_m(t_s);
+    worst_m = std::max({worst_m, std::fabs(d.x), std::fabs(d.y), std::fabs(d.z)});
+  };
+  const double dt = 1e-3;
+  for (int tick = 0; tick < 300000; ++tick) check(static_cast<double>(tick + 1) * dt, dt);
+  for (int tick = 310000; tick < 320000; ++tick) check(static_cast<double>(tick + 1) * dt, dt);
+  for (int tick = 0; tick < 10000; ++tick) check(400.0 + tick * 0.5e-3, 0.5e-3);
+  // Sines of arguments up to ~2e4 rad, whose own rounding is ~4e-12 rad, of
+  // components ~4e-5 m: both evaluations agree to about 1e-16 m.
+  EXPECT_LT(worst_m, 1e-15) << worst_m;
+  EXPECT_GT(glm::length(track.offset_m(0.0123, dt)), 0.0);
+}
+
 TEST_F(ParticipantModelTest, WeberDetectionHasAnAbsoluteFloor) {
   PerceptionParams p;
   p.weber_fraction = 0.1;
@@ -108,6 +131,25 @@ TEST_F(ParticipantModelTest, PopulationParsesUnitsAndRefusesUnknownKeys) {
   auto neg = parse_population(nlohmann::json::parse(R"({"population": {"tlx_noise": {"mean": 1, "sd": -1}}})"), "p.json");
   ASSERT_FALSE(neg.ok());
   EXPECT_EQ(neg.error().field, "/simulation/population/tlx_noise/sd");
+}
+
+// The simulated Touch's substeps: unset by default, a whole number in [1, 64]
+// (given as 8 or, as --vary writes it, 8.0).
+TEST_F(ParticipantModelTest, FidelityTouchSubstepsIsAWholeNumberOfSteps) {
+  auto none = parse_population(nlohmann::json::parse(R"({"population": {}})"), "p.json");
+  ASSERT_TRUE(none.ok()) << none.error().message();
+  EXPECT_FALSE(none->touch_substeps.has_value());
+  for (const char* text : {R"({"fidelity": {"touch_substeps": 4}})", R"({"fidelity": {"touch_substeps": 4.0}})"}) {
+    auto p = parse_population(nlohmann::json::parse(text), "p.json");
+    ASSERT_TRUE(p.ok()) << p.error().message();
+    EXPECT_EQ(p->touch_substeps, 4);
+  }
+  for (const char* text : {R"({"fidelity": {"touch_substeps": 2.5}})", R"({"fidelity": {"touch_substeps": 0}})",
+                           R"({"fidelity": {"touch_sub_steps": 4}})"}) {
+    auto p = parse_population(nlohmann::json::parse(text), "p.json");
+    ASSERT_FALSE(p.ok()) << text;
+    EXPECT_NE(p.error().field.find("/simulation/fidelity"), std::string::npos) << p.error().field;
+  }
 }
 
 TEST_F(ParticipantModelTest, TlxAnswersAreQuantisedAndWeightsSumTo15) {
