@@ -164,8 +164,12 @@ int run_power_sim_on_rank(const PowerSimArgs& args, const power::MpiWorld& world
   o.rank = world.rank;
   o.ranks = world.size;
   if (world.size > 1) o.broadcast = power::mpi_broadcast;
-  std::string checkpoint = args.checkpoint.empty() ? args.out + ".checkpoint" : args.checkpoint;
-  if (world.size > 1) checkpoint += ".rank" + std::to_string(world.rank) + "of" + std::to_string(world.size);
+  const std::string checkpoint_base = args.checkpoint.empty() ? args.out + ".checkpoint" : args.checkpoint;
+  auto rank_checkpoint = [&](int rank) {
+    return world.size > 1 ? checkpoint_base + ".rank" + std::to_string(rank) + "of" + std::to_string(world.size)
+                          : checkpoint_base;
+  };
+  const std::string checkpoint = rank_checkpoint(world.rank);
   o.checkpoint_path = checkpoint;
   power::Progress progress;
   if (world.rank == 0) {
@@ -198,9 +202,7 @@ int run_power_sim_on_rank(const PowerSimArgs& args, const power::MpiWorld& world
   if (rc == 0) {
     std::error_code ec;
     std::filesystem::remove(checkpoint, ec);
-    for (int k = 1; k < world.size; ++k)
-      std::filesystem::remove(args.checkpoint.empty() ? args.out + ".checkpoint" : args.checkpoint + ".rank" +
-                                  std::to_string(k) + "of" + std::to_string(world.size), ec);
+    for (int k = 1; k < world.size; ++k) std::filesystem::remove(rank_checkpoint(k), ec);
   }
   return rc;
 }

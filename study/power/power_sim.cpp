@@ -351,11 +351,14 @@ Result<PowerSimResult> run_power_sim(const PowerSimOptions& options, common::Log
       if (text.rfind("error:", 0) == 0) return common::failure("mpi", "rank 0", text.substr(6));
       auto id = identity_from_json(nlohmann::json::parse(text), "mpi rank 0");
       HERITAGE_TRY(id);
-      plan->identity.effects = std::move(id->effects);
-      plan->identity.effects_from = std::move(id->effects_from);
-      plan->identity.not_simulated = std::move(id->not_simulated);
-      if (to_json(plan->identity) != to_json(*id))
+      // Everything but the effects is this rank's own: it must agree.
+      RunIdentity agreed = plan->identity;
+      agreed.effects = id->effects;
+      agreed.effects_from = id->effects_from;
+      agreed.not_simulated = id->not_simulated;
+      if (to_json(agreed) != to_json(*id))
         return common::failure("mpi", "rank " + std::to_string(options.rank), "rank 0 has a different run identity");
+      plan->identity = std::move(agreed);
     }
   }
   HERITAGE_TRY(pilot_status);

@@ -111,6 +111,9 @@ TEST_F(PowerSimTest, MpiRanksGiveTheSerialResult) {
     auto r = testing::run_command(cmd);
     ASSERT_EQ(r.exit_code, 0) << r.output;
     EXPECT_EQ(slurp(out), serial()) << ranks << " ranks";
+    // Every rank's checkpoint is removed once the result is written.
+    for (const auto& f : std::filesystem::directory_iterator(scratch()))
+      EXPECT_EQ(f.path().filename().string().find("checkpoint"), std::string::npos) << f.path();
   }
 }
 #endif
