@@ -77,9 +77,10 @@ TEST_F(ParticipantModelTest, TremorTrackFollowsTheTremorToRounding) {
   for (int tick = 0; tick < 300000; ++tick) check(static_cast<double>(tick + 1) * dt, dt);
   for (int tick = 310000; tick < 320000; ++tick) check(static_cast<double>(tick + 1) * dt, dt);
   for (int tick = 0; tick < 10000; ++tick) check(400.0 + tick * 0.5e-3, 0.5e-3);
-  // Sines of arguments up to ~2e4 rad, whose own rounding is ~4e-12 rad, of
-  // components ~4e-5 m: both evaluations agree to about 1e-16 m.
-  EXPECT_LT(worst_m, 1e-15) << worst_m;
+  // The reference's own sine arguments reach ~2e4 rad and are rounded to a
+  // few 1e-12 rad (t itself to ~1e-14 s); on components of ~8e-5 m that is
+  // ~1e-15 m per axis. Agreement within 1e-14 m (1e-10 of the RMS) is rounding.
+  EXPECT_LT(worst_m, 1e-14) << worst_m;
   EXPECT_GT(glm::length(track.offset_m(0.0123, dt)), 0.0);
 }
 
