@@ -10,9 +10,10 @@
 //     period, the protocol's simulation.fidelity.touch_substeps.
 // At the seed's parameters the embroidery mode effect has a power of 1 at
 // N = 48, where no knob can move it. Every run therefore weakens it with
-// --vary simulation.population.depth_sd_mono_mm=V (the visual arm's depth
-// noise, closer to the stereo arm's 0.47 mm than the seed's 0.66 mm), V from
-// $HERITAGE_FIDELITY_MONO_SD_MM (default 0.5), so that the power is mid-range.
+// --vary simulation.population.depth_sd_mono_mm=V, the visual arm's depth
+// noise, V from $HERITAGE_FIDELITY_MONO_SD_MM (default 0.47 mm: the stereo
+// arm's, instead of the seed's 0.66 mm, so that only the haptic cues separate
+// the arms); the power is then mid-range (about 0.7 at N = 48).
 // Every setting runs the same replicate seeds (common random numbers), so the
 // change against the reference setting (the finest in the sweep) is the
 // knob's own, not Monte Carlo noise between independent runs. Reported for
@@ -156,7 +157,7 @@ Measured run(const Knob& knob, int value) {
   o.replicates = env_int("HERITAGE_FIDELITY_R", 30, 1, 100000);
   o.seed = 20261222;
   o.vary = study::power::VarySpec{"simulation.population.depth_sd_mono_mm",
-                                  {env_double("HERITAGE_FIDELITY_MONO_SD_MM", 0.5, 0.0, 10.0)}};
+                                  {env_double("HERITAGE_FIDELITY_MONO_SD_MM", 0.47, 0.0, 10.0)}};
   o.jobs = 2;
   common::Log quiet([](const common::LogRecord&) {});
   const double cpu0_s = process_cpu_s();

@@ -50,11 +50,13 @@ const std::vector<KnobSpec>& knob_catalogue() {
        "writes one chunk per second at any rate, so a higher rate costs mostly storage, in proportion to the "
        "samples stored, and little time"},
       {"power_fidelity", "Power-sim fidelity", "power_fidelity_bench", "^BM_PowerFidelity/",
-       "a scene fidelity knob in every replicate of `heritage power-sim` on paper-replication.json (series: "
-       "contact_segments, ceramic_glazing.json's profile_samples; fabric_grid, silk_embroidery.json's grid_nodes), "
-       "the same replicate seeds at every setting; N and R are the benchmark's ($HERITAGE_FIDELITY_N, "
-       "$HERITAGE_FIDELITY_R, default 48 and 20; the blinn_phong ablation override needs 20 in the multimodal arm). SimulatedTouch substeps are not a protocol or scene parameter, so "
-       "power-sim cannot vary them",
+       "a fidelity knob in every replicate of `heritage power-sim` on paper-replication.json (series: "
+       "contact_segments, ceramic_glazing.json's profile_samples; fabric_grid, silk_embroidery.json's grid_nodes, "
+       "which the fast path leaves out; touch_substeps, the protocol's simulation.fidelity.touch_substeps), the "
+       "same replicate seeds at every setting, with the embroidery mode effect weakened by --vary "
+       "simulation.population.depth_sd_mono_mm=0.47 (the stereo arm's; $HERITAGE_FIDELITY_MONO_SD_MM) so that its "
+       "power is mid-range; N and R are the benchmark's ($HERITAGE_FIDELITY_N, $HERITAGE_FIDELITY_R, default 48 "
+       "and 30; the blinn_phong ablation override needs 20 in the multimodal arm)",
        "|power - power at the finest setting of the sweep| of the embroidery mode effect (\"mean_error_mm: mode "
        "[embroidery]\"; the benchmark also "
        "reports the power, the replicates whose significance flips and the mean |p - p_ref|)",
