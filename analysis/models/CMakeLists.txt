@@ -16,6 +16,7 @@ add_library(heritage_models STATIC
   ordinal.cpp
   ordinal_frame.cpp
   ordinal_report.cpp
+  ordinal_lr.cpp
   glmm.cpp
   glmm_frame.cpp
   glmm_report.cpp

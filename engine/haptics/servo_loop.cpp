@@ -41,6 +41,7 @@ void ServoCore::tick(double now_s) noexcept {
   last_.sent_force_N = sent.force_N;
   last_.safety = safety_.counters();
   last_.passivity = passivity_.state();
+  if (last_.ticks > 0 && now_s - last_.now_s > 1.5 * period_s_) ++last_.overruns;
   last_.now_s = now_s;
   ++last_.ticks;
   if (telemetry_ && !telemetry_->push(last_)) ++last_.telemetry_drops;

@@ -53,6 +53,7 @@ struct ServoSnapshot {
   double now_s = 0.0;            // [s] servo clock at the tick
   std::uint64_t ticks = 0;       // ticks run so far
   std::uint64_t telemetry_drops = 0;
+  std::uint64_t overruns = 0;    // ticks whose servo-clock interval since the previous tick exceeded 1.5 periods
 };
 
 class ServoCore {

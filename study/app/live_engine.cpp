@@ -93,9 +93,9 @@ void LiveEngine::apply(const EngineCommand& c, const engine::DeviceSample& sampl
 void LiveEngine::time_tick() noexcept {
   const std::int64_t now = monotonic_ns();
   ++live_.ticks;
+  if (core_) live_.overruns = core_->last().overruns;  // the core's count, through the previous tick
   if (last_ns_ != 0) {
     const double interval_s = static_cast<double>(now - last_ns_) * 1e-9;
-    if (interval_s > 1.5 * period_s_) ++live_.overruns;
     const double jitter_us = std::fabs(interval_s - period_s_) * 1e6;
     const int bin = std::min(kJitterBins - 1, static_cast<int>(jitter_us));
     ++jitter_bins_[bin];

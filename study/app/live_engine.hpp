@@ -96,7 +96,7 @@ struct LiveStatus {
   double rate_Hz = 0;
   double jitter_p50_us = 0;          // |interval - period| quantiles [us]
   double jitter_p99_us = 0;
-  std::uint64_t overruns = 0;        // intervals longer than 1.5 periods, since the start
+  std::uint64_t overruns = 0;        // the servo core's overruns (ServoSnapshot::overruns: intervals longer than 1.5 periods), since the start
   std::uint64_t ticks = 0;           // since the start
 };
 

@@ -158,9 +158,9 @@ Status SessionController::finish_trial(bool ended_by_experimenter) {
   const LiveStatus status = link_->status();
   // The servo thread has let go of the world (acknowledged): its state is ours now.
   std::vector<Metric> metrics = trial_metrics(*task().model, world_->state, {camera_checks_, status.retries});
-  if (ended_by_experimenter) metrics.push_back({"ended_by_experimenter", 1.0, "1"});
+  if (ended_by_experimenter) metrics.push_back(ended_by_experimenter_metric());
   // The servo ticks of this trial that overran (an analysis plan's exclusion rule reads it).
-  metrics.push_back({"servo_overruns", static_cast<double>(status.overruns - overruns_at_start_), "1"});
+  metrics.push_back(servo_overruns_metric(status.overruns - overruns_at_start_));
   HERITAGE_TRY(session_->end_trial(*trial_, metrics, now(), [this] { return link_->flush(); }));
   ++trials_done_;
   std::string summary;

@@ -184,6 +184,11 @@ std::string document(const study::Protocol& p, const study::AnalysisPlan& plan, 
     const auto f = facts_of(p, m.measure);
     d << "  - `" << m.measure << "`: `" << r_formula(p, m.measure, m.model, f.tasks.size() == p.tasks.size()) << "`\n";
   }
+  d << "- Each hypothesis is the test of its effect's term in its measure's model: the F test (`anova`, `art`: "
+       "`anova()` of the aligned rank transform, `lmm`, `lmm_log`: Satterthwaite df); for `clmm` the likelihood-ratio "
+       "test `anova(m0, m1)` of the model of every term that does not contain the effect, with (`m1`) and without "
+       "(`m0`) it, both fitted by maximum likelihood on the same rows; for the GLMMs the Wald z of the effect's "
+       "coefficient\n";
   d << "- Analyses not listed here are exploratory and are labelled `exploratory (not in the sealed plan)` in every "
        "output of `heritage analyze`\n";
 

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "analysis/descriptives.hpp"
+#include "analysis/models/art.hpp"
 #include "analysis/report.hpp"
 #include "study/store/protocol_snapshot.hpp"
 #include "study/store/study_store.hpp"
@@ -81,10 +82,16 @@ HypothesisTest test_in(const Hypothesis& h, const MeasureAnalysis& m) {
   return t;
 }
 
+// A test row's p as the model writers store it ("p_underflow" when only the bound).
+analysis::PValue p_of(const nlohmann::json& row) {
+  return {row["p"].get<double>(), row.value("p_underflow", false) ? analysis::PValue::Kind::underflow : analysis::PValue::Kind::value};
+}
+
 // The effect's test in a mixed model's fit (study_models.hpp): the F test of
-// the term (LMM, Satterthwaite df), or for the GLMM and CLMM the Wald z of
-// its one coefficient where that coefficient is the effect (a model of the
-// between factor alone, or the highest-order term of a crossed model).
+// the term (LMM, Satterthwaite df), the likelihood-ratio test of the term
+// (CLMM, Type II: analysis/models/ordinal_lr.hpp), or for the GLMM the Wald
+// z of its one coefficient where that coefficient is the effect (a model of
+// the between factor alone, or the highest-order term of a crossed model).
 HypothesisTest test_in_fit(const Hypothesis& h, const MeasureModelFit& fit, const StudyAnalysis& anovas) {
   HypothesisTest t;
   t.hypothesis = h;
@@ -101,9 +108,16 @@ HypothesisTest test_in_fit(const Hypothesis& h, const MeasureModelFit& fit, cons
       if (term_parts(row.value("effect", std::string())) == wanted && row["p"].is_number()) {
         t.test = "F(" + fixed(row["df1"].get<double>(), "%.3g") + ", " + fixed(row["df2"].get<double>(), "%.3g") +
                  ") = " + fixed(row["F"].get<double>(), "%.2f");
-        t.p = analysis::PValue{row["p"].get<double>(), row.value("p_underflow", false) ? analysis::PValue::Kind::underflow
-                                                                                       : analysis::PValue::Kind::value};
+        t.p = p_of(row);
       }
+  } else if (fit.model == MeasureModel::clmm) {
+    for (const auto& row : j.value("lr_tests", nlohmann::json::array()))
+      if (term_parts(row.value("effect", std::string())) == wanted && row["p"].is_number()) {
+        t.test = "LR chi2(" + std::to_string(row["df"].get<int>()) + ") = " + fixed(row["chisq"].get<double>(), "%.2f");
+        t.p = p_of(row);
+      }
+    if (!t.p && j.contains("lr_tests_not_computed"))
+      t.not_tested = "the likelihood-ratio tests of the clmm failed: " + j["lr_tests_not_computed"].get<std::string>();
   } else {
     const size_t factors = j.contains("levels") ? j["levels"].size() : 0;
     std::vector<const nlohmann::json*> rows;
@@ -130,6 +144,66 @@ HypothesisTest test_in_fit(const Hypothesis& h, const MeasureModelFit& fit, cons
   // The direction from the participant means, as for the ANOVA.
   for (const auto& m : anovas.analyses)
     if (m.dv == fit.dv && m.scope == fit.scope && m.output && wanted.size() == 1) t.observed = test_in(h, m).observed;
+  return t;
+}
+
+// The aligned rank transform of a measure's per-participant cell means (the
+// data of its ANOVA, scoped_dataset), as ARTool's art(y ~ between * within +
+// (1|participant)) then anova(): for the mixed design, over the participants
+// with every within cell (the complete subjects the ANOVA uses), the ranks
+// fitted with Error(participant) strata; within a task, one value per
+// participant (lm).
+analysis::models::ArtData art_data_of(const analysis::Dataset& ds) {
+  analysis::models::ArtData d;
+  d.source = ds.source;
+  d.dv = ds.dv_name;
+  std::vector<bool> keep(ds.rows(), true);
+  if (!ds.within.empty()) {
+    std::map<std::uint32_t, std::set<std::uint32_t>> cells;
+    for (size_t i = 0; i < ds.rows(); ++i) cells[ds.subject->codes[i]].insert(ds.within.front().codes[i]);
+    for (size_t i = 0; i < ds.rows(); ++i)
+      keep[i] = cells[ds.subject->codes[i]].size() == ds.within.front().levels.size();
+  }
+  for (const auto* group : {&ds.between, &ds.within})
+    for (const auto& f : *group) {
+      d.factors.push_back(analysis::Factor{f.name, f.levels, {}});  // the protocol's level order, as the ANOVA's
+      d.within.push_back(group == &ds.within);
+    }
+  std::vector<std::string> subjects;
+  for (size_t i = 0; i < ds.rows(); ++i) {
+    if (!keep[i]) continue;
+    d.y.push_back(ds.dv[i] + ds.dv_offset);
+    subjects.emplace_back(ds.subject->id(ds.subject->codes[i]));
+    size_t k = 0;
+    for (const auto* group : {&ds.between, &ds.within})
+      for (const auto& f : *group) d.factors[k++].codes.push_back(f.codes[i]);
+  }
+  d.subject = analysis::make_subject_ids("participant", subjects);
+  return d;
+}
+
+// The test of a hypothesis in the ART of one of its measure's analyses.
+HypothesisTest art_test_in(const Hypothesis& h, const MeasureAnalysis& m, const StudyData& data) {
+  HypothesisTest t = test_in(h, m);  // the reason it cannot be analysed, and the observed order
+  t.model = to_string(MeasureModel::art);
+  t.test.reset();
+  t.p.reset();
+  if (m.not_analysed) return t;
+  t.not_tested.reset();
+  const bool all = m.scope == "all";
+  auto result = analysis::models::art_anova(
+      art_data_of(scoped_dataset(data, DatasetScope{m.dv, all ? std::nullopt : std::optional<std::string>(m.scope), all})));
+  if (!result) {
+    t.not_tested = "the aligned rank transform failed: " + result.error().message();
+    return t;
+  }
+  const auto wanted = term_parts(h.effect);
+  for (const auto& row : result->anova)
+    if (term_parts(row.effect) == wanted) {
+      t.test = "ART F(" + fixed(row.df1, "%g") + ", " + fixed(row.df2, "%g") + ") = " + fixed(row.F, "%.2f");
+      t.p = row.p;
+    }
+  if (!t.p) t.not_tested = "the aligned rank transform of " + m.dv + " has no effect " + h.effect;
   return t;
 }
 
@@ -162,10 +236,28 @@ void apply_correction(PlannedStudyAnalysis& a) {
   }
 }
 
+HypothesisTest no_values(const Hypothesis& h, MeasureModel model) {
+  HypothesisTest t;
+  t.hypothesis = h;
+  t.model = to_string(model);
+  t.not_tested = "the database has no values of " + h.measure + " (after the exclusions)";
+  return t;
+}
+
 void test_hypotheses(PlannedStudyAnalysis& a, const std::optional<std::string>& dv) {
   for (const auto& h : a.plan->plan.hypotheses) {
     if (dv && h.measure != *dv) continue;
     const PlannedMeasure* pm = a.plan->plan.find_measure(h.measure);
+    if (pm->model == MeasureModel::art) {
+      bool any = false;
+      for (const auto& m : a.analysis.analyses)
+        if (m.dv == h.measure) {
+          a.hypotheses.push_back(art_test_in(h, m, a.data));
+          any = true;
+        }
+      if (!any) a.hypotheses.push_back(no_values(h, pm->model));
+      continue;
+    }
     if (pm->model != MeasureModel::anova) {
       bool any = false;
       for (const auto& fit : a.fits)
@@ -173,15 +265,7 @@ void test_hypotheses(PlannedStudyAnalysis& a, const std::optional<std::string>& 
           a.hypotheses.push_back(test_in_fit(h, fit, a.analysis));
           any = true;
         }
-      if (!any) {
-        HypothesisTest t;
-        t.hypothesis = h;
-        t.model = to_string(pm->model);
-        t.not_tested = pm->model == MeasureModel::art
-                           ? "this build runs the aligned rank transform on a CSV only (heritage art), not on a study"
-                           : "the database has no values of " + h.measure + " (after the exclusions)";
-        a.hypotheses.push_back(std::move(t));
-      }
+      if (!any) a.hypotheses.push_back(no_values(h, pm->model));
       continue;
     }
     bool any = false;
@@ -190,13 +274,7 @@ void test_hypotheses(PlannedStudyAnalysis& a, const std::optional<std::string>& 
         a.hypotheses.push_back(test_in(h, m));
         any = true;
       }
-    if (!any) {
-      HypothesisTest t;
-      t.hypothesis = h;
-      t.model = "anova";
-      t.not_tested = "the database has no values of " + h.measure + " (after the exclusions)";
-      a.hypotheses.push_back(std::move(t));
-    }
+    if (!any) a.hypotheses.push_back(no_values(h, pm->model));
   }
   apply_correction(a);
 }
@@ -228,7 +306,7 @@ RuleCount count_rule(const ExclusionRule& rule, const std::vector<store::TrialQu
             c.participants.push_back(code);
             out.data.participants.insert(code);
           }
-      if (recorded == 0) c.note = "no counted trial records servo overruns (simulated participants run no servo loop)";
+      if (recorded == 0) c.note = "no counted trial records servo overruns (a database written before every trial logged the metric servo_overruns)";
       break;
     }
     case ExclusionKind::telemetry_dropped: {

@@ -12,6 +12,7 @@
 #include "study/store/questionnaires.hpp"
 #include "study/store/study_store.hpp"
 #include "study/store/trial_metrics.hpp"
+#include "study/store/trial_quality.hpp"
 
 namespace heritage::study {
 
@@ -117,6 +118,7 @@ common::Result<StudyData> load_study_data(const std::filesystem::path& path, con
     count = 0;
   };
   for (const auto& row : *rows) {
+    if (store::is_quality_metric(row.metric.name)) continue;  // how the trial ran, not a measure of the task
     if (exclusions.participants.count(row.code) || exclusions.trials.count({row.code, row.task, row.trial_index})) continue;
     auto value = effective->trial_metric(row.code, row.task, row.trial_index, row.metric.name, row.metric.value);
     HERITAGE_TRY(value);

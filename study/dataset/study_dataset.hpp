@@ -1,6 +1,8 @@
 // Long-format datasets from a Heritage study database, for the analysis
 // module: one row per participant x within level x metric, from completed,
-// non-practice trials (replicate trials averaged), plus one row per
+// non-practice trials (replicate trials averaged; the quality metrics
+// servo_overruns and ended_by_experimenter, store/trial_quality.hpp, are
+// the exclusion rules' and not measures), plus one row per
 // participant x task for every questionnaire score (NASA-TLX raw, weighted
 // and the six ratings on 0-100, the realism rating), named as the export's
 // columns name them (tlx_raw, tlx_weighted, tlx_mental, ..., realism),

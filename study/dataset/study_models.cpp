@@ -17,6 +17,7 @@
 #include "analysis/models/model_frame.hpp"
 #include "analysis/models/ordinal.hpp"
 #include "analysis/models/ordinal_frame.hpp"
+#include "analysis/models/ordinal_lr.hpp"
 #include "analysis/models/ordinal_report.hpp"
 #include "analysis/r_script.hpp"
 
@@ -274,16 +275,35 @@ MeasureModelFit fit_scope(const StudyData& data, const std::string& dv, MeasureM
       return out;
     }
     fit_json = am::to_json(*fit);
+    // Each term's test: the likelihood ratio of the model with and without it
+    // (a coefficient's Wald z is a simple effect where the factors are crossed).
+    auto lr = am::ordinal_lr_tests(*formula, frame_data, am::Link::logit);
+    if (lr) {
+      fit_json["lr_tests"] = nlohmann::json::array();
+      for (const auto& t : *lr) fit_json["lr_tests"].push_back(am::to_json(t));
+    } else {
+      fit_json["lr_tests_not_computed"] = lr.error().message();
+    }
     for (const auto f : {Format::text, Format::markdown, Format::latex})
-      out.rendered[f] = rendered([&](std::ostream& os) { am::write_ordinal(os, *fit, f); });
+      out.rendered[f] = rendered([&](std::ostream& os) {
+        am::write_ordinal(os, *fit, f);
+        if (lr && !lr->empty()) {
+          os << '\n';
+          am::write_ordinal_lr_tests(os, *lr, f);
+        }
+      });
     std::string r = "# The same model in R (ordinal::clmm)\nlibrary(ordinal)\n";
     for (const auto& s : steps) r += s + "\n";
     r += "d[[" + r_string_literal(dv) + "]] <- factor(d[[" + r_string_literal(dv) + "]], ordered = TRUE)\n";
     // At its default gradient tolerance (1e-4) clmm's nlminb can stop on a
     // flat likelihood well short of the optimum Heritage's BOBYQA reaches
     // (1e-2 in log likelihood on simulated studies); at 1e-10 it gets there.
-    r += "m <- " + am::ordinal_r_call(*formula, am::Link::logit, "control = ordinal::clmm.control(gradTol = 1e-10)") +
-         "\nprint(summary(m))\n";
+    const std::string control = "control = ordinal::clmm.control(gradTol = 1e-10)";
+    if (lr)
+      for (const auto& t : *lr)
+        r += am::ordinal_lr_r_call(*formula, t, am::Link::logit, control) + "lr_tests[[" +
+             r_string_literal(dv + " " + scope.name + " " + t.term) + "]] <- lr\n";
+    r += "m <- " + am::ordinal_r_call(*formula, am::Link::logit, control) + "\nprint(summary(m))\n";
     out.r_call = std::move(r);
   } else {
     auto frame = am::build_model_frame(*formula, frame_data);
@@ -414,7 +434,8 @@ std::string models_r_script(const std::vector<MeasureModelFit>& fits, const std:
      << "# Usage: Rscript THIS_FILE [CSV]\n"
      << "args <- commandArgs(trailingOnly = TRUE)\n"
      << "study <- read.csv(if (length(args) > 0) args[1] else " << r_string_literal(csv) << ")\n"
-     << "fits <- list()  # every model, by \"dv scope\"\n";
+     << "fits <- list()  # every model, by \"dv scope\"\n"
+     << "lr_tests <- list()  # the likelihood-ratio tests of the CLMMs' terms, by \"dv scope term\"\n";
   for (const auto& f : fits) {
     os << "\n# " << f.dv << " (" << (f.scope == "all" ? "all tasks" : "task " + f.scope) << "): " << to_string(f.model);
     if (f.not_fitted) {

@@ -13,7 +13,9 @@
 //     error_rate_percent * stitched / 100 (the per-stitch Bernoulli
 //     likelihood up to a constant);
 //   - the realism rating: a cumulative link mixed model (logit), random
-//     intercept per participant;
+//     intercept per participant, each fixed term tested by likelihood ratio
+//     (JSON "lr_tests", analysis/models/ordinal_lr.hpp: Type II, the model
+//     with the term against the one without it);
 //   - counts (camera_checks, retries, stitched; unit 1, whole numbers): a
 //     Poisson GLMM (log);
 //   - every other measure (NASA-TLX scores, mm, percent, glaze CV): an LMM on
@@ -77,7 +79,9 @@ nlohmann::json to_json(const MeasureModelFit& fit);
 void write_measure_model(std::ostream& os, const MeasureModelFit& fit, analysis::Format format);
 
 // An R script that loads the trial-level CSV `csv` (as `heritage analyze
-// --models --r-script` writes it beside the script) and runs every fit's R call.
+// --models --r-script` writes it beside the script) and runs every fit's R
+// call: the fits in the list `fits` by "dv scope", the CLMMs' likelihood-ratio
+// tests (anova(m0, m1)) in `lr_tests` by "dv scope term".
 std::string models_r_script(const std::vector<MeasureModelFit>& fits, const std::string& csv);
 
 }  // namespace heritage::study

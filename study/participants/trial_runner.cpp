@@ -474,6 +474,8 @@ TrialOutcome run(const TrialSetup& setup, Controller& controller, double time_li
   out.experience.mean_force_N = contact_ticks ? contact_force_sum / static_cast<double>(contact_ticks) : 0.0;
   out.experience.time_pressure = static_cast<double>(out.ticks) * dt / time_limit_s;
   out.metrics = trial_metrics(model, state, {out.experience.camera_checks, out.experience.retries});
+  // As a live trial commits it: the core's own count (the virtual clock keeps every interval at one period).
+  out.metrics.push_back(servo_overruns_metric(core.last().overruns));
   for (const Metric& m : out.metrics)
     if (m.name == "error_rate_percent") out.experience.error_fraction = m.value / 100.0;
   return out;

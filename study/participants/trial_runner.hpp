@@ -46,7 +46,7 @@ struct TrialOutcome {
   std::vector<engine::Event> events;
   std::vector<study::TelemetrySample> telemetry;  // at the protocol's rate
   std::uint64_t events_dropped = 0;              // the engine's event buffer overflowed
-  std::vector<study::Metric> metrics;            // with their declared units (study/session/trial_metrics.hpp)
+  std::vector<study::Metric> metrics;            // with their declared units (study/session/trial_metrics.hpp), servo_overruns last
   Experience experience;
   engine::haptics::SafetyCounters safety;
   std::uint64_t ticks = 0;

@@ -10,17 +10,25 @@ namespace heritage::study {
 
 namespace {
 
+Metric metric_of(const MetricSpec& spec, double value) { return {std::string(spec.name), value, std::string(spec.unit)}; }
+
 // The table's metrics with these values, one per row in the table's order.
 std::vector<Metric> with_units(std::span<const MetricSpec> specs, std::initializer_list<double> values) {
   CHECK(specs.size() == values.size());
   std::vector<Metric> out;
   out.reserve(specs.size());
   auto value = values.begin();
-  for (const MetricSpec& spec : specs) out.push_back({std::string(spec.name), *value++, std::string(spec.unit)});
+  for (const MetricSpec& spec : specs) out.push_back(metric_of(spec, *value++));
   return out;
 }
 
 }  // namespace
+
+Metric servo_overruns_metric(std::uint64_t overruns) {
+  return metric_of(kServoOverrunsMetric, static_cast<double>(overruns));
+}
+
+Metric ended_by_experimenter_metric() { return metric_of(kEndedByExperimenterMetric, 1.0); }
 
 std::vector<Metric> trial_metrics(const engine::Model& model, const engine::State& state,
                                   const BehaviourCounts& behaviour) {

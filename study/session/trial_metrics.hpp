@@ -10,12 +10,14 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <string_view>
 #include <vector>
 
 #include "engine/model.hpp"
 #include "engine/state.hpp"
 #include "study/session/session.hpp"
+#include "study/store/trial_quality.hpp"
 
 namespace heritage::study {
 
@@ -47,6 +49,20 @@ inline constexpr std::array<MetricSpec, 5> kGlazingMetrics{{
     {"coverage_percent", "percent"},
     {"mean_thickness_um", "um"},
 }};
+
+// The quality metrics a trial commits beside its task's (the exclusion
+// rules read them: study/store/trial_quality.hpp names them; the exports
+// show them; the analyses of measures leave them out).
+inline constexpr MetricSpec kServoOverrunsMetric{store::kServoOverrunsName, "1"};
+inline constexpr MetricSpec kEndedByExperimenterMetric{store::kEndedByExperimenterName, "1"};
+
+// servo_overruns: the ticks of the trial whose interval exceeded 1.5 servo
+// periods, from the servo core's counter (ServoSnapshot::overruns) at the
+// trial's end less its value at the start. Every trial commits it, live or
+// simulated (under the virtual clock of a simulated trial it is a counted 0).
+Metric servo_overruns_metric(std::uint64_t overruns);
+// ended_by_experimenter = 1.
+Metric ended_by_experimenter_metric();
 
 // The trial's metrics with their declared units. The model must have a
 // glazing or an embroidery task.

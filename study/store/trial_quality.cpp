@@ -4,11 +4,13 @@
 
 namespace heritage::study::store {
 
+bool is_quality_metric(std::string_view name) { return name == kServoOverrunsName || name == kEndedByExperimenterName; }
+
 Result<std::vector<TrialQuality>> completed_trial_quality(Database& db) {
   auto q = db.prepare(
       "SELECT p.code, t.task, t.trial_index, t.practice, "
-      "(SELECT m.value FROM trial_metric m WHERE m.trial_id = t.id AND m.name = 'servo_overruns'), "
-      "EXISTS (SELECT 1 FROM trial_metric m WHERE m.trial_id = t.id AND m.name = 'ended_by_experimenter' AND m.value <> 0), "
+      "(SELECT m.value FROM trial_metric m WHERE m.trial_id = t.id AND m.name = ?1), "
+      "EXISTS (SELECT 1 FROM trial_metric m WHERE m.trial_id = t.id AND m.name = ?2 AND m.value <> 0), "
       "(SELECT count(*) FROM event e WHERE e.trial_id = t.id AND e.kind = 'device_lost'), "
       "(SELECT coalesce(sum(c.sample_count), 0) FROM telemetry_chunk c WHERE c.trial_id = t.id), "
       "(SELECT coalesce(sum(c.dropped_count), 0) FROM telemetry_chunk c WHERE c.trial_id = t.id) "
@@ -18,6 +20,7 @@ Result<std::vector<TrialQuality>> completed_trial_quality(Database& db) {
       "WHERE t.status = 'completed' "
       "ORDER BY p.code, t.task, t.trial_index, t.attempt");
   HERITAGE_TRY(q);
+  q->bind(1, kServoOverrunsName).bind(2, kEndedByExperimenterName);
   std::vector<TrialQuality> out;
   HERITAGE_TRY(for_each_row(*q, [&](Statement& r) {
     TrialQuality t;

@@ -11,6 +11,7 @@ heritage_add_test_suite(heritage_models_ordinal_art_tests
     art_test.cpp
     ordinal_test.cpp
     ordinal_art_r_crosscheck_test.cpp
+    ordinal_lr_test.cpp
   LIBS heritage_models)
 # Binomial and Poisson GLMMs (helper glmm).
 heritage_add_test_suite(heritage_models_glmm_tests SOURCES glmm_test.cpp LIBS heritage_models)

@@ -60,6 +60,24 @@ TEST_F(ServoLoopTest, PublishesSnapshotsAndTelemetryCountingDrops) {
   EXPECT_EQ(first.ticks, 1u);
 }
 
+// The core counts a tick whose servo-clock interval exceeds 1.5 periods.
+TEST_F(ServoLoopTest, CountsOverrunsOnItsOwnClock) {
+  SimulatedTouch touch;
+  Spring spring;
+  ServoCore core(touch, bind_step(spring), SafetyParams::for_device(touch.limits()),
+                 PassivityParams::for_device(touch.limits(), false));
+  const double T = core.period_s();
+  run_virtual(core, 1000);
+  EXPECT_EQ(core.last().overruns, 0u) << "the virtual clock never overruns";
+  double now_s = 999 * T;
+  for (const double gap : {1.4, 1.6, 1.0, 3.0, 1.2}) {
+    now_s += gap * T;
+    core.tick(now_s);
+  }
+  EXPECT_EQ(core.last().overruns, 2u);  // the 1.6 and the 3.0 periods
+  EXPECT_EQ(core.last().ticks, 1005u);
+}
+
 // Real time, on whatever machine runs CI: only gross properties.
 TEST_F(ServoLoopTest, RunsTwoSecondsAtOneKilohertzAndStopsCleanly) {
   SimulatedTouch touch;

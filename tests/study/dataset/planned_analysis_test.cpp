@@ -1,21 +1,29 @@
 // `heritage analyze` with and without a sealed analysis plan, and `heritage
-// study preregistration` (issue 17 item 4), on two simulated studies of the
+// study preregistration` (issue 17 item 4), on three simulated studies of the
 // replication protocol (N = 12 each, with a practice trial per task): one
-// with its analysis plan, one with the plan removed (otherwise the same
-// protocol and seed, so the same data).
+// with its analysis plan, one with the plan removed, one whose plan names the
+// aligned rank transform for two measures (otherwise the same protocol and
+// seed, so the same data). Also the servo_overruns exclusion rule on trials
+// committed through the session API.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
 #include "analysis/descriptives.hpp"
 #include "analysis/power.hpp"
 #include "study/dataset/planned_analysis.hpp"
+#include "study/session/trial_metrics.hpp"
+#include "study/store/study_store.hpp"
+#include "study/store/trial_quality.hpp"
 #include "tests/study/support/study_protocol_fixture.hpp"
+#include "tests/support/simulated_study.hpp"
 
 namespace heritage::study {
 namespace {
@@ -43,9 +51,14 @@ class PlannedAnalysisTest : public testing::HeritageTest {
       t["scene"] = (testing::source_dir() / "protocols" / t["scene"].get<std::string>()).string();
     }
     std::ofstream(*dir_ / "planned.json") << j.dump(2);
+    // The same plan with the aligned rank transform as the model of tct_s and mean_error_mm.
+    auto art = j;
+    for (auto& m : art["analysis_plan"]["primary"])
+      if (m["measure"] == "tct_s" || m["measure"] == "mean_error_mm") m["model"] = "art";
+    std::ofstream(*dir_ / "art.json") << art.dump(2);
     j.erase("analysis_plan");
     std::ofstream(*dir_ / "unplanned.json") << j.dump(2);
-    simulated_ = simulate("planned") && simulate("unplanned");
+    simulated_ = simulate("planned") && simulate("unplanned") && simulate("art");
   }
   static bool simulate(const std::string& name) {
     const auto r = testing::run_command(testing::heritage_bin().string() + " simulate --protocol " + (*dir_ / (name + ".json")).string() +
@@ -129,16 +142,12 @@ TEST_F(PlannedAnalysisTest, TheCorrectionCoversTheFamilyOfHypothesisTests) {
   std::vector<double> p;
   for (const auto& h : hs)
     if (!h["p"].is_null()) p.push_back(h["p"].get<double>());
-  ASSERT_EQ(p.size(), 6u);  // H7 (realism, clmm) has no test in this build
-  EXPECT_EQ(j["analysis_plan"]["family_size"], 6);
+  ASSERT_EQ(p.size(), 7u);  // every hypothesis is tested, H7 (realism, clmm) by likelihood ratio
+  EXPECT_EQ(j["analysis_plan"]["family_size"], 7);
   const auto holm = analysis::holm(p);
   size_t k = 0;
   for (const auto& h : hs) {
-    if (h["p"].is_null()) {
-      EXPECT_EQ(h["id"], "H7");
-      EXPECT_NE(h["not_tested"].get<std::string>().find("clmm"), std::string::npos);
-      continue;
-    }
+    EXPECT_TRUE(h["not_tested"].is_null()) << h.dump();
     EXPECT_NEAR(h["p_adjusted"].get<double>(), holm[k], 1e-12) << h["id"];
     const bool significant = holm[k] < 0.05;
     const bool in_order = h["predicted"] == "two_sided" || h["predicted"] == h["observed"];
@@ -148,6 +157,72 @@ TEST_F(PlannedAnalysisTest, TheCorrectionCoversTheFamilyOfHypothesisTests) {
   // The task-only measures are tested in their task.
   EXPECT_EQ(hs[2]["scope"], "embroidery");
   EXPECT_EQ(hs[3]["scope"], "glazing");
+  // H7, a main effect in the crossed CLMM: the LR test of the planned model's
+  // lr_tests row for mode (realism ~ mode + material against realism ~ material).
+  EXPECT_EQ(hs[6]["id"], "H7");
+  EXPECT_EQ(hs[6]["model"], "clmm");
+  EXPECT_EQ(hs[6]["test"].get<std::string>().rfind("LR chi2(1) = ", 0), 0u) << hs[6].dump();
+  const nlohmann::json* lr = nullptr;
+  for (const auto& m : j["models"])
+    if (m["dv"] == "realism")
+      for (const auto& row : m["lr_tests"])
+        if (row["effect"] == "mode") lr = &row;
+  ASSERT_NE(lr, nullptr) << j["models"].dump();
+  EXPECT_EQ((*lr)["model"], "realism ~ mode + material + (1 | participant)");
+  EXPECT_EQ((*lr)["reduced"], "realism ~ material + (1 | participant)");
+  EXPECT_EQ(hs[6]["p"], (*lr)["p"]);
+  EXPECT_GT((*lr)["chisq"].get<double>(), 0.0);
+  // The text report says the family is 7.
+  auto text = heritage("analyze --db " + db("planned").string());
+  EXPECT_NE(text.output.find("correction holm over the family of 7 hypothesis tests"), std::string::npos) << text.output;
+}
+
+TEST_F(PlannedAnalysisTest, APlanNamingArtGetsTheAlignedRankTransform) {
+  const auto j = analyze_json(db("art"));
+  const auto& hs = j["analysis_plan"]["hypotheses"];
+  ASSERT_EQ(hs.size(), 7u);
+  EXPECT_EQ(j["analysis_plan"]["family_size"], 7);
+  std::map<std::string, nlohmann::json> by_id;
+  for (const auto& h : hs) by_id[h["id"].get<std::string>()] = h;
+  for (const char* id : {"H1", "H2", "H3"}) {
+    SCOPED_TRACE(id);
+    const auto& h = by_id[id];
+    EXPECT_EQ(h["model"], "art");
+    EXPECT_TRUE(h["not_tested"].is_null()) << h.dump();
+    ASSERT_TRUE(h["p"].is_number()) << h.dump();
+    EXPECT_EQ(h["test"].get<std::string>().rfind("ART F(1, ", 0), 0u) << h.dump();
+  }
+  EXPECT_EQ(by_id["H1"]["scope"], "all");
+  EXPECT_EQ(by_id["H3"]["scope"], "embroidery");
+  EXPECT_EQ(by_id["H4"]["model"], "anova");
+  EXPECT_EQ(by_id["H1"]["observed"], analyze_json(db("planned"))["analysis_plan"]["hypotheses"][0]["observed"]);
+  // The same F as heritage art on the per-participant cells of the export
+  // (one counted trial per task: the long export's rows are the cells).
+  const auto db_copy = testing::copy_simulated_study(db("art"), scratch() / "db");
+  const auto csv = scratch() / "art.csv";
+  auto e = heritage("study export --db " + db_copy.string() + " --format csv --out " + csv.string());
+  ASSERT_EQ(e.exit_code, 0) << e.output;
+  const std::string exported = slurp(csv);
+  EXPECT_NE(exported.substr(0, exported.find('\n')).find("servo_overruns"), std::string::npos) << "the export has the quality metric";
+  auto cli = [&](const std::string& args) {
+    auto r = heritage("art --csv " + csv.string() + " --format json " + args);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return nlohmann::json::parse(r.output, nullptr, false);
+  };
+  auto f_of = [](const nlohmann::json& art, const std::string& effect) {
+    for (const auto& row : art["anova"])
+      if (row["effect"] == effect) return row["F"].get<double>();
+    return std::nan("");
+  };
+  auto test_f = [](const nlohmann::json& h) {
+    const std::string t = h["test"];
+    return std::stod(t.substr(t.find("= ") + 2));
+  };
+  const auto mixed = cli("--dv tct_s --subject participant --between mode --within material");
+  EXPECT_NEAR(f_of(mixed, "mode"), test_f(by_id["H1"]), 0.005) << mixed.dump();
+  EXPECT_NEAR(f_of(mixed, "mode:material"), test_f(by_id["H2"]), 0.005) << mixed.dump();
+  for (const auto& row : mixed["anova"])
+    if (row["effect"] == "mode") EXPECT_NEAR(row["p"].get<double>(), by_id["H1"]["p"].get<double>(), 1e-12);
 }
 
 TEST_F(PlannedAnalysisTest, ExclusionsAreAppliedAndCounted) {
@@ -157,14 +232,24 @@ TEST_F(PlannedAnalysisTest, ExclusionsAreAppliedAndCounted) {
   EXPECT_EQ(rules[0]["rule"], "practice_trials");
   EXPECT_EQ(rules[0]["excluded_trials"], 2 * kParticipants);  // one practice trial per task
   EXPECT_EQ(clean["analysis_plan"]["exclusions"]["excluded_trials"], 0);
-  EXPECT_NE(rules[1]["note"].get<std::string>().find("no counted trial records servo overruns"), std::string::npos);
+  // Every simulated trial logs the servo core's count: 0 under the virtual clock, so the rule applies and excludes nothing.
+  EXPECT_TRUE(rules[1]["note"].is_null()) << rules[1].dump();
+  EXPECT_EQ(rules[1]["excluded_trials"], 0);
+  {
+    auto store = store::open_study(db("planned"), /*read_only=*/true);
+    ASSERT_TRUE(store.ok()) << store.error().message();
+    auto trials = store::completed_trial_quality(*store);
+    ASSERT_TRUE(trials.ok()) << trials.error().message();
+    ASSERT_EQ(trials->size(), 4u * kParticipants);  // a practice and a counted trial per task
+    for (const auto& t : *trials) EXPECT_EQ(t.servo_overruns, std::optional<std::int64_t>(0)) << t.code << " " << t.task;
+  }
+  // A quality metric, not a measure: exported, not analysed.
+  for (const auto& a : clean["analyses"]) EXPECT_NE(a["dv"], "servo_overruns");
 
-  // Servo overruns as the live app records them: one trial over the
-  // per-trial limit (100), one participant over the per-session limit (1000).
+  // More servo overruns than the plan allows: one trial over the per-trial
+  // limit (100), one participant over the per-session limit (1000).
   const auto file = copy("overruns.db");
   testing::raw_sql(file,
-                   "INSERT INTO trial_metric (trial_id, name, value, unit) SELECT id, 'servo_overruns', 0, '1' FROM trial "
-                   "WHERE status = 'completed';"
                    "UPDATE trial_metric SET value = 150 WHERE name = 'servo_overruns' AND trial_id = (SELECT min(t.id) FROM trial t "
                    "JOIN session s ON s.id = t.session_id WHERE t.practice = 0 AND t.task = 'glazing' AND s.participant_id = 1);"
                    "UPDATE trial_metric SET value = 600 WHERE name = 'servo_overruns' AND trial_id IN (SELECT t.id FROM trial t "
@@ -308,6 +393,47 @@ TEST(PValueAdjustment, BonferroniAndBenjaminiHochbergAsR) {
     EXPECT_NEAR(b[i], b_r[i], 1e-12);
     EXPECT_NEAR(bh[i], bh_r[i], 1e-12);
   }
+}
+
+// The servo_overruns rule on trials committed through the session API, as
+// the session app and the simulator commit them (trial_metrics.hpp).
+class ServoOverrunRule : public testing::StudyDbTest {};
+
+TEST_F(ServoOverrunRule, ATrialWithMoreOverrunsThanThePlanAllowsIsExcluded) {
+  make_study(testing::small_protocol_json());  // the replication plan: more than 100 in a trial excludes it
+  Session s = enroll_one();
+  std::vector<std::pair<std::string, int>> committed;  // task, trial index
+  for (int k = 0;; ++k) {
+    auto next = s.next();
+    ASSERT_TRUE(next.ok()) << next.error().message();
+    if (next->kind != NextStep::Kind::trial) break;
+    auto t = s.begin_trial(common::virtual_utc(10.0 * k));
+    ASSERT_TRUE(t.ok()) << t.error().message();
+    // The second counted trial over the limit, the third at it; a practice trial never counts.
+    const size_t c = committed.size();
+    const std::uint64_t overruns = t->practice ? 500 : c == 1 ? 101 : c == 2 ? 100 : 0;
+    ASSERT_TRUE(s.end_trial(*t, {{"tct_s", 40.0 + k, "s"}, servo_overruns_metric(overruns)}, common::virtual_utc(10.0 * k + 5)).ok());
+    if (!t->practice) committed.emplace_back(t->task_id, t->trial_index);
+  }
+  ASSERT_GE(committed.size(), 3u);
+  auto plan = read_study_plan(db_path_);
+  ASSERT_TRUE(plan.ok()) << plan.error().message();
+  ASSERT_TRUE(plan->has_value());
+  auto ex = plan_exclusions(db_path_, (*plan)->plan);
+  ASSERT_TRUE(ex.ok()) << ex.error().message();
+  const RuleCount* rule = nullptr;
+  for (const auto& r : ex->rules)
+    if (r.kind == ExclusionKind::servo_overruns) rule = &r;
+  ASSERT_NE(rule, nullptr);
+  EXPECT_EQ(rule->trials, 1);
+  EXPECT_TRUE(rule->note.empty()) << rule->note;
+  EXPECT_TRUE(rule->participants.empty());  // 201 in the session: under 1000
+  ASSERT_EQ(ex->data.trials.size(), 1u);
+  const auto& [code, task, index] = *ex->data.trials.begin();
+  EXPECT_EQ(code, s.code());
+  EXPECT_EQ(task, committed[1].first);
+  EXPECT_EQ(index, committed[1].second);
+  EXPECT_EQ(ex->excluded_trials, 1);
 }
 
 }  // namespace

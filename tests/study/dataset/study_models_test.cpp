@@ -255,6 +255,7 @@ for (k in names(fits)) {
   for (n in names(th)) cat(sprintf("R\t%s\t%s\t%.17g\tNA\n", k, n, th[[n]]))
   cat(sprintf("R\t%s\tlogLik\t%.17g\tNA\n", k, as.numeric(logLik(m))))
 }
+for (k in names(lr_tests)) cat(sprintf("LR\t%s\t%.17g\t%.17g\n", k, lr_tests[[k]]$LR.stat[2], lr_tests[[k]]$`Pr(>Chisq)`[2]))
 )R";
 
 // R's optimizers stop at their own tolerances (lmer's and glmer's BOBYQA,
@@ -323,6 +324,35 @@ TEST_F(StudyModelsTest, AgreesWithROnTheExportedCsv) {
     }
   }
   EXPECT_GE(compared, 4 + 2 + 3 + 1);  // every term of the three models
+  // The likelihood-ratio tests of the CLMM's terms (anova(m0, m1) in R). Each
+  // of R's fits stops within a few 1e-6 of its optimum in log likelihood
+  // (nlminb at gradTol = 1e-10, on this flat likelihood), Heritage's closer:
+  // the LR statistics agree to 1e-4, the p-values to 1e-3 relative.
+  std::map<std::string, std::pair<double, double>> lr_in_r;  // "dv scope term" -> LR, p
+  std::istringstream lr_lines(r.output);
+  for (std::string line; std::getline(lr_lines, line);) {
+    if (line.rfind("LR\t", 0) != 0) continue;
+    std::istringstream f(line.substr(3));
+    std::string key, chisq, p;
+    std::getline(f, key, '\t');
+    std::getline(f, chisq, '\t');
+    std::getline(f, p, '\t');
+    lr_in_r[key] = {std::stod(chisq), std::stod(p)};
+  }
+  int tests = 0;
+  for (const auto& m : analysis["models"]) {
+    if (m["dv"] != "realism" || m["scope"] != "all") continue;
+    ASSERT_TRUE(m["lr_tests"].is_array()) << m.dump();
+    for (const auto& t : m["lr_tests"]) {
+      const std::string key = "realism all " + t["effect"].get<std::string>();
+      const auto it = lr_in_r.find(key);
+      ASSERT_NE(it, lr_in_r.end()) << key << "\n" << r.output;
+      EXPECT_NEAR(t["chisq"].get<double>(), it->second.first, 1e-4) << key;
+      EXPECT_NEAR(t["p"].get<double>() / it->second.second, 1.0, 1e-3) << key;
+      ++tests;
+    }
+  }
+  EXPECT_EQ(tests, 3);  // mode, material, mode:material
 }
 
 }  // namespace
