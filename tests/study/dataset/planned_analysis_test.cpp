@@ -407,12 +407,12 @@ TEST_F(ServoOverrunRule, ATrialWithMoreOverrunsThanThePlanAllowsIsExcluded) {
     auto next = s.next();
     ASSERT_TRUE(next.ok()) << next.error().message();
     if (next->kind != NextStep::Kind::trial) break;
-    auto t = s.begin_trial(common::virtual_utc(10.0 * k));
+    auto t = s.begin_trial(common::virtual_utc(10.0 + 10.0 * k));
     ASSERT_TRUE(t.ok()) << t.error().message();
     // The second counted trial over the limit, the third at it; a practice trial never counts.
     const size_t c = committed.size();
     const std::uint64_t overruns = t->practice ? 500 : c == 1 ? 101 : c == 2 ? 100 : 0;
-    ASSERT_TRUE(s.end_trial(*t, {{"tct_s", 40.0 + k, "s"}, servo_overruns_metric(overruns)}, common::virtual_utc(10.0 * k + 5)).ok());
+    ASSERT_TRUE(s.end_trial(*t, {{"tct_s", 40.0 + k, "s"}, servo_overruns_metric(overruns)}, common::virtual_utc(15.0 + 10.0 * k)).ok());
     if (!t->practice) committed.emplace_back(t->task_id, t->trial_index);
   }
   ASSERT_GE(committed.size(), 3u);
