@@ -222,7 +222,9 @@ TEST_F(PlannedAnalysisTest, APlanNamingArtGetsTheAlignedRankTransform) {
   EXPECT_NEAR(f_of(mixed, "mode"), test_f(by_id["H1"]), 0.005) << mixed.dump();
   EXPECT_NEAR(f_of(mixed, "mode:material"), test_f(by_id["H2"]), 0.005) << mixed.dump();
   for (const auto& row : mixed["anova"])
-    if (row["effect"] == "mode") EXPECT_NEAR(row["p"].get<double>(), by_id["H1"]["p"].get<double>(), 1e-12);
+    if (row["effect"] == "mode") {
+      EXPECT_NEAR(row["p"].get<double>(), by_id["H1"]["p"].get<double>(), 1e-12);
+    }
 }
 
 TEST_F(PlannedAnalysisTest, ExclusionsAreAppliedAndCounted) {
