@@ -200,7 +200,7 @@ TEST_F(PlannedAnalysisTest, APlanNamingArtGetsTheAlignedRankTransform) {
   // (one counted trial per task: the long export's rows are the cells).
   const auto db_copy = testing::copy_simulated_study(db("art"), scratch() / "db");
   const auto csv = scratch() / "art.csv";
-  auto e = heritage("study export --db " + db_copy.string() + " --format csv --out " + csv.string());
+  auto e = heritage("study export --db " + db_copy.string() + " --format csv --out " + csv.string() + " --provenance " + csv.string() + ".provenance.json");
   ASSERT_EQ(e.exit_code, 0) << e.output;
   const std::string exported = slurp(csv);
   EXPECT_NE(exported.substr(0, exported.find('\n')).find("servo_overruns"), std::string::npos) << "the export has the quality metric";
