@@ -52,4 +52,10 @@ Status write_output_file(const std::filesystem::path& out, std::string_view byte
   return {};
 }
 
+bool same_output_file(const std::filesystem::path& a, const std::filesystem::path& b) {
+  std::error_code ea, eb;
+  const auto ca = std::filesystem::weakly_canonical(a, ea), cb = std::filesystem::weakly_canonical(b, eb);
+  return !ea && !eb && ca == cb;
+}
+
 }  // namespace heritage::common

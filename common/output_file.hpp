@@ -23,6 +23,10 @@ Status check_output_path(const std::filesystem::path& out, bool replace, std::st
 // `out` (the file the user asked for) in the error.
 Status write_temporary(const std::filesystem::path& tmp, std::string_view bytes, const std::filesystem::path& out);
 
+// Whether two output paths name the same file (after resolving `.`, `..`
+// and links of the parts that exist); false when either cannot be resolved.
+bool same_output_file(const std::filesystem::path& a, const std::filesystem::path& b);
+
 // check_output_path, then the bytes to temporary_sibling(out), then the
 // rename. Nothing is left behind on failure.
 Status write_output_file(const std::filesystem::path& out, std::string_view bytes, bool replace,

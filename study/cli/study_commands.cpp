@@ -391,9 +391,7 @@ int run_export(const ExportArgs& args, Context& ctx) {
 #endif
     if (*format != study::ExportFormat::csv)
       return ctx.fail(common::bad_input("--r-script", "", "an R script reads the long CSV: use it with --format csv"));
-    std::error_code ec;
-    const auto script = std::filesystem::weakly_canonical(args.r_script, ec);
-    if (script == std::filesystem::weakly_canonical(args.out, ec) || script == std::filesystem::weakly_canonical(args.provenance, ec))
+    if (common::same_output_file(args.r_script, args.out) || common::same_output_file(args.r_script, args.provenance))
       return ctx.fail(common::bad_input(args.r_script, "--r-script", "names the same file as --out or --provenance"));
     if (auto c = common::check_output_path(args.r_script, args.force, "--r-script"); !c.ok()) return ctx.fail(c.error());
   }

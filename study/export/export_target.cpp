@@ -12,8 +12,7 @@ common::Status check_export_target(const ExportTarget& t) {
     return common::bad_input("--provenance", "",
                              "required: the file for the export's provenance (build, protocol and plan hashes, seed, chain head, "
                              "devices), e.g. --provenance " + t.out.string() + ".provenance.json");
-  std::error_code ec;
-  if (std::filesystem::weakly_canonical(t.out, ec) == std::filesystem::weakly_canonical(t.provenance_out, ec))
+  if (common::same_output_file(t.out, t.provenance_out))
     return common::bad_input(t.provenance_out.string(), "--provenance", "names the same file as --out");
   HERITAGE_TRY(common::check_output_path(t.out, t.replace_existing, "--out"));
   return common::check_output_path(t.provenance_out, t.replace_existing, "--provenance");
