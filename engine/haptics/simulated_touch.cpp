@@ -94,7 +94,7 @@ void SimulatedTouch::end_tick(const engine::ForceCommand& command) noexcept {
 
   const int n = params_.substeps;
   const double h = T / n;
-  const double m = params_.mass_kg;
+  const double h_per_m = h / params_.mass_kg;  // [s/kg] velocity change per newton over a substep
   const double b = params_.damping_Ns_per_m;
   const double fc = params_.coulomb_friction_N;
   const HandParams& hand = params_.hand;
@@ -116,7 +116,7 @@ void SimulatedTouch::end_tick(const engine::ForceCommand& command) noexcept {
         continue;
       }
       const double dir = v[a] != 0.0 ? (v[a] > 0.0 ? 1.0 : -1.0) : (other[a] > 0.0 ? 1.0 : -1.0);
-      const double va = v[a] + (other[a] - fc * dir) / m * h;
+      const double va = v[a] + (other[a] - fc * dir) * h_per_m;
       v_new[a] = (v[a] != 0.0 && va * v[a] < 0.0 && std::fabs(other[a]) <= fc) ? 0.0 : va;
     }
     const glm::dvec3 dx = v_new * h;  // semi-implicit Euler

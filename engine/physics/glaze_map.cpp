@@ -5,6 +5,7 @@
 
 namespace heritage::engine::physics {
 
+
 GlazeMap GlazeMap::build(const VaseSurface& surface, const GlazingTaskSpec& task, double tool_radius_m) {
   GlazeMap m;
   m.task_ = task;
@@ -35,8 +36,8 @@ GlazeMap GlazeMap::build(const VaseSurface& surface, const GlazingTaskSpec& task
     const double scale = column_m * column_m * inv2s2;
     m.column_half_.push_back(half);
     m.column_scale_.push_back(scale);
-    m.column_gauss_begin_.push_back(m.column_gauss_.size());
-    for (int k = 0; k <= half; ++k) m.column_gauss_.push_back(std::exp(-scale * k * k));
+    m.column_gauss_begin_.push_back(m.column_gauss_.size() + static_cast<std::size_t>(half));
+    for (int k = -half; k <= half; ++k) m.column_gauss_.push_back(std::exp(-scale * k * k));
   }
   return m;
 }
@@ -85,18 +86,21 @@ void glaze_deposit(const VaseSurface& surface, const GlazeMap& map, GlazeState& 
   // (m - phi) columns from the foot point, phi in [0, 1). The texel weight
   // exp(-dl^2 / 2 sigma^2), dl = (m - phi) x column width, factors as
   // exp(-a phi^2) * exp(2 a phi)^m * exp(-a m^2) with a = column_scale(j):
-  // the last factor is the map's table, the middle one a running product
-  // from the row's first column m0 (its start folded into the row's
-  // amplitude), recomputed every kExact columns so that its rounding stays a
-  // few ulps. A row whose columns are far wider than the footprint (a above
-  // kMaxFactoredScale, where exp(2 a phi) could overflow) takes an exp per
-  // texel instead.
-  constexpr int kExact = 32;
+  // the last factor is the map's table, the middle one a power of the row's
+  // step from its first column within reach (its start folded into the row's
+  // amplitude). The powers run as four interleaved products (step^(k + c) times
+  // step^4), so no chain of products runs through the row, and a block of
+  // kBlock columns restarts from an exact exp. A row whose columns are far
+  // wider than the footprint (a above kMaxFactoredScale, where exp(2 a phi)
+  // could overflow) takes an exp per texel instead.
+  constexpr int kBlock = 32;
   constexpr double kMaxFactoredScale = 50.0;
   const double foot_col = body * w - 0.5;
   const double base = std::floor(foot_col);
   const double phi = foot_col - base;
   const int base_col = static_cast<int>(base);
+  int base_mod = base_col % w;
+  if (base_mod < 0) base_mod += w;
   const double rate_dt = rate * dt_s;
   for (int j = j0; j <= j1; ++j) {
     const double da = map.row_arc_m(j) - foot_arc;
@@ -107,10 +111,6 @@ void glaze_deposit(const VaseSurface& surface, const GlazeMap& map, GlazeState& 
     const int m0 = 1 - half;
     const double a = map.column_scale(j);
     const bool factored = a <= kMaxFactoredScale;
-    const double* gauss = map.column_gauss(j);
-    const double amplitude =
-        rate_dt * std::exp(-(da * da * inv2s2 + (factored ? a * phi * phi - 2.0 * a * phi * m0 : 0.0)));
-    const double step = factored ? std::exp(2.0 * a * phi) : 1.0;
     // The columns within reach: dl grows with m (every operation in it is
     // monotonic), so they are the contiguous run [first, last].
     auto dl_of = [&](int m) { return (base_col + m - foot_col) * col_angle * radius; };
@@ -118,19 +118,56 @@ void glaze_deposit(const VaseSurface& surface, const GlazeMap& map, GlazeState& 
     while (first <= last && std::fabs(dl_of(first)) > reach) ++first;
     while (last >= first && std::fabs(dl_of(last)) > reach) --last;
     if (first > last) continue;
-    double running = 1.0;
-    for (int m = m0; m < first; ++m) running *= step;
-    int col = ((base_col + first) % w + w) % w;
-    const double row_area = map.texel_area_m2(j);
+    const double* gauss = map.column_gauss(j);
+    const double amplitude =
+        rate_dt * std::exp(-(da * da * inv2s2 + (factored ? a * phi * phi - 2.0 * a * phi * first : 0.0)));
+    const double step = factored ? std::exp(2.0 * a * phi) : 1.0;
+    int col = base_mod + first;
+    if (col < 0) col += w;
+    if (col >= w) col -= w;
     const bool target_row = map.in_target(j);
     double* row = s.thickness_m.data() + static_cast<std::size_t>(j) * static_cast<std::size_t>(w);
-    for (int m = first; m <= last; ++m, running *= step, col = col + 1 == w ? 0 : col + 1) {
-      if (factored && m != m0 && (m - m0) % kExact == 0) running = std::exp(2.0 * a * phi * (m - m0));
+    const int n = last - first + 1;
+    int crossed = 0;
+    auto add = [&](double weight) {
       double& t = row[col];
       const double before = t;
-      const double dl = factored ? 0.0 : dl_of(m);
-      t += amplitude * (factored ? running * gauss[m < 0 ? -m : m] : std::exp(-dl * dl * inv2s2));
-      if (before < threshold && t >= threshold && target_row) s.covered_target_area_m2 += row_area;
+      t = before + weight;
+      crossed += static_cast<int>(before < threshold) & static_cast<int>(t >= threshold);
+      col = col + 1 == w ? 0 : col + 1;
+    };
+    if (factored) {
+      // Four interleaved powers: step^(k + c) for c = 0..3, times step^4 per group.
+      const double step2 = step * step;
+      const double step4 = step2 * step2;
+      double p0 = 1.0, p1 = step, p2 = step2, p3 = step2 * step;
+      const double* g = gauss + first;
+      for (int k = 0; k < n; k += 4) {
+        if (k != 0 && k % kBlock == 0) {
+          const double exact = std::exp(2.0 * a * phi * k);
+          p0 = exact;
+          p1 = exact * step;
+          p2 = exact * step2;
+          p3 = exact * (step2 * step);
+        }
+        add(amplitude * (p0 * g[k]));
+        if (k + 1 < n) add(amplitude * (p1 * g[k + 1]));
+        if (k + 2 < n) add(amplitude * (p2 * g[k + 2]));
+        if (k + 3 < n) add(amplitude * (p3 * g[k + 3]));
+        p0 *= step4;
+        p1 *= step4;
+        p2 *= step4;
+        p3 *= step4;
+      }
+    } else {
+      for (int k = 0; k < n; ++k) {
+        const double dl = dl_of(first + k);
+        add(amplitude * std::exp(-dl * dl * inv2s2));
+      }
+    }
+    if (target_row) {
+      const double row_area = map.texel_area_m2(j);
+      for (int i = 0; i < crossed; ++i) s.covered_target_area_m2 += row_area;
     }
   }
 }

@@ -35,7 +35,8 @@ class GlazeMap {
   // The footprint along row j, in columns m from the foot point's column: it
   // spans at most `column_half(j)` columns either side, the Gaussian's scale
   // per squared column is `column_scale(j)` = (column width / sigma)^2 / 2, and
-  // column_gauss(j)[m] = exp(-column_scale(j) m^2) for m = 0..column_half(j).
+  // column_gauss(j)[m] = exp(-column_scale(j) m^2) for m = -column_half(j)..column_half(j)
+  // (the pointer is to m = 0).
   // Deposition factors the per-texel exp into these constants and two exps
   // per row (the texel weights are the same to rounding).
   int column_half(int row) const { return column_half_[static_cast<std::size_t>(row)]; }

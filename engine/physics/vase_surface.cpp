@@ -103,7 +103,42 @@ VaseSurface VaseSurface::build(const VaseSpec& vase) {
   for (std::size_t k = 1; k < side.size(); ++k)
     s.side_arc_.push_back(s.side_arc_.back() + std::hypot(side[k].radius_m - side[k - 1].radius_m,
                                                           side[k].height_m - side[k - 1].height_m));
+  std::vector<double> heights;
+  heights.reserve(side.size());
+  for (const auto& p : side) heights.push_back(p.height_m);
+  s.side_heights_ = StepIndex::build(std::move(heights));
+  s.side_arcs_ = StepIndex::build(s.side_arc_);
   return s;
+}
+
+VaseSurface::StepIndex VaseSurface::StepIndex::build(std::vector<double> values) {
+  CHECK(!values.empty());
+  StepIndex ix;
+  ix.v = std::move(values);
+  const int n = static_cast<int>(ix.v.size());
+  const double span = ix.v.back() - ix.v.front();
+  ix.x0 = ix.v.front();
+  ix.buckets_per_unit = span > 0 ? n / span : 0.0;
+  ix.bucket_start.resize(static_cast<std::size_t>(n));
+  int i = 0;
+  for (int b = 0; b < n; ++b) {
+    const double edge = ix.x0 + b / std::max(ix.buckets_per_unit, 1e-300);
+    while (i + 1 < n && ix.v[static_cast<std::size_t>(i + 1)] <= edge) ++i;
+    ix.bucket_start[static_cast<std::size_t>(b)] = i;
+  }
+  return ix;
+}
+
+int VaseSurface::StepIndex::last_at_or_below(double x) const {
+  const int n = static_cast<int>(v.size());
+  const double f = (x - x0) * buckets_per_unit;
+  const int b = !(f > 0) ? 0 : f >= n - 1 ? n - 1 : static_cast<int>(f);
+  int i = bucket_start[static_cast<std::size_t>(b)];
+  // The bucket's start is the answer at its lower edge; rounding in f may put
+  // x a little on either side of it, so the scan goes both ways.
+  while (i > 0 && v[static_cast<std::size_t>(i)] > x) --i;
+  while (i + 1 < n && v[static_cast<std::size_t>(i + 1)] <= x) ++i;
+  return i;
 }
 
 glm::dvec2 VaseSurface::to_meridian(const glm::dvec3& p) const {
@@ -116,13 +151,9 @@ double VaseSurface::radius_at(double h) const {
   const std::size_t first = 1, last = boundary_.size() - 2;
   if (h <= boundary_[first].y) return boundary_[first].x;
   if (h >= boundary_[last].y) return boundary_[last].x;
-  std::size_t lo = first, hi = last;
-  while (hi - lo > 1) {
-    const std::size_t mid = (lo + hi) / 2;
-    if (boundary_[mid].y <= h) lo = mid;
-    else hi = mid;
-  }
-  const glm::dvec2 a = boundary_[lo], b = boundary_[hi];
+  // The segment [lo, lo + 1] with y[lo] <= h < y[lo + 1] (side vertex k is boundary_[k + 1]).
+  const std::size_t lo = static_cast<std::size_t>(side_heights_.last_at_or_below(h)) + 1;
+  const glm::dvec2 a = boundary_[lo], b = boundary_[lo + 1];
   return a.x + (b.x - a.x) * (h - a.y) / (b.y - a.y);
 }
 
@@ -247,8 +278,8 @@ double VaseSurface::side_arc_m(int edge, glm::dvec2 point) const {
 glm::dvec2 VaseSurface::side_point_at_arc(double arc) const {
   if (arc <= 0) return boundary_[1];
   if (arc >= side_arc_.back()) return boundary_[boundary_.size() - 2];
-  const auto it = std::upper_bound(side_arc_.begin(), side_arc_.end(), arc);
-  const std::size_t k = static_cast<std::size_t>(it - side_arc_.begin()) - 1;  // segment k: vertices k+1, k+2
+  // Segment k (vertices k+1, k+2): the last with side_arc_[k] <= arc, as upper_bound finds it.
+  const std::size_t k = static_cast<std::size_t>(side_arcs_.last_at_or_below(arc));
   const double len = side_arc_[k + 1] - side_arc_[k];
   const double s = len > 0 ? (arc - side_arc_[k]) / len : 0.0;
   return boundary_[k + 1] + s * (boundary_[k + 2] - boundary_[k + 1]);
@@ -264,7 +295,11 @@ glm::dvec2 VaseSurface::edge_normal(int edge) const {
 }
 
 std::size_t VaseSurface::memory_bytes() const {
-  return sizeof(*this) + boundary_.capacity() * sizeof(glm::dvec2) + side_arc_.capacity() * sizeof(double);
+  auto index_bytes = [](const StepIndex& ix) {
+    return ix.v.capacity() * sizeof(double) + ix.bucket_start.capacity() * sizeof(int);
+  };
+  return sizeof(*this) + boundary_.capacity() * sizeof(glm::dvec2) + side_arc_.capacity() * sizeof(double) +
+         index_bytes(side_heights_) + index_bytes(side_arcs_);
 }
 
 }  // namespace heritage::engine::physics

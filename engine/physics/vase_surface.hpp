@@ -74,9 +74,22 @@ class VaseSurface {
   std::size_t memory_bytes() const;
 
  private:
+  // The largest i with v[i] <= x in a non-decreasing v (v.front() <= x), the
+  // answer of a binary search, from a uniform bucket table and a short scan:
+  // the per-tick profile lookups (radius_at, side_point_at_arc) are O(1).
+  struct StepIndex {
+    std::vector<double> v;
+    std::vector<int> bucket_start;  // per bucket: the answer at the bucket's lower edge
+    double x0 = 0, buckets_per_unit = 0;
+    static StepIndex build(std::vector<double> values);
+    int last_at_or_below(double x) const;
+  };
+
   glm::dvec3 base_center_m_{0.0};
   std::vector<glm::dvec2> boundary_;  // see boundary()
   std::vector<double> side_arc_;      // cumulative arc at side vertices 1..edge_count()-1
+  StepIndex side_heights_;            // boundary_[1 .. n-2].y
+  StepIndex side_arcs_;               // side_arc_
 };
 
 }  // namespace heritage::engine::physics

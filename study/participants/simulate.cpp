@@ -315,7 +315,9 @@ Result<SimulateReport> simulate_study(const SimulateOptions& options, common::Lo
     work.push_back(std::move(w));
   }
 
-  LoggerChannels channels(1 << 14, 1 << 16);
+  // Without telemetry no sample is offered: the sample ring need not be the
+  // 64 Ki samples (about 8 MB, zeroed per study) a telemetry run needs.
+  LoggerChannels channels(1 << 14, options.record_telemetry ? 1 << 16 : 1 << 4);
   LoggerOptions logger_options;
   logger_options.telemetry_rate_Hz = protocol->telemetry_rate_Hz;
   logger_options.scratch = options.scratch_database;

@@ -46,8 +46,16 @@ TEST_F(TripleBufferTest, ConcurrentReaderNeverSeesATornOrOlderValue) {
     done = true;
   });
   std::uint64_t last = 0, torn = 0, backwards = 0, seen = 0;
-  while (!done.load() || b.refresh()) {
-    if (!b.refresh()) continue;
+  // `done` is read before the refresh: once it reads true, the refresh sees
+  // the last value published. (Reading it after would let a reader that first
+  // runs when the writer has finished take the last value in the loop's
+  // condition and count none.)
+  for (;;) {
+    const bool finished = done.load();
+    if (!b.refresh()) {
+      if (finished) break;
+      continue;
+    }
     const Big& f = b.front();
     for (auto w : f.words) torn += w != f.words[0];
     backwards += f.words[0] < last;
@@ -55,7 +63,7 @@ TEST_F(TripleBufferTest, ConcurrentReaderNeverSeesATornOrOlderValue) {
     ++seen;
   }
   writer.join();
-  b.refresh();
+  EXPECT_FALSE(b.refresh()) << "the loop took the last value";
   EXPECT_EQ(torn, 0u);
   EXPECT_EQ(backwards, 0u);
   EXPECT_GT(seen, 0u);

@@ -5,6 +5,8 @@
 // aligned rank transform for two measures (otherwise the same protocol and
 // seed, so the same data). Also the servo_overruns exclusion rule on trials
 // committed through the session API.
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -41,7 +43,7 @@ class PlannedAnalysisTest : public testing::HeritageTest {
  protected:
   static void SetUpTestSuite() {
     dir_ = new std::filesystem::path(std::filesystem::temp_directory_path() /
-                                     ("heritage-plan-" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "-" +
+                                     ("heritage-plan-" + std::to_string(::getpid()) + "-" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "-" +
                                       std::to_string(std::hash<std::string>{}(std::filesystem::current_path().string()))));
     std::filesystem::remove_all(*dir_);
     std::filesystem::create_directories(*dir_);

@@ -4,6 +4,8 @@
 // the heritage executable and shared by the tests' processes
 // (tests/support/simulated_study.hpp); each process works on its own copy,
 // because an export appends an audit row.
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -30,7 +32,7 @@ class SimulatedStudyTest : public testing::HeritageTest {
  protected:
   static void SetUpTestSuite() {
     dir_ = new std::filesystem::path(std::filesystem::temp_directory_path() /
-                                     ("heritage-analysis-" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+                                     ("heritage-analysis-" + std::to_string(::getpid()) + "-" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
                                       "-" + std::to_string(std::hash<std::string>{}(std::filesystem::current_path().string()))));
     std::filesystem::remove_all(*dir_);
     std::filesystem::create_directories(*dir_);
