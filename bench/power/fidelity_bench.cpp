@@ -55,10 +55,12 @@ namespace {
 namespace fs = std::filesystem;
 using study::power::PowerSimResult;
 
-int env_int(const char* name, int fallback, int lo, int hi) {
+// A number from the environment, or `fallback` when unset or outside [lo, hi].
+template <typename T>
+T env_number(const char* name, T fallback, T lo, T hi) {
   const char* e = std::getenv(name);
-  const int v = e ? std::atoi(e) : fallback;
-  return v >= lo && v <= hi ? v : fallback;
+  const double v = e ? std::atof(e) : static_cast<double>(fallback);
+  return v >= lo && v <= hi ? static_cast<T>(v) : fallback;  // the range is checked before the conversion
 }
 
 nlohmann::json read_json(const fs::path& p) {
@@ -76,12 +78,6 @@ void set_every(nlohmann::json& j, const std::string& key, int value) {
   } else if (j.is_array()) {
     for (auto& v : j) set_every(v, key, value);
   }
-}
-
-double env_double(const char* name, double fallback, double lo, double hi) {
-  const char* e = std::getenv(name);
-  const double v = e ? std::atof(e) : fallback;
-  return v >= lo && v <= hi ? v : fallback;
 }
 
 struct Knob {
@@ -153,11 +149,11 @@ Measured run(const Knob& knob, int value) {
   fs::remove_all(dir);
   study::power::PowerSimOptions o;
   o.protocol_path = variant(dir, knob, value);
-  o.participants = {env_int("HERITAGE_FIDELITY_N", 48, 2, 10000)};
-  o.replicates = env_int("HERITAGE_FIDELITY_R", 30, 1, 100000);
+  o.participants = {env_number("HERITAGE_FIDELITY_N", 48, 2, 10000)};
+  o.replicates = env_number("HERITAGE_FIDELITY_R", 30, 1, 100000);
   o.seed = 20261222;
   o.vary = study::power::VarySpec{"simulation.population.depth_sd_mono_mm",
-                                  {env_double("HERITAGE_FIDELITY_MONO_SD_MM", 0.47, 0.0, 10.0)}};
+                                  {env_number("HERITAGE_FIDELITY_MONO_SD_MM", 0.47, 0.0, 10.0)}};
   o.jobs = 2;
   common::Log quiet([](const common::LogRecord&) {});
   const double cpu0_s = process_cpu_s();

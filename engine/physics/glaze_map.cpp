@@ -5,7 +5,6 @@
 
 namespace heritage::engine::physics {
 
-
 GlazeMap GlazeMap::build(const VaseSurface& surface, const GlazingTaskSpec& task, double tool_radius_m) {
   GlazeMap m;
   m.task_ = task;

@@ -122,7 +122,8 @@ VaseSurface::StepIndex VaseSurface::StepIndex::build(std::vector<double> values)
   ix.bucket_start.resize(static_cast<std::size_t>(n));
   int i = 0;
   for (int b = 0; b < n; ++b) {
-    const double edge = ix.x0 + b / std::max(ix.buckets_per_unit, 1e-300);
+    // With every value equal (no span) all queries land in bucket 0.
+    const double edge = ix.buckets_per_unit > 0 ? ix.x0 + b / ix.buckets_per_unit : ix.x0;
     while (i + 1 < n && ix.v[static_cast<std::size_t>(i + 1)] <= edge) ++i;
     ix.bucket_start[static_cast<std::size_t>(b)] = i;
   }

@@ -44,10 +44,22 @@ common::Status commit_export(store::Database& db, const ExportTarget& t, std::st
   if (!tx.ok()) return fail(tx.error());
   if (auto a = store::append_audit(db, {t.at_utc, t.actor, "export", t.out.filename().string(), details.dump()}); !a.ok())
     return fail(a.error());
+  // A file already moved into place is removed again if a later step fails:
+  // without the committed audit row it is not an export.
   std::filesystem::rename(tmp, t.out, ec);
-  if (!ec) std::filesystem::rename(provenance_tmp, t.provenance_out, ec);
   if (ec) return fail(common::failure(t.out.string(), "", "cannot move the export into place: " + ec.message()));
-  return tx->commit();
+  std::filesystem::rename(provenance_tmp, t.provenance_out, ec);
+  if (ec) {
+    const std::string why = ec.message();
+    std::filesystem::remove(t.out, ec);
+    return fail(common::failure(t.provenance_out.string(), "", "cannot move the provenance into place: " + why));
+  }
+  if (auto c = tx->commit(); !c.ok()) {
+    std::filesystem::remove(t.out, ec);
+    std::filesystem::remove(t.provenance_out, ec);
+    return c.error();
+  }
+  return {};
 }
 
 }  // namespace heritage::study

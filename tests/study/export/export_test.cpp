@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/output_file.hpp"
 #include "study/export/export.hpp"
 #include "study/store/audit.hpp"
 #include "tests/study/support/scripted_participant.hpp"
@@ -180,6 +181,25 @@ TEST_F(ExportTest, WritesOnlyTheTwoNamedFilesAndNothingOnBadTarget) {
   // With replace_existing both are rewritten.
   EXPECT_TRUE(export_study(*db_, ExportFormat::csv, {dir / "b.csv", dir / "p.json", common::virtual_utc(4), "test", true}).ok());
   EXPECT_EQ(files(), (std::set<std::string>{"a.json", "b.csv", "p.json"}));
+}
+
+// When the provenance cannot be moved into place (here a non-empty folder is
+// in its way, after the target was checked), the data file already moved is
+// removed again: no file, no temporary and no audit row is left.
+TEST_F(ExportTest, AFailedCommitLeavesNoFileBehind) {
+  const auto dir = scratch() / "fail";
+  std::filesystem::create_directories(dir / "p.json" / "inside");
+  const ExportTarget target{dir / "a.csv", dir / "p.json", common::virtual_utc(1), "test"};
+  ASSERT_TRUE(common::write_temporary(common::temporary_sibling(target.out), "x,y\n", target.out).ok());
+  auto c = commit_export(*db_, target, "csv", store::sha256_hex("x,y\n"), 4, {{"format", "csv"}});
+  ASSERT_FALSE(c.ok());
+  std::set<std::string> left;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) left.insert(e.path().filename().string());
+  EXPECT_EQ(left, (std::set<std::string>{"p.json"}));
+  auto q = db_->prepare("SELECT count(*) FROM audit_log WHERE action = 'export'");
+  ASSERT_TRUE(q.ok());
+  ASSERT_TRUE(*q->step());
+  EXPECT_EQ(q->column_int(0), 0);
 }
 
 }  // namespace
