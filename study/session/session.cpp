@@ -516,20 +516,20 @@ Status Session::complete(const std::string& at_utc) {
   return s;
 }
 
-Status Session::withdraw(const std::string& reason, const std::string& at_utc) {
+Status Session::terminate(SessionState to, const std::string& reason, const std::string& at_utc) {
   auto e = find_enrollment(*db_, code());
   HERITAGE_TRY(e);
-  Status s = terminate_session(*db_, session_id_, e->participant_id, code(), SessionState::withdrawn, reason, at_utc, actor_);
+  Status s = terminate_session(*db_, session_id_, e->participant_id, code(), to, reason, at_utc, actor_);
   (void)reload();
   return s;
 }
 
+Status Session::withdraw(const std::string& reason, const std::string& at_utc) {
+  return terminate(SessionState::withdrawn, reason, at_utc);
+}
+
 Status Session::abort(const std::string& reason, const std::string& at_utc) {
-  auto e = find_enrollment(*db_, code());
-  HERITAGE_TRY(e);
-  Status s = terminate_session(*db_, session_id_, e->participant_id, code(), SessionState::aborted, reason, at_utc, actor_);
-  (void)reload();
-  return s;
+  return terminate(SessionState::aborted, reason, at_utc);
 }
 
 Status withdraw_participant(Database& db, const std::string& code, const std::string& reason, const std::string& at_utc,
