@@ -95,8 +95,11 @@ ForceCommand step(const Model& model, State& state, const DeviceSample& sample, 
 
   if (state.glazing && !state.glazing->done) {
     if (tasks::update_glazing(*model.glaze_map(), *state.glaze, *state.glazing, (sample.buttons & button_done) != 0,
-                              state.time_s))
+                              state.time_s)) {
+      // The deposits of the unfinished period still belong to the map.
+      physics::glaze_flush(*model.vase_surface(), *model.glaze_map(), *state.glaze);
       emit(state, EventKind::task_done, tool, state.glazing->tct_s, glazing_task_index, state.glazing->completed);
+    }
   }
   if (state.embroidery && !state.embroidery->done) {
     tasks::EmbroideryState& e = *state.embroidery;

@@ -1,14 +1,18 @@
 // engine::step cost per tick for the three shipped scenes (absent effects
-// should cost nothing), and two accuracy knobs against their time cost, each
+// should cost nothing), and three accuracy knobs against their time cost, each
 // reported as `heritage bench report` reads it (bench/knob.hpp: the counter
 // "error", the label with the setting and whether it is the shipped scene's):
 //   - contact_segments, the contact profile's resolution (profile_samples):
 //     penetration error of the sampled surface against a 16384-segment
 //     reference [um];
 //   - fabric_grid (grid_nodes): displacement error after 0.5 s of pressing
-//     against a 129 x 129 reference grid [um].
+//     against a 129 x 129 reference grid [um];
+//   - glaze_deposition_period (deposition_period_s): the largest thickness
+//     error after 20 s of glazing against a deposit every step [% of the
+//     peak thickness]; the time is the step's on that glazing path.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -17,6 +21,7 @@
 #include "bench/engine/stitch_path.hpp"
 #include "bench/knob.hpp"
 #include "engine/model.hpp"
+#include "engine/physics/glaze_map.hpp"
 #include "engine/scene/scene.hpp"
 #include "engine/state.hpp"
 #include "engine/step.hpp"
@@ -216,12 +221,51 @@ void BM_FabricGridResolution(benchmark::State& bs) {
   bs.counters["nodes"] = nodes * nodes;
 }
 
+// ---- Knob 3: glaze deposition period ----------------------------------------------
+
+// The glazing path (20 s) with a layer target the brush never reaches, so the
+// task never ends; returns the thickness map at the end, the open period flushed.
+std::vector<double> glaze_after_path(Scene s, double period_s, const std::vector<DeviceSample>& path) {
+  s.glazing->deposition_period_s = period_s;
+  s.glazing->target_thickness_m = 1.0;
+  const Model m = build(s);
+  State state = make_state(m);
+  for (const auto& p : path) {
+    step(m, state, p, 1e-3);
+    state.events.clear();
+  }
+  physics::glaze_flush(*m.vase_surface(), *m.glaze_map(), *state.glaze);  // as the task's end would
+  return state.glaze->thickness_m;
+}
+
+void BM_GlazeDepositionPeriod(benchmark::State& bs) {
+  const Scene s = shipped("ceramic_glazing.json");
+  const auto path = glazing_path(s);
+  static const std::vector<double> ref = glaze_after_path(s, 0.0, path);  // every step; computed once for all args
+  const double period_s = 1e-3 * static_cast<double>(bs.range(0));
+  const auto got = glaze_after_path(s, period_s, path);
+  const double peak = *std::max_element(ref.begin(), ref.end());
+  double max_err = 0;
+  for (std::size_t i = 0; i < ref.size(); ++i) max_err = std::max(max_err, std::fabs(got[i] - ref[i]));
+  Scene timed = s;
+  timed.glazing->deposition_period_s = period_s;
+  timed.glazing->target_thickness_m = 1.0;
+  run_path(bs, build(timed), path);
+  const double shipped_s = s.glazing->deposition_period_s;
+  bench::report_knob(bs,
+                     {.knob = "glaze_deposition_period", .value = std::to_string(bs.range(0)) + " ms",
+                      .is_default = std::fabs(period_s - shipped_s) < 1e-12, .error_unit = "% of peak"},
+                     100.0 * max_err / peak);
+  bs.counters["peak_thickness_um"] = peak * 1e6;
+}
+
 BENCHMARK(BM_Step_EmptyScene)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_Step_Ceramic)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_Step_Embroidery)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_Step_Combined_GlazingPath)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_Step_Combined_StitchingPath)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_ContactProfileResolution)->RangeMultiplier(2)->Range(8, 2048);
+BENCHMARK(BM_GlazeDepositionPeriod)->Arg(0)->Arg(1)->Arg(2)->Arg(4)->Arg(8)->Arg(16)->Arg(32)->Arg(64);
 BENCHMARK(BM_FabricGridResolution)->Arg(9)->Arg(13)->Arg(17)->Arg(21)->Arg(33)->Arg(49)->Arg(65);
 
 }  // namespace

@@ -7,7 +7,9 @@
 //     the fabric's displacement field out, so this knob should change
 //     neither the cost nor the power: the bench shows that it does not);
 //   - touch_substeps: the simulated Touch's integration steps per servo
-//     period, the protocol's simulation.fidelity.touch_substeps.
+//     period, the protocol's simulation.fidelity.touch_substeps;
+//   - glaze_deposition_period: ceramic_glazing.json's deposition_period_s,
+//     the setting in ms (1 ms: a deposit every servo step).
 // At the seed's parameters the embroidery mode effect has a power of 1 at
 // N = 48, where no knob can move it. Every run therefore weakens it with
 // --vary simulation.population.depth_sd_mono_mm=V, the visual arm's depth
@@ -69,7 +71,7 @@ nlohmann::json read_json(const fs::path& p) {
 }
 
 // Sets every member named `key` (at any depth) to `value`.
-void set_every(nlohmann::json& j, const std::string& key, int value) {
+void set_every(nlohmann::json& j, const std::string& key, const nlohmann::json& value) {
   if (j.is_object()) {
     for (auto& [k, v] : j.items()) {
       if (k == key) v = value;
@@ -85,21 +87,29 @@ struct Knob {
   const char* scene;       // the scene file it lives in; null: the protocol's simulation.fidelity
   const char* key;         // its member there
   const char* unit;        // the setting's unit in the label
+  double per_setting = 1;  // the member's value per unit of the setting (1: the setting, an integer)
 };
 const Knob kKnobs[] = {{"contact_segments", "ceramic_glazing.json", "profile_samples", "segments"},
                        {"fabric_grid", "silk_embroidery.json", "grid_nodes", "nodes per side"},
-                       {"touch_substeps", nullptr, "touch_substeps", "substeps"}};
+                       {"touch_substeps", nullptr, "touch_substeps", "substeps"},
+                       {"glaze_deposition_period", "ceramic_glazing.json", "deposition_period_s", "ms", 1e-3}};
 
-// The first integer member named `key` (at any depth); -1 when none.
-int find_int(const nlohmann::json& j, const std::string& key) {
+// A setting as the member's JSON value.
+nlohmann::json member_value(const Knob& k, int setting) {
+  if (k.per_setting == 1) return setting;
+  return setting * k.per_setting;
+}
+
+// The first numeric member named `key` (at any depth); -1 when none.
+double find_number(const nlohmann::json& j, const std::string& key) {
   if (j.is_object()) {
     for (const auto& [name, v] : j.items()) {
-      if (name == key && v.is_number_integer()) return v.get<int>();
-      if (const int found = find_int(v, key); found >= 0) return found;
+      if (name == key && v.is_number()) return v.get<double>();
+      if (const double found = find_number(v, key); found >= 0) return found;
     }
   } else if (j.is_array()) {
     for (const auto& v : j)
-      if (const int found = find_int(v, key); found >= 0) return found;
+      if (const double found = find_number(v, key); found >= 0) return found;
   }
   return -1;
 }
@@ -107,9 +117,9 @@ int find_int(const nlohmann::json& j, const std::string& key) {
 // The shipped value of a knob: its member in the shipped scene, or the simulated Touch's default.
 int shipped_value(const Knob& k) {
   if (!k.scene) return engine::haptics::SimulatedTouchParams{}.substeps;
-  const int found = find_int(read_json(fs::path(HERITAGE_SOURCE_DIR) / "protocols/scenes" / k.scene), k.key);
+  const double found = find_number(read_json(fs::path(HERITAGE_SOURCE_DIR) / "protocols/scenes" / k.scene), k.key);
   CHECK_GE(found, 0);
-  return found;
+  return static_cast<int>(std::lround(found / k.per_setting));
 }
 
 // The replication protocol in a folder of its own, with copies of its scenes
@@ -122,7 +132,7 @@ fs::path variant(const fs::path& dir, const Knob& knob, int value) {
     const std::string name = fs::path(task["scene"].get<std::string>()).filename().string();
     nlohmann::json scene = read_json(src / "scenes" / name);
     scene.erase("$schema");
-    if (knob.scene && name == knob.scene) set_every(scene, knob.key, value);
+    if (knob.scene && name == knob.scene) set_every(scene, knob.key, member_value(knob, value));
     std::ofstream(dir / "scenes" / name) << scene.dump(2);
     task["scene"] = "scenes/" + name;
   }
@@ -232,6 +242,7 @@ BENCHMARK(BM_PowerFidelity)
     ->Args({0, 32, 1024})->Args({0, 256, 1024})->Args({0, 1024, 1024})
     ->Args({1, 21, 33})->Args({1, 33, 33})
     ->Args({2, 2, 16})->Args({2, 4, 16})->Args({2, 8, 16})->Args({2, 16, 16})
+    ->Args({3, 1, 1})->Args({3, 8, 1})->Args({3, 32, 1})
     ->Iterations(1)->UseManualTime()->Unit(benchmark::kSecond);
 
 }  // namespace

@@ -54,6 +54,14 @@ GlazeState make_glaze_state(const GlazeMap& map) {
   return s;
 }
 
+namespace {
+
+// Adds one footprint of `amount_m` (the thickness at its centre [m]) centred at
+// (foot_arc_m along the profile, body fraction of a turn around the vase).
+void splat(const VaseSurface& surface, const GlazeMap& map, GlazeState& s, double foot_arc, double body, double amount_m);
+
+}  // namespace
+
 void glaze_deposit(const VaseSurface& surface, const GlazeMap& map, GlazeState& s, const glm::dvec3& brush_m,
                    double vase_angle_rad, double dt_s) {
   const glm::dvec2 q = surface.to_meridian(brush_m);
@@ -62,16 +70,48 @@ void glaze_deposit(const VaseSurface& surface, const GlazeMap& map, GlazeState& 
   const double distance = surface.inside(q) ? -c.distance_m : c.distance_m;
   s.brush_distance_m = distance;
   const GlazingTaskSpec& task = map.task();
+  const double period_s = task.deposition_period_s;
+  const bool merged = period_s > dt_s;
+  if (merged) s.pending.elapsed_s += dt_s;
   const double z = (distance - task.target_distance_m) / task.distance_sigma_m;
-  if (std::fabs(z) > 3.0 || !surface.is_side_edge(c.edge)) return;
-  const double rate = task.deposition_rate_m_per_s * std::exp(-0.5 * z * z);
+  if (std::fabs(z) <= 3.0 && surface.is_side_edge(c.edge)) {
+    const double amount_m = task.deposition_rate_m_per_s * std::exp(-0.5 * z * z) * dt_s;
+    // The foot point in map coordinates: the map turns with the vase.
+    const glm::dvec3 r = brush_m - surface.base_center_m();
+    const double world_angle = std::atan2(r.z, r.x);
+    double body = (world_angle - vase_angle_rad) / (2.0 * M_PI);
+    body -= std::floor(body);
+    const double foot_arc = surface.side_arc_m(c.edge, c.point);
+    if (!merged) {
+      splat(surface, map, s, foot_arc, body, amount_m);
+      return;
+    }
+    // Merged: the period's deposits add up to one at their amount-weighted
+    // centroid (turns measured from the period's first deposit, the short way).
+    GlazeState::Pending& p = s.pending;
+    if (p.amount_m == 0) p.body_origin = body;
+    double turn = body - p.body_origin;
+    turn -= std::round(turn);
+    p.amount_m += amount_m;
+    p.amount_arc_m2 += amount_m * foot_arc;
+    p.amount_turn_m += amount_m * turn;
+  }
+  if (merged && s.pending.elapsed_s >= period_s * (1.0 - 1e-9)) glaze_flush(surface, map, s);
+}
 
-  // The foot point in map coordinates: the map turns with the vase.
-  const glm::dvec3 r = brush_m - surface.base_center_m();
-  const double world_angle = std::atan2(r.z, r.x);
-  double body = (world_angle - vase_angle_rad) / (2.0 * M_PI);
-  body -= std::floor(body);
-  const double foot_arc = surface.side_arc_m(c.edge, c.point);
+void glaze_flush(const VaseSurface& surface, const GlazeMap& map, GlazeState& s) {
+  GlazeState::Pending& p = s.pending;
+  if (p.amount_m > 0) {
+    double body = p.body_origin + p.amount_turn_m / p.amount_m;
+    body -= std::floor(body);
+    splat(surface, map, s, p.amount_arc_m2 / p.amount_m, body, p.amount_m);
+  }
+  p = GlazeState::Pending{};
+}
+
+namespace {
+
+void splat(const VaseSurface& surface, const GlazeMap& map, GlazeState& s, double foot_arc, double body, double amount_m) {
   const double sigma = map.footprint_sigma_m();
   const double reach = 3.0 * sigma;
   const double row_arc = surface.side_length_m() / map.height();
@@ -100,7 +140,6 @@ void glaze_deposit(const VaseSurface& surface, const GlazeMap& map, GlazeState& 
   const int base_col = static_cast<int>(base);
   int base_mod = base_col % w;
   if (base_mod < 0) base_mod += w;
-  const double rate_dt = rate * dt_s;
   for (int j = j0; j <= j1; ++j) {
     const double da = map.row_arc_m(j) - foot_arc;
     if (std::fabs(da) > reach) continue;
@@ -119,7 +158,7 @@ void glaze_deposit(const VaseSurface& surface, const GlazeMap& map, GlazeState& 
     if (first > last) continue;
     const double* gauss = map.column_gauss(j);
     const double amplitude =
-        rate_dt * std::exp(-(da * da * inv2s2 + (factored ? a * phi * phi - 2.0 * a * phi * first : 0.0)));
+        amount_m * std::exp(-(da * da * inv2s2 + (factored ? a * phi * phi - 2.0 * a * phi * first : 0.0)));
     const double step = factored ? std::exp(2.0 * a * phi) : 1.0;
     int col = base_mod + first;
     if (col < 0) col += w;
@@ -170,5 +209,7 @@ void glaze_deposit(const VaseSurface& surface, const GlazeMap& map, GlazeState& 
     }
   }
 }
+
+}  // namespace
 
 }  // namespace heritage::engine::physics

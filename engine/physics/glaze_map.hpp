@@ -67,13 +67,29 @@ struct GlazeState {
   double covered_target_area_m2 = 0;  // target area at or above the coverage threshold
   int surface_hint_edge = 1;        // where the last closest-point search ended
   double brush_distance_m = 0;      // [m] last signed brush-surface distance (+ outside)
+  // The deposits of the current deposition period, not yet in the map (see glaze_deposit).
+  struct Pending {
+    double elapsed_s = 0;      // [s] of the period so far
+    double amount_m = 0;       // [m] their centre thicknesses, summed
+    double amount_arc_m2 = 0;  // [m^2] sum of amount x foot point's arc
+    double amount_turn_m = 0;  // [m] sum of amount x turns from body_origin, in (-1/2, 1/2]
+    double body_origin = 0;    // the period's first foot point [turns around the vase]
+  } pending;
 };
 
 GlazeState make_glaze_state(const GlazeMap& map);
 
 // Deposits for one tick. vase_angle_rad is the turntable angle (the map turns
 // with the vase). Work is bounded by the footprint; nothing when out of reach.
+// With the task's deposition_period_s longer than dt_s, the ticks' deposits
+// are merged: each period's amounts go into the map as one footprint at their
+// amount-weighted centroid when the period is over (their total and centroid
+// exact; the spread of the foot points within a period, 0.6 mm at 8 ms on the
+// shipped vase against a 4 mm footprint sigma, is what is lost). The
+// brush distance is still updated every tick.
 void glaze_deposit(const VaseSurface& surface, const GlazeMap& map, GlazeState& state, const glm::dvec3& brush_m,
                    double vase_angle_rad, double dt_s);
+// Puts the current period's deposits into the map now (the task ended).
+void glaze_flush(const VaseSurface& surface, const GlazeMap& map, GlazeState& state);
 
 }  // namespace heritage::engine::physics

@@ -131,6 +131,7 @@ struct GlazingTaskSpec {
   double target_distance_m = 0.0;             // [m] brush-surface distance of full deposition
   double distance_sigma_m = 0.002;            // [m] rate falls as a Gaussian of the distance error
   double deposition_rate_m_per_s = 8e-4;      // [m/s] thickness rate at the footprint centre
+  double deposition_period_s = 0.008;         // [s] deposits merged over this period (accuracy knob); 0: every step
   double target_thickness_m = 1e-4;           // [m] the layer the participant aims for
   double coverage_threshold_fraction = 0.5;   // a texel is covered at this fraction of the target
   double completion_coverage_fraction = 0.95; // done when this fraction of the target area is covered

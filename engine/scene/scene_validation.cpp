@@ -251,6 +251,7 @@ Status check_glazing(const Checker& c, const Scene& s, const GlazingTaskSpec& g)
   HERITAGE_TRY(c.finite(p + "/target_distance_m", g.target_distance_m));
   HERITAGE_TRY(c.positive(p + "/distance_sigma_m", g.distance_sigma_m));
   HERITAGE_TRY(c.positive(p + "/deposition_rate_m_per_s", g.deposition_rate_m_per_s));
+  HERITAGE_TRY(c.in_range(p + "/deposition_period_s", g.deposition_period_s, 0.0, 0.1));
   HERITAGE_TRY(c.positive(p + "/target_thickness_m", g.target_thickness_m));
   HERITAGE_TRY(c.in_range(p + "/coverage_threshold_fraction", g.coverage_threshold_fraction, 1e-6, 10.0));
   HERITAGE_TRY(c.in_range(p + "/completion_coverage_fraction", g.completion_coverage_fraction, 1e-6, 1.0));

@@ -24,6 +24,13 @@ const std::vector<KnobSpec>& knob_catalogue() {
        "largest displacement error on a ring of probes 5-30 mm from the needle after 0.5 s pressed 2 mm in, against a "
        "129 x 129 grid solved with 100 sweeps",
        "one engine::step with the needle held in the fabric (one servo tick)"},
+      {"glaze_deposition_period", "Glaze deposition period", "bench_engine_step", "^BM_GlazeDepositionPeriod/",
+       "how long the ticks' glaze deposits are merged into one footprint at their centroid "
+       "(GlazingTaskSpec::deposition_period_s; 0: a deposit every 1 ms step); the shipped default is "
+       "ceramic_glazing.json's",
+       "largest thickness error of the glaze map after a 20 s glazing path, against a deposit every step, in % of "
+       "the map's peak thickness",
+       "one engine::step of the glazing scene on that path (one servo tick), contact and deposition"},
       {"touch_substeps", "SimulatedTouch substeps", "bench_haptics", "^BM_SimulatedTouchSubsteps/",
        "integration substeps per 1 ms servo period (SimulatedTouchParams::substeps)",
        "position error of the plant after 1 s of a driven trajectory, against 1,024 substeps",
@@ -52,7 +59,8 @@ const std::vector<KnobSpec>& knob_catalogue() {
       {"power_fidelity", "Power-sim fidelity", "power_fidelity_bench", "^BM_PowerFidelity/",
        "a fidelity knob in every replicate of `heritage power-sim` on paper-replication.json (series: "
        "contact_segments, ceramic_glazing.json's profile_samples; fabric_grid, silk_embroidery.json's grid_nodes, "
-       "which the fast path leaves out; touch_substeps, the protocol's simulation.fidelity.touch_substeps), the "
+       "which the fast path leaves out; touch_substeps, the protocol's simulation.fidelity.touch_substeps; "
+       "glaze_deposition_period, ceramic_glazing.json's deposition_period_s in ms, 1 ms being every step), the "
        "same replicate seeds at every setting, with the embroidery mode effect weakened by --vary "
        "simulation.population.depth_sd_mono_mm=0.47 (the stereo arm's; $HERITAGE_FIDELITY_MONO_SD_MM) so that its "
        "power is mid-range; N and R are the benchmark's ($HERITAGE_FIDELITY_N, $HERITAGE_FIDELITY_R, default 48 "

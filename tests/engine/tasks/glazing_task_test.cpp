@@ -152,6 +152,10 @@ TEST_F(GlazingTaskTest, DoneAtCoverageOrByTheParticipant) {
   }
   ASSERT_TRUE(state.glazing->done);
   EXPECT_TRUE(state.glazing->completed);
+  // The merged period that was open when the task ended is in the map.
+  ASSERT_GT(model.scene().glazing->deposition_period_s, 1e-3);
+  EXPECT_EQ(state.glaze->pending.amount_m, 0.0);
+  EXPECT_EQ(state.glaze->pending.elapsed_s, 0.0);
   const auto m = glazing_metrics(model, state);
   EXPECT_GE(m.coverage_fraction, 0.99);
   EXPECT_DOUBLE_EQ(m.tct_s, state.time_s);
@@ -179,6 +183,7 @@ TEST_F(GlazingTaskTest, FactoredDepositionMatchesAnExpPerTexel) {
     Scene s = scene();
     s.vase->profile = {{0.04, 0.0}, {0.04, 0.05}, {0.02, 0.06}, {0.02, 0.1}};
     s.glazing->map_width = width;
+    s.glazing->deposition_period_s = 0;  // every step, as the reference
     s.tool.tip_radius_m = width == 4 ? 0.004 : 0.01;
     const Model model = build(s);
     const auto& surface = *model.vase_surface();
@@ -202,6 +207,65 @@ TEST_F(GlazingTaskTest, FactoredDepositionMatchesAnExpPerTexel) {
     EXPECT_LT(worst, 1e-12 * largest) << width;
     EXPECT_NEAR(fast.covered_target_area_m2, slow.covered_target_area_m2, 1e-12 * map.target_area_m2()) << width;
   }
+}
+
+// Merging the deposits of a deposition period into one footprint at their
+// centroid: a period no longer than the step is every step, to the bit; a
+// longer one keeps the total and stays close to every step. The path: the
+// brush circles against the turning vase, so the foot point moves 0.04 mm a
+// tick around it (0.3 mm a period of 8 ms) against a footprint sigma of 5 mm.
+TEST_F(GlazingTaskTest, MergedDepositionKeepsTheTotalAndStaysCloseToEveryStep) {
+  auto run = [&](double period_s, int ticks, bool flush) {
+    Scene s = scene();
+    s.glazing->map_width = 128;
+    s.glazing->deposition_period_s = period_s;
+    s.tool.tip_radius_m = 0.01;
+    const Model model = build(s);
+    const auto& surface = *model.vase_surface();
+    const auto& map = *model.glaze_map();
+    physics::GlazeState g = physics::make_glaze_state(map);
+    double angle = 0;
+    for (int i = 0; i < ticks; ++i) {
+      const double h = 0.05 + 0.02 * std::sin(i * 3e-4);
+      const double r = 0.04 + 0.002 * (1 + std::sin(i * 1.3e-3));  // 0 to 4 mm off the surface
+      const glm::dvec3 brush{r * std::cos(i * 1e-3), h, r * std::sin(i * 1e-3)};
+      angle = std::fmod(angle + 2e-3, 2 * M_PI);
+      physics::glaze_deposit(surface, map, g, brush, angle, 1e-3);
+    }
+    if (flush) physics::glaze_flush(surface, map, g);
+    double total = 0;  // the glaze's volume [m^3]
+    for (int j = 0; j < map.height(); ++j)
+      for (int i = 0; i < map.width(); ++i) total += g.thickness_m[static_cast<std::size_t>(j * map.width() + i)] * map.texel_area_m2(j);
+    return std::make_pair(g, total);
+  };
+  constexpr int kTicks = 20003;  // not a whole number of periods: the last one is flushed
+  const auto [every, every_total] = run(0.0, kTicks, false);
+  const auto [same, same_total] = run(1e-3, kTicks, false);
+  EXPECT_EQ(same.thickness_m, every.thickness_m);  // the period is the step: no merging
+  EXPECT_EQ(same.covered_target_area_m2, every.covered_target_area_m2);
+
+  const auto [open, open_total] = run(0.008, kTicks, false);
+  EXPECT_GT(open.pending.amount_m, 0.0);  // 3 ticks of the last period are not in the map yet
+  const auto [merged, merged_total] = run(0.008, kTicks, true);
+  EXPECT_EQ(merged.pending.amount_m, 0.0);
+  EXPECT_LT(open_total, merged_total);
+  // The same volume, but for where the 3-sigma cut falls.
+  ASSERT_GT(every_total, 0.0);
+  EXPECT_NEAR(merged_total, every_total, 1e-4 * every_total);
+  double largest = 0, worst = 0;
+  for (std::size_t k = 0; k < every.thickness_m.size(); ++k) {
+    largest = std::max(largest, every.thickness_m[k]);
+    worst = std::max(worst, std::fabs(merged.thickness_m[k] - every.thickness_m[k]));
+  }
+  EXPECT_LT(worst, 1e-3 * largest);
+  // A coarse period is visibly different: the check above can fail.
+  const auto [coarse, coarse_total] = run(0.1, kTicks, true);
+  double coarse_worst = 0;
+  for (std::size_t k = 0; k < every.thickness_m.size(); ++k)
+    coarse_worst = std::max(coarse_worst, std::fabs(coarse.thickness_m[k] - every.thickness_m[k]));
+  EXPECT_GT(coarse_worst, 1e-3 * largest);
+  std::printf("merged 8 ms: worst %.3g of the largest, volume %.3g relative; 100 ms: worst %.3g\n", worst / largest,
+              merged_total / every_total - 1, coarse_worst / largest);
 }
 
 }  // namespace

@@ -53,7 +53,7 @@ TEST(KnobCatalogueTest, EveryKnobOnceWithItsDefinitions) {
     EXPECT_FALSE(k.program.empty() || k.filter.empty() || k.error_definition.empty() || k.cost_definition.empty()) << k.id;
   }
   for (const char* id : {"contact_segments", "fabric_grid", "touch_substeps", "tangent_map_size", "decimal_parsing", "telemetry_rate",
-                         "power_fidelity"})
+                         "power_fidelity", "glaze_deposition_period"})
     EXPECT_EQ(ids.count(id), 1u) << id;
 }
 
