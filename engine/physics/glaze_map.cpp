@@ -90,8 +90,9 @@ void glaze_deposit(const VaseSurface& surface, const GlazeMap& map, GlazeState& 
     // centroid (turns measured from the period's first deposit, the short way).
     GlazeState::Pending& p = s.pending;
     if (p.amount_m == 0) p.body_origin = body;
-    double turn = body - p.body_origin;
-    turn -= std::round(turn);
+    double turn = body - p.body_origin;  // in (-1, 1): both are in [0, 1)
+    if (turn > 0.5) turn -= 1.0;
+    else if (turn <= -0.5) turn += 1.0;
     p.amount_m += amount_m;
     p.amount_arc_m2 += amount_m * foot_arc;
     p.amount_turn_m += amount_m * turn;
