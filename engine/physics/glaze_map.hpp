@@ -84,9 +84,9 @@ GlazeState make_glaze_state(const GlazeMap& map);
 // With the task's deposition_period_s longer than dt_s, the ticks' deposits
 // are merged: each period's amounts go into the map as one footprint at their
 // amount-weighted centroid when the period is over (their total and centroid
-// exact; the spread of the foot points within a period, 0.6 mm at 8 ms on the
-// shipped vase against a 4 mm footprint sigma, is what is lost). The
-// brush distance is still updated every tick.
+// exact; the spread of the foot points within a period, at most about 0.5 mm
+// at 8 ms on the shipped vase against a 4 mm footprint sigma, is what is
+// lost). The brush distance is still updated every tick.
 void glaze_deposit(const VaseSurface& surface, const GlazeMap& map, GlazeState& state, const glm::dvec3& brush_m,
                    double vase_angle_rad, double dt_s);
 // Puts the current period's deposits into the map now (the task ended).
