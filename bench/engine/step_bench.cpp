@@ -223,12 +223,17 @@ void BM_FabricGridResolution(benchmark::State& bs) {
 
 // ---- Knob 3: glaze deposition period ----------------------------------------------
 
-// The glazing path (20 s) with a layer target the brush never reaches, so the
-// task never ends; returns the thickness map at the end, the open period flushed.
-std::vector<double> glaze_after_path(Scene s, double period_s, const std::vector<DeviceSample>& path) {
+// The glazing scene at a deposition period, with a layer target the brush
+// never reaches, so the task never ends on the path.
+Model glazing_model(Scene s, double period_s) {
   s.glazing->deposition_period_s = period_s;
   s.glazing->target_thickness_m = 1.0;
-  const Model m = build(s);
+  return build(s);
+}
+
+// The thickness map after the glazing path (20 s), the open period flushed.
+std::vector<double> glaze_after_path(const Scene& s, double period_s, const std::vector<DeviceSample>& path) {
+  const Model m = glazing_model(s, period_s);
   State state = make_state(m);
   for (const auto& p : path) {
     step(m, state, p, 1e-3);
@@ -247,10 +252,7 @@ void BM_GlazeDepositionPeriod(benchmark::State& bs) {
   const double peak = *std::max_element(ref.begin(), ref.end());
   double max_err = 0;
   for (std::size_t i = 0; i < ref.size(); ++i) max_err = std::max(max_err, std::fabs(got[i] - ref[i]));
-  Scene timed = s;
-  timed.glazing->deposition_period_s = period_s;
-  timed.glazing->target_thickness_m = 1.0;
-  run_path(bs, build(timed), path);
+  run_path(bs, glazing_model(s, period_s), path);
   const double shipped_s = s.glazing->deposition_period_s;
   bench::report_knob(bs,
                      {.knob = "glaze_deposition_period", .value = std::to_string(bs.range(0)) + " ms",

@@ -57,61 +57,7 @@ GlazeState make_glaze_state(const GlazeMap& map) {
 namespace {
 
 // Adds one footprint of `amount_m` (the thickness at its centre [m]) centred at
-// (foot_arc_m along the profile, body fraction of a turn around the vase).
-void splat(const VaseSurface& surface, const GlazeMap& map, GlazeState& s, double foot_arc, double body, double amount_m);
-
-}  // namespace
-
-void glaze_deposit(const VaseSurface& surface, const GlazeMap& map, GlazeState& s, const glm::dvec3& brush_m,
-                   double vase_angle_rad, double dt_s) {
-  const glm::dvec2 q = surface.to_meridian(brush_m);
-  const VaseSurface::Closest c = surface.closest_local(q, s.surface_hint_edge);
-  s.surface_hint_edge = c.edge;
-  const double distance = surface.inside(q) ? -c.distance_m : c.distance_m;
-  s.brush_distance_m = distance;
-  const GlazingTaskSpec& task = map.task();
-  const double period_s = task.deposition_period_s;
-  const bool merged = period_s > dt_s;
-  if (merged) s.pending.elapsed_s += dt_s;
-  const double z = (distance - task.target_distance_m) / task.distance_sigma_m;
-  if (std::fabs(z) <= 3.0 && surface.is_side_edge(c.edge)) {
-    const double amount_m = task.deposition_rate_m_per_s * std::exp(-0.5 * z * z) * dt_s;
-    // The foot point in map coordinates: the map turns with the vase.
-    const glm::dvec3 r = brush_m - surface.base_center_m();
-    const double world_angle = std::atan2(r.z, r.x);
-    double body = (world_angle - vase_angle_rad) / (2.0 * M_PI);
-    body -= std::floor(body);
-    const double foot_arc = surface.side_arc_m(c.edge, c.point);
-    if (!merged) {
-      splat(surface, map, s, foot_arc, body, amount_m);
-      return;
-    }
-    // Merged: the period's deposits add up to one at their amount-weighted
-    // centroid (turns measured from the period's first deposit, the short way).
-    GlazeState::Pending& p = s.pending;
-    if (p.amount_m == 0) p.body_origin = body;
-    double turn = body - p.body_origin;  // in (-1, 1): both are in [0, 1)
-    if (turn > 0.5) turn -= 1.0;
-    else if (turn <= -0.5) turn += 1.0;
-    p.amount_m += amount_m;
-    p.amount_arc_m2 += amount_m * foot_arc;
-    p.amount_turn_m += amount_m * turn;
-  }
-  if (merged && s.pending.elapsed_s >= period_s * (1.0 - 1e-9)) glaze_flush(surface, map, s);
-}
-
-void glaze_flush(const VaseSurface& surface, const GlazeMap& map, GlazeState& s) {
-  GlazeState::Pending& p = s.pending;
-  if (p.amount_m > 0) {
-    double body = p.body_origin + p.amount_turn_m / p.amount_m;
-    body -= std::floor(body);
-    splat(surface, map, s, p.amount_arc_m2 / p.amount_m, body, p.amount_m);
-  }
-  p = GlazeState::Pending{};
-}
-
-namespace {
-
+// (foot_arc along the profile [m], body: the fraction of a turn around the vase).
 void splat(const VaseSurface& surface, const GlazeMap& map, GlazeState& s, double foot_arc, double body, double amount_m) {
   const double sigma = map.footprint_sigma_m();
   const double reach = 3.0 * sigma;
@@ -206,11 +152,65 @@ void splat(const VaseSurface& surface, const GlazeMap& map, GlazeState& s, doubl
     }
     if (target_row) {
       const double row_area = map.texel_area_m2(j);
+      // One add per texel that crossed, not crossed x area: the same sum, to the bit, as adding them in turn.
       for (int i = 0; i < crossed; ++i) s.covered_target_area_m2 += row_area;
     }
   }
 }
 
 }  // namespace
+
+void glaze_deposit(const VaseSurface& surface, const GlazeMap& map, GlazeState& s, const glm::dvec3& brush_m,
+                   double vase_angle_rad, double dt_s) {
+  const glm::dvec2 q = surface.to_meridian(brush_m);
+  const VaseSurface::Closest c = surface.closest_local(q, s.surface_hint_edge);
+  s.surface_hint_edge = c.edge;
+  const double distance = surface.inside(q) ? -c.distance_m : c.distance_m;
+  s.brush_distance_m = distance;
+  const GlazingTaskSpec& task = map.task();
+  const double z = (distance - task.target_distance_m) / task.distance_sigma_m;
+  const bool deposits = std::fabs(z) <= 3.0 && surface.is_side_edge(c.edge);
+  const double amount_m = deposits ? task.deposition_rate_m_per_s * std::exp(-0.5 * z * z) * dt_s : 0.0;
+  // The foot point in map coordinates: the map turns with the vase.
+  auto body_of = [&] {
+    const glm::dvec3 r = brush_m - surface.base_center_m();
+    double body = (std::atan2(r.z, r.x) - vase_angle_rad) / (2.0 * M_PI);
+    return body - std::floor(body);
+  };
+  GlazeState::Pending& p = s.pending;
+  const double period_s = task.deposition_period_s;
+  if (!(period_s > dt_s)) {
+    // Every step (a step as long as the period, or longer, as an overrun's):
+    // a period still open from shorter steps goes in first.
+    if (p.elapsed_s > 0) glaze_flush(surface, map, s);
+    if (deposits) splat(surface, map, s, surface.side_arc_m(c.edge, c.point), body_of(), amount_m);
+    return;
+  }
+  // Merged: the period's deposits add up to one at their amount-weighted
+  // centroid (turns measured from the period's first deposit, the short way).
+  if (deposits) {
+    const double body = body_of();
+    if (p.amount_m == 0) p.body_origin = body;
+    double turn = body - p.body_origin;  // in (-1, 1): both are in [0, 1)
+    if (turn > 0.5) turn -= 1.0;
+    else if (turn <= -0.5) turn += 1.0;
+    p.amount_m += amount_m;
+    p.amount_arc_m2 += amount_m * surface.side_arc_m(c.edge, c.point);
+    p.amount_turn_m += amount_m * turn;
+  }
+  p.elapsed_s += dt_s;
+  // The steps' sum may fall short of the period by rounding (8 x 1e-3 < 0.008).
+  if (p.elapsed_s >= period_s * (1.0 - 1e-9)) glaze_flush(surface, map, s);
+}
+
+void glaze_flush(const VaseSurface& surface, const GlazeMap& map, GlazeState& s) {
+  GlazeState::Pending& p = s.pending;
+  if (p.amount_m > 0) {
+    double body = p.body_origin + p.amount_turn_m / p.amount_m;
+    body -= std::floor(body);
+    splat(surface, map, s, p.amount_arc_m2 / p.amount_m, body, p.amount_m);
+  }
+  p = GlazeState::Pending{};
+}
 
 }  // namespace heritage::engine::physics

@@ -264,8 +264,39 @@ TEST_F(GlazingTaskTest, MergedDepositionKeepsTheTotalAndStaysCloseToEveryStep) {
   for (std::size_t k = 0; k < every.thickness_m.size(); ++k)
     coarse_worst = std::max(coarse_worst, std::fabs(coarse.thickness_m[k] - every.thickness_m[k]));
   EXPECT_GT(coarse_worst, 1e-3 * largest);
-  std::printf("merged 8 ms: worst %.3g of the largest, volume %.3g relative; 100 ms: worst %.3g\n", worst / largest,
-              merged_total / every_total - 1, coarse_worst / largest);
+}
+
+// A step as long as the period or longer (a servo overrun) deposits at once,
+// and first puts in what shorter steps left open.
+TEST_F(GlazingTaskTest, ALongStepPutsTheOpenPeriodInFirst) {
+  Scene s = scene();
+  s.glazing->target_thickness_m = 1e-2;  // never done
+  const Model model = build(s);
+  const auto& surface = *model.vase_surface();
+  const auto& map = *model.glaze_map();
+  ASSERT_DOUBLE_EQ(map.task().deposition_period_s, 0.008);
+  physics::GlazeState g = physics::make_glaze_state(map);
+  const glm::dvec3 brush{0.04, 0.05, 0.0};
+  for (int i = 0; i < 3; ++i) physics::glaze_deposit(surface, map, g, brush, 0.01 * i, 1e-3);
+  ASSERT_GT(g.pending.amount_m, 0.0);
+  double before = 0;
+  for (double t : g.thickness_m) before += t;
+  EXPECT_EQ(before, 0.0);
+  physics::glaze_deposit(surface, map, g, brush, 0.03, 0.02);
+  EXPECT_EQ(g.pending.amount_m, 0.0);
+  EXPECT_EQ(g.pending.elapsed_s, 0.0);
+  // In the map: the three short steps' glaze and the long step's, as deposited every step.
+  physics::GlazeState every = physics::make_glaze_state(map);
+  Scene e = s;
+  e.glazing->deposition_period_s = 0;
+  const Model every_model = build(e);
+  for (int i = 0; i < 3; ++i) physics::glaze_deposit(surface, *every_model.glaze_map(), every, brush, 0.01 * i, 1e-3);
+  physics::glaze_deposit(surface, *every_model.glaze_map(), every, brush, 0.03, 0.02);
+  double merged_sum = 0, every_sum = 0;
+  for (double t : g.thickness_m) merged_sum += t;
+  for (double t : every.thickness_m) every_sum += t;
+  ASSERT_GT(every_sum, 0.0);
+  EXPECT_NEAR(merged_sum, every_sum, 1e-3 * every_sum);
 }
 
 }  // namespace
