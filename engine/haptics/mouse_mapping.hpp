@@ -13,6 +13,7 @@
 #include <glm/vec3.hpp>
 
 #include "engine/device_io.hpp"
+#include "engine/haptics/quantize.hpp"
 
 namespace heritage::engine::haptics {
 
@@ -25,9 +26,8 @@ class MouseMapping {
   // depth (the wheel). dt_s: the servo period, for the velocity.
   engine::DeviceSample sample(const glm::dvec3& hand_m, double time_s, std::uint64_t tick, std::uint32_t buttons,
                               double dt_s) {
-    const glm::dvec3 q{std::round(hand_m.x / kPlaneResolution_m) * kPlaneResolution_m,
-                       std::round(hand_m.y / kWheelStep_m) * kWheelStep_m,
-                       std::round(hand_m.z / kPlaneResolution_m) * kPlaneResolution_m};
+    const glm::dvec3 q{quantize(hand_m.x, kPlaneResolution_m), quantize(hand_m.y, kWheelStep_m),
+                       quantize(hand_m.z, kPlaneResolution_m)};
     engine::DeviceSample s;
     s.position_m = q;
     s.velocity_m_per_s = have_last_ ? (q - last_m_) / dt_s : glm::dvec3(0.0);

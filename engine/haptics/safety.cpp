@@ -71,29 +71,37 @@ engine::ForceCommand Safety::apply(const engine::DeviceSample& sample, const eng
     ++counters_.nonfinite;
     return safe_state();
   }
+  // The limits compare squared magnitudes: a square root is paid only for
+  // the direction of a force that is actually clamped.
   // 2. Velocity: the device's estimate, or the jump since the last sample
   // (a teleport), whichever is larger.
-  double speed = glm::length(sample.velocity_m_per_s);
-  if (!first && fresh && dt_s > 0.0) speed = std::max(speed, glm::length(sample.position_m - previous_position_m) / dt_s);
-  if (speed > params_.max_velocity_m_per_s) {
+  const double max_speed2 = params_.max_velocity_m_per_s * params_.max_velocity_m_per_s;
+  bool too_fast = glm::dot(sample.velocity_m_per_s, sample.velocity_m_per_s) > max_speed2;
+  if (!too_fast && !first && fresh && dt_s > 0.0) {
+    const glm::dvec3 jump_m = sample.position_m - previous_position_m;
+    const double reach_m = params_.max_velocity_m_per_s * dt_s;
+    too_fast = glm::dot(jump_m, jump_m) > reach_m * reach_m;
+  }
+  if (too_fast) {
     ++counters_.velocity_limit;
     return safe_state();
   }
   // 3. Workspace.
-  if (glm::length(sample.position_m - params_.workspace_center_m) > params_.workspace_radius_m) {
+  const glm::dvec3 from_center_m = sample.position_m - params_.workspace_center_m;
+  if (glm::dot(from_center_m, from_center_m) > params_.workspace_radius_m * params_.workspace_radius_m) {
     ++counters_.workspace_limit;
     return safe_state();
   }
   // 4. Magnitude clamp, keeping the direction.
   glm::dvec3 target_N = command.force_N;
-  const double magnitude_N = glm::length(target_N);
-  if (magnitude_N > params_.peak_force_N) {
+  const double magnitude2_N2 = glm::dot(target_N, target_N);
+  if (magnitude2_N2 > params_.peak_force_N * params_.peak_force_N) {
     ++counters_.force_clamp;
-    target_N *= params_.peak_force_N / magnitude_N;
+    target_N *= params_.peak_force_N / std::sqrt(magnitude2_N2);
   }
   // 5. Start-up rule.
   if (!engaged_) {
-    small_cycles_ = glm::length(target_N) < params_.engage_threshold_N ? small_cycles_ + 1 : 0;
+    small_cycles_ = glm::dot(target_N, target_N) < params_.engage_threshold_N * params_.engage_threshold_N ? small_cycles_ + 1 : 0;
     if (small_cycles_ > params_.engage_cycles) {
       engaged_ = true;
       engaged_at_s_ = now_s;
@@ -109,11 +117,11 @@ engine::ForceCommand Safety::apply(const engine::DeviceSample& sample, const eng
   }
   // 6. Impulse limit against what was actually sent last tick.
   const glm::dvec3 delta_N = target_N - last_output_N_;
-  const double delta_magnitude_N = glm::length(delta_N);
+  const double delta2_N2 = glm::dot(delta_N, delta_N);
   const double budget_N = params_.max_force_rate_N_per_s * params_.servo_period_s;
-  if (delta_magnitude_N > budget_N) {
+  if (delta2_N2 > budget_N * budget_N) {
     ++counters_.impulse_limit;
-    target_N = last_output_N_ + delta_N * (budget_N / delta_magnitude_N);
+    target_N = last_output_N_ + delta_N * (budget_N / std::sqrt(delta2_N2));
   }
   last_output_N_ = target_N;
   return engine::ForceCommand{target_N};

@@ -6,16 +6,13 @@
 #include <glm/geometric.hpp>
 
 #include "common/check.hpp"
+#include "engine/haptics/quantize.hpp"
 
 namespace heritage::engine::haptics {
 
 namespace {
 
 bool finite(const glm::dvec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
-
-double quantize(double x_m, double resolution_m) {
-  return resolution_m > 0.0 ? std::round(x_m / resolution_m) * resolution_m : x_m;
-}
 
 // The motor's force limit given its heat state: the full peak while cool,
 // derated linearly to the continuous force as the low-passed F^2 rises from
@@ -96,35 +93,44 @@ void SimulatedTouch::end_tick(const engine::ForceCommand& command) noexcept {
   const double h = T / n;
   const double h_per_m = h / params_.mass_kg;  // [s/kg] velocity change per newton over a substep
   const double b = params_.damping_Ns_per_m;
-  const double fc = params_.coulomb_friction_N;
+  // A substep's velocity change, every force already times h/m (once per
+  // tick, not per substep): dv = a_i - kx x - kv v - f dir. a_i holds the
+  // motor force and the hand's pull toward its target at mid-substep (the
+  // target moves linearly, so a_i does too); kx and kv are the grip spring
+  // and the damping, the mechanism's and the grip's; f is the Coulomb friction.
   const HandParams& hand = params_.hand;
+  const double k = hand.gripping ? hand.stiffness_N_per_m : 0.0;
+  const double c = hand.gripping ? hand.damping_Ns_per_m : 0.0;
+  const double kx = k * h_per_m, kv = (b + c) * h_per_m, f = params_.coulomb_friction_N * h_per_m;
+  const glm::dvec3 a0 =
+      (force_N + c * hand_target_velocity_m_per_s_ + k * (hand_target_m_ + hand_target_velocity_m_per_s_ * (0.5 * h))) *
+      h_per_m;
+  const glm::dvec3 a_step = (k * h * h_per_m) * hand_target_velocity_m_per_s_;
   glm::dvec3 x = state_.position_m;
   glm::dvec3 v = state_.velocity_m_per_s;
+  double work_J = state_.motor_work_J, v2_sum = 0.0;
   for (int i = 0; i < n; ++i) {
-    const double tau = (i + 0.5) * h;  // mid-substep, for the moving target
-    glm::dvec3 other = force_N - b * v;
-    if (hand.gripping) {
-      const glm::dvec3 target = hand_target_m_ + hand_target_velocity_m_per_s_ * tau;
-      other += hand.stiffness_N_per_m * (target - x) + hand.damping_Ns_per_m * (hand_target_velocity_m_per_s_ - v);
-    }
-    // Coulomb friction per axis: it opposes sliding, holds a stuck axis while
-    // the other forces are below it, and never reverses the motion it brakes.
+    const glm::dvec3 a = a0 + a_step * static_cast<double>(i);
     glm::dvec3 v_new;
-    for (int a = 0; a < 3; ++a) {
-      if (v[a] == 0.0 && std::fabs(other[a]) <= fc) {
-        v_new[a] = 0.0;
-        continue;
-      }
-      const double dir = v[a] != 0.0 ? (v[a] > 0.0 ? 1.0 : -1.0) : (other[a] > 0.0 ? 1.0 : -1.0);
-      const double va = v[a] + (other[a] - fc * dir) * h_per_m;
-      v_new[a] = (v[a] != 0.0 && va * v[a] < 0.0 && std::fabs(other[a]) <= fc) ? 0.0 : va;
+    for (int axis = 0; axis < 3; ++axis) {
+      // Coulomb friction per axis: it opposes sliding, holds a stuck axis
+      // while the other forces are below it, and never reverses the motion
+      // it brakes. The x term last: it is the loop-carried chain.
+      const double va0 = v[axis];
+      const double dv = (a[axis] - kv * va0) - kx * x[axis];  // the other forces' velocity change
+      const bool held = std::fabs(dv) <= f;
+      const double dir = va0 != 0.0 ? (va0 > 0.0 ? 1.0 : -1.0) : (dv > 0.0 ? 1.0 : -1.0);
+      const double va = (va0 - f * dir) + dv;
+      v_new[axis] = held && (va0 == 0.0 || va * va0 < 0.0) ? 0.0 : va;
     }
     const glm::dvec3 dx = v_new * h;  // semi-implicit Euler
-    state_.motor_work_J += glm::dot(force_N, dx);
-    state_.damping_loss_J += b * glm::dot(v_new, v_new) * h;
+    work_J += glm::dot(force_N, dx);
+    v2_sum += glm::dot(v_new, v_new);
     x += dx;
     v = v_new;
   }
+  state_.motor_work_J = work_J;
+  state_.damping_loss_J += b * v2_sum * h;
   state_.position_m = x;
   state_.velocity_m_per_s = v;
 

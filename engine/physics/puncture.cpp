@@ -43,7 +43,9 @@ glm::dvec3 on_plane(const HoopSpec& hoop, glm::dvec2 plane) {
   return {hoop.center_m.x + plane.x, hoop.center_m.y, hoop.center_m.z + plane.y};
 }
 
-double len(glm::dvec2 v) { return std::hypot(v.x, v.y); }
+// Fabric-plane lengths in metres: plain sqrt, no overflow to guard against
+// (std::hypot's guarded path is a per-tick cost).
+double len(glm::dvec2 v) { return std::sqrt(v.x * v.x + v.y * v.y); }
 
 int find_hole(const PunctureState& s, glm::dvec2 at, double radius) {
   int best = -1;

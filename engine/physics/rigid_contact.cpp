@@ -71,7 +71,7 @@ ContactStep contact_step(const VaseSurface& surface, const ContactParams& params
   // the axis the turn is bounded, so the proxy never flips to the far side.
   const glm::dvec3 rel = tool_m - surface.base_center_m();
   const glm::dvec3 pr = state.proxy_m - surface.base_center_m();
-  const double proxy_rho = std::hypot(pr.x, pr.z);
+  const double proxy_rho = std::sqrt(pr.x * pr.x + pr.z * pr.z);  // metres: no overflow for hypot to guard
   const double rho_floor = std::max(0.5 * proxy_rho, 1e-4);
   {
     const double s = glm::dot(rel, radial(state.proxy_angle_rad));

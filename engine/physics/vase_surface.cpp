@@ -48,7 +48,12 @@ glm::dvec2 closest_on_segment(glm::dvec2 a, glm::dvec2 b, glm::dvec2 q, double& 
   return a + t * ab;
 }
 
-double dist(glm::dvec2 a, glm::dvec2 b) { return std::hypot(a.x - b.x, a.y - b.y); }
+// Per-tick lengths in the meridian plane. The coordinates are metres, far
+// from where x^2 + y^2 could overflow or underflow, so plain sqrt serves:
+// std::hypot's guarded, correctly rounded path cost 5 % of a power-sim
+// replicate. The two differ by at most an ulp or so.
+double norm(double x, double y) { return std::sqrt(x * x + y * y); }
+double dist(glm::dvec2 a, glm::dvec2 b) { return norm(a.x - b.x, a.y - b.y); }
 
 }  // namespace
 
@@ -144,7 +149,7 @@ int VaseSurface::StepIndex::last_at_or_below(double x) const {
 
 glm::dvec2 VaseSurface::to_meridian(const glm::dvec3& p) const {
   const glm::dvec3 r = p - base_center_m_;
-  return {std::hypot(r.x, r.z), r.y};
+  return {norm(r.x, r.z), r.y};
 }
 
 double VaseSurface::radius_at(double h) const {
@@ -225,16 +230,12 @@ std::optional<VaseSurface::Hit> VaseSurface::first_hit(const glm::dvec3& from, c
   // The side frusta overlapping the segment's height range.
   const double y0 = std::min(a.y, a.y + d.y), y1 = std::max(a.y, a.y + d.y);
   if (y1 >= h_lo && y0 <= h_hi) {
-    int e = first_side_edge();
-    {  // binary search for the first side edge whose top is >= y0
-      int lo = first_side_edge(), hi = last_side_edge();
-      while (lo < hi) {
-        const int mid = (lo + hi) / 2;
-        if (boundary_[mid + 1].y < y0) lo = mid + 1;
-        else hi = mid;
-      }
-      e = lo;
-    }
+    // The first side edge whose top is >= y0 (the last if none): from the
+    // height index, then a short walk to the exact answer a binary search gives.
+    const int first = first_side_edge(), last = last_side_edge();
+    int e = std::clamp(side_heights_.last_at_or_below(y0), first, last);
+    while (e > first && boundary_[static_cast<std::size_t>(e)].y >= y0) --e;
+    while (e < last && boundary_[static_cast<std::size_t>(e) + 1].y < y0) ++e;
     for (; e <= last_side_edge() && boundary_[e].y <= y1; ++e) {
       const glm::dvec2 p0 = boundary_[e], p1 = boundary_[e + 1];
       const double m = (p1.x - p0.x) / (p1.y - p0.y);

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 
 #include <glm/geometric.hpp>
@@ -301,7 +302,7 @@ class GlazingController {
     error_.value = gauss(rng_, error_.sd);
   }
 
-  dvec3 start_position() const { return surface_point(arc_begin_m_, distance_m_ + 0.01); }
+  dvec3 start_position() { return surface_point(arc_begin_m_, distance_m_ + 0.01); }
 
   Command update(const Observation& o, double dt_s, Experience&) {
     if (!started_) {
@@ -324,7 +325,7 @@ class GlazingController {
       error_.value *= 1.0 - t_.contact_anchoring;
     // The layer laid per turn goes as 1 / (omega r): watching it build up,
     // a glazer slows down where the vase is wide, so the sweep runs at r_ref / r.
-    const double rho = std::max(1e-3, model_.vase_surface()->side_point_at_arc(arc_m_).x);
+    const double rho = std::max(1e-3, side_point(arc_m_).x);
     const double sweep = t_.glaze_sweep_speed_m_per_s / t_.pace_factor * (reference_radius_m_ / rho);
     arc_m_ = std::min(arc_end_m_ + kOvershoot_m, arc_m_ + sweep * dt_s);
     if (arc_m_ < arc_begin_m_) arc_m_ = arc_begin_m_;
@@ -338,10 +339,10 @@ class GlazingController {
   static constexpr double kOvershoot_m = 2e-3;
 
   // A point at `offset` along the outward normal from the side at arc length `arc`, on the +x meridian.
-  dvec3 surface_point(double arc_m, double offset_m) const {
+  dvec3 surface_point(double arc_m, double offset_m) {
     const auto& s = *model_.vase_surface();
     const double h = 1e-4;
-    const dvec2 p = s.side_point_at_arc(arc_m);
+    const dvec2 p = side_point(arc_m);
     const dvec2 a = s.side_point_at_arc(std::max(0.0, arc_m - h));
     const dvec2 b = s.side_point_at_arc(std::min(s.side_length_m(), arc_m + h));
     dvec2 tangent = b - a;
@@ -352,11 +353,23 @@ class GlazingController {
     return s.base_center_m() + dvec3(q.x, q.y, 0.0);
   }
 
+  // The side point at an arc: a tick's sweep starts where the last one's
+  // surface_point ended, so the point is kept for the next tick's radius.
+  dvec2 side_point(double arc_m) {
+    if (arc_m != cached_arc_m_) {
+      cached_arc_m_ = arc_m;
+      cached_point_m_ = model_.vase_surface()->side_point_at_arc(arc_m);
+    }
+    return cached_point_m_;
+  }
+
   const engine::Model& model_;
   ArmConditions arm_;
   const Traits& t_;
   TremorTrack tremor_;
   Rng& rng_;
+  double cached_arc_m_ = std::numeric_limits<double>::quiet_NaN();
+  dvec2 cached_point_m_{0.0};
   double arc_begin_m_ = 0, arc_end_m_ = 0, arc_m_ = 0, distance_m_ = 0, reference_radius_m_ = 0.04;
   OuNoise error_;
   bool started_ = false;

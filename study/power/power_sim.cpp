@@ -21,6 +21,7 @@
 #include "study/power/vary.hpp"
 #include "study/protocol/loader.hpp"
 #include "study/store/sha256_stream.hpp"
+#include "study/store/study_store.hpp"
 
 namespace heritage::study::power {
 
@@ -84,7 +85,11 @@ Result<Simulated> simulate_and_analyse(const ReplicateSpec& spec) {
   common::Log quiet([](const common::LogRecord&) {});
   auto report = participants::simulate_study(o, quiet);
   HERITAGE_TRY(report);
-  auto data = load_study_data(db.path());
+  // Read back as `analyze` reads a study, less the integrity check: the
+  // scratch file was written a moment ago by this process and is deleted after.
+  auto opened = store::open_study(db.path(), /*read_only=*/true, /*scratch=*/true);
+  HERITAGE_TRY(opened);
+  auto data = load_study_data(*opened, db.path().string());
   HERITAGE_TRY(data);
   auto analysis = analyse_study(*data, analysis::SsType::type3);
   HERITAGE_TRY(analysis);
@@ -189,7 +194,7 @@ Result<Plan> make_plan(const PowerSimOptions& o) {
     id.effects_from = "the normal model's factorial effects";
   } else {
     id.mode = "mechanistic";
-    id.fast_path = {{"database", "scratch SQLite file per replicate (synchronous=OFF), deleted after its analysis"},
+    id.fast_path = {{"database", "scratch SQLite file per replicate (synchronous=OFF), read back without an integrity check, deleted after its analysis"},
                     {"telemetry", o.keep_telemetry ? "sampled and stored" : "not sampled, not stored"},
                     {"visual_only_effects", "fabric_deformation left out (only the renderer reads it)"},
                     {"path", "simulate_study + load_study_data + analyse_study (as heritage simulate, analyze)"}};
