@@ -322,10 +322,21 @@ void BM_SimulatedTouchSubsteps(benchmark::State& state) {
   hx::SimulatedTouchParams p;
   p.substeps = n;
   hx::SimulatedTouch touch(p);
-  const heritage::engine::ForceCommand f{glm::dvec3(0.0, 0.0, 0.3)};
+  // Timed on the same driven trajectory (its hand targets and forces made
+  // beforehand), so the tip slides, stops and reverses as in a trial: a held
+  // tip would time only the plant's held-axis shortcut.
+  constexpr int kPeriods = 1000;
+  std::vector<glm::dvec3> targets_m, forces_N;
+  for (int k = 0; k < kPeriods; ++k) {
+    targets_m.emplace_back(0.0, 0.0, 0.01 * std::sin(0.02 * k));
+    forces_N.emplace_back(0.0, 0.0, 0.5 * std::cos(0.05 * k));
+  }
+  int k = 0;
   for (auto _ : state) {
+    touch.set_hand_target(targets_m[static_cast<std::size_t>(k)]);
     benchmark::DoNotOptimize(touch.begin_tick());
-    touch.end_tick(f);
+    touch.end_tick(heritage::engine::ForceCommand{forces_N[static_cast<std::size_t>(k)]});
+    k = k + 1 == kPeriods ? 0 : k + 1;
   }
   // after 1 s of a driven trajectory
   heritage::bench::report_knob(state,

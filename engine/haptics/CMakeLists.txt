@@ -3,6 +3,7 @@
 target_sources(heritage_engine PRIVATE
   device_limits.cpp
   simulated_touch.cpp
+  touch_substeps.cpp
   safety.cpp
   passivity.cpp
   servo_loop.cpp

@@ -7,6 +7,7 @@
 
 #include "common/check.hpp"
 #include "engine/haptics/quantize.hpp"
+#include "engine/haptics/touch_substeps.hpp"
 
 namespace heritage::engine::haptics {
 
@@ -43,6 +44,14 @@ SimulatedTouch::SimulatedTouch(const SimulatedTouchParams& params)
   CHECK_GE(params_.transport_delay_ticks, 0);
   CHECK_LE(params_.transport_delay_ticks, kMaxDelay);
   CHECK_GT(params_.limits.servo_period_s, 0.0);
+  const double h = params_.limits.servo_period_s / params_.substeps;
+  const double h_per_m = h / params_.mass_kg;
+  for (int gripping = 0; gripping < 2; ++gripping) {
+    const double k = gripping ? params_.hand.stiffness_N_per_m : 0.0;
+    const double c = gripping ? params_.hand.damping_Ns_per_m : 0.0;
+    plans_[gripping] = SubstepPlan::build({params_.substeps, h, k * h_per_m, (params_.damping_Ns_per_m + c) * h_per_m,
+                                           params_.coulomb_friction_N * h_per_m});
+  }
   state_.position_m = params_.home_position_m;
   state_.force_limit_N = params_.limits.peak_force_N;
   hand_target_m_ = params_.home_position_m;
@@ -89,48 +98,30 @@ void SimulatedTouch::end_tick(const engine::ForceCommand& command) noexcept {
   state_.applied_force_N = force_N;
   state_.force_limit_N = limit_N;
 
-  const int n = params_.substeps;
-  const double h = T / n;
+  // The substeps, axis by axis (touch_substeps.hpp): every force pre-scaled
+  // by h/m, the hand's pull toward its target taken at each mid-substep (the
+  // target moves linearly, so that term does too).
+  const SubstepPlan& plan = plans_[params_.hand.gripping ? 1 : 0];
+  const double h = plan.coefficients().h_s;
   const double h_per_m = h / params_.mass_kg;  // [s/kg] velocity change per newton over a substep
-  const double b = params_.damping_Ns_per_m;
-  // A substep's velocity change, every force already times h/m (once per
-  // tick, not per substep): dv = a_i - kx x - kv v - f dir. a_i holds the
-  // motor force and the hand's pull toward its target at mid-substep (the
-  // target moves linearly, so a_i does too); kx and kv are the grip spring
-  // and the damping, the mechanism's and the grip's; f is the Coulomb friction.
-  const HandParams& hand = params_.hand;
-  const double k = hand.gripping ? hand.stiffness_N_per_m : 0.0;
-  const double c = hand.gripping ? hand.damping_Ns_per_m : 0.0;
-  const double kx = k * h_per_m, kv = (b + c) * h_per_m, f = params_.coulomb_friction_N * h_per_m;
+  const double k = params_.hand.gripping ? params_.hand.stiffness_N_per_m : 0.0;
+  const double c = params_.hand.gripping ? params_.hand.damping_Ns_per_m : 0.0;
   const glm::dvec3 a0 =
       (force_N + c * hand_target_velocity_m_per_s_ + k * (hand_target_m_ + hand_target_velocity_m_per_s_ * (0.5 * h))) *
       h_per_m;
   const glm::dvec3 a_step = (k * h * h_per_m) * hand_target_velocity_m_per_s_;
-  glm::dvec3 x = state_.position_m;
-  glm::dvec3 v = state_.velocity_m_per_s;
-  double work_J = state_.motor_work_J, v2_sum = 0.0;
-  for (int i = 0; i < n; ++i) {
-    const glm::dvec3 a = a0 + a_step * static_cast<double>(i);
-    glm::dvec3 v_new;
-    for (int axis = 0; axis < 3; ++axis) {
-      // Coulomb friction per axis: it opposes sliding, holds a stuck axis
-      // while the other forces are below it, and never reverses the motion
-      // it brakes. The x term last: it is the loop-carried chain.
-      const double va0 = v[axis];
-      const double dv = (a[axis] - kv * va0) - kx * x[axis];  // the other forces' velocity change
-      const bool held = std::fabs(dv) <= f;
-      const double dir = va0 != 0.0 ? (va0 > 0.0 ? 1.0 : -1.0) : (dv > 0.0 ? 1.0 : -1.0);
-      const double va = (va0 - f * dir) + dv;
-      v_new[axis] = held && (va0 == 0.0 || va * va0 < 0.0) ? 0.0 : va;
-    }
-    const glm::dvec3 dx = v_new * h;  // semi-implicit Euler
-    work_J += glm::dot(force_N, dx);
-    v2_sum += glm::dot(v_new, v_new);
-    x += dx;
-    v = v_new;
+  const glm::dvec3 x0 = state_.position_m;
+  glm::dvec3 x, v;
+  double v2_sum = 0.0;
+  for (int axis = 0; axis < 3; ++axis) {
+    const SubstepPlan::Axis r = plan.advance(x0[axis], state_.velocity_m_per_s[axis], a0[axis], a_step[axis]);
+    x[axis] = r.x_m;
+    v[axis] = r.v_m_per_s;
+    v2_sum += r.v2_sum;
   }
-  state_.motor_work_J = work_J;
-  state_.damping_loss_J += b * v2_sum * h;
+  // The motor's work over the period: F is held, so it is F . (x_end - x_start).
+  state_.motor_work_J += glm::dot(force_N, x - x0);
+  state_.damping_loss_J += params_.damping_Ns_per_m * v2_sum * h;
   state_.position_m = x;
   state_.velocity_m_per_s = v;
 

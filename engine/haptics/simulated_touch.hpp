@@ -16,6 +16,7 @@
 #include <glm/vec3.hpp>
 
 #include "engine/haptics/device.hpp"
+#include "engine/haptics/touch_substeps.hpp"
 
 namespace heritage::engine::haptics {
 
@@ -104,6 +105,7 @@ class SimulatedTouch final : public Device {
   Measurement measure() const noexcept;
 
   SimulatedTouchParams params_;
+  std::array<SubstepPlan, 2> plans_;  // the substeps' linear map, letting go [0] and gripping [1]
   double thermal_decay_ = 1.0;  // exp(-servo period / thermal time constant), once: the tick's exp is constant
   PlantState state_;
   glm::dvec3 hand_target_m_{0.0};
