@@ -26,11 +26,18 @@ class MouseMapping {
   // depth (the wheel). dt_s: the servo period, for the velocity.
   engine::DeviceSample sample(const glm::dvec3& hand_m, double time_s, std::uint64_t tick, std::uint32_t buttons,
                               double dt_s) {
-    const glm::dvec3 q{quantize(hand_m.x, kPlaneResolution_m), quantize(hand_m.y, kWheelStep_m),
-                       quantize(hand_m.z, kPlaneResolution_m)};
+    // Multiplications by the reciprocals, not divisions: the quotient moves by
+    // an ulp at most, which changes a step only at an exact half step.
+    const glm::dvec3 q{round_half_away(hand_m.x * kPerPlaneStep) * kPlaneResolution_m,
+                       round_half_away(hand_m.y * kPerWheelStep) * kWheelStep_m,
+                       round_half_away(hand_m.z * kPerPlaneStep) * kPlaneResolution_m};
+    if (dt_s != dt_s_) {
+      dt_s_ = dt_s;
+      per_dt_ = 1.0 / dt_s;
+    }
     engine::DeviceSample s;
     s.position_m = q;
-    s.velocity_m_per_s = have_last_ ? (q - last_m_) / dt_s : glm::dvec3(0.0);
+    s.velocity_m_per_s = have_last_ ? (q - last_m_) * per_dt_ : glm::dvec3(0.0);
     s.time_s = time_s;
     s.tick = tick;
     s.buttons = buttons;
@@ -40,8 +47,11 @@ class MouseMapping {
   }
 
  private:
+  static constexpr double kPerPlaneStep = 1.0 / kPlaneResolution_m;  // [1/m]
+  static constexpr double kPerWheelStep = 1.0 / kWheelStep_m;        // [1/m]
   glm::dvec3 last_m_{0.0};
   bool have_last_ = false;
+  double dt_s_ = 0.0, per_dt_ = 0.0;  // the last servo period and its reciprocal
 };
 
 }  // namespace heritage::engine::haptics

@@ -44,6 +44,7 @@ SimulatedTouch::SimulatedTouch(const SimulatedTouchParams& params)
   CHECK_GE(params_.transport_delay_ticks, 0);
   CHECK_LE(params_.transport_delay_ticks, kMaxDelay);
   CHECK_GT(params_.limits.servo_period_s, 0.0);
+  per_period_ = 1.0 / params_.limits.servo_period_s;
   const double h = params_.limits.servo_period_s / params_.substeps;
   const double h_per_m = h / params_.mass_kg;
   for (int gripping = 0; gripping < 2; ++gripping) {
@@ -77,7 +78,7 @@ engine::DeviceSample SimulatedTouch::begin_tick() noexcept {
   s.position_m = m.position_m;
   // Backward difference of the reported (quantized, delayed) positions, as a
   // device driver estimates velocity from its encoders.
-  if (have_last_reported_) s.velocity_m_per_s = (m.position_m - last_reported_position_m_) / params_.limits.servo_period_s;
+  if (have_last_reported_) s.velocity_m_per_s = (m.position_m - last_reported_position_m_) * per_period_;
   last_reported_position_m_ = m.position_m;
   have_last_reported_ = true;
   s.buttons = buttons_;

@@ -137,7 +137,7 @@ class TremorTrack {
   }
 
  private:
-  static constexpr int kExactTicks = 64;
+  static constexpr int kExactTicks = 256;
   static constexpr double kSameTick_s = 1e-12;  // [s] t within this of the previous t + dt is the next tick
   const Tremor& tremor_;
   std::array<double, 9> sin_{}, cos_{}, step_sin_{}, step_cos_{};
