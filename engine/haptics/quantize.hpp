@@ -1,7 +1,7 @@
-// An encoder's or a mouse's quantization of a position to its resolution:
-// round half away from zero, as std::round, inline. Without SSE4.1 (the
-// Debian baseline) std::round is a libm call, and a haptic tick makes three
-// to six of them (2 % of a power-sim replicate).
+// The rounding of an encoder's counts and a mouse's steps (SimulatedTouch,
+// MouseMapping): half away from zero, as std::round, inline. Without SSE4.1
+// (the Debian baseline) std::round is a libm call, and a haptic tick makes
+// three to six of them (2 % of a power-sim replicate).
 #pragma once
 
 #include <cmath>
@@ -18,11 +18,6 @@ inline double round_half_away(double x) noexcept {
   if (!(std::fabs(x) < 0x1p52)) return x;  // already integral (|x| >= 2^52), or inf, or NaN
   const double r = static_cast<double>(static_cast<std::int64_t>(x + std::copysign(0.49999999999999994, x)));
   return std::copysign(r, x);  // -0.3 rounds to -0.0, as std::round's
-}
-
-// x to the nearest multiple of resolution_m; x itself for a resolution <= 0.
-inline double quantize(double x_m, double resolution_m) noexcept {
-  return resolution_m > 0.0 ? round_half_away(x_m / resolution_m) * resolution_m : x_m;
 }
 
 }  // namespace heritage::engine::haptics

@@ -45,6 +45,7 @@ SimulatedTouch::SimulatedTouch(const SimulatedTouchParams& params)
   CHECK_LE(params_.transport_delay_ticks, kMaxDelay);
   CHECK_GT(params_.limits.servo_period_s, 0.0);
   per_period_ = 1.0 / params_.limits.servo_period_s;
+  per_count_ = params_.encoder_resolution_m > 0.0 ? 1.0 / params_.encoder_resolution_m : 0.0;
   const double h = params_.limits.servo_period_s / params_.substeps;
   const double h_per_m = h / params_.mass_kg;
   for (int gripping = 0; gripping < 2; ++gripping) {
@@ -63,7 +64,14 @@ SimulatedTouch::SimulatedTouch(const SimulatedTouchParams& params)
 SimulatedTouch::Measurement SimulatedTouch::measure() const noexcept {
   const double r = params_.encoder_resolution_m;
   Measurement m;
-  m.position_m = {quantize(state_.position_m.x, r), quantize(state_.position_m.y, r), quantize(state_.position_m.z, r)};
+  if (r > 0.0) {
+    // Counts by the reciprocal, as the mouse's steps (MouseMapping).
+    m.position_m = {round_half_away(state_.position_m.x * per_count_) * r,
+                    round_half_away(state_.position_m.y * per_count_) * r,
+                    round_half_away(state_.position_m.z * per_count_) * r};
+  } else {
+    m.position_m = state_.position_m;
+  }
   m.time_s = state_.time_s;
   m.tick = state_.tick;
   return m;

@@ -107,6 +107,7 @@ class SimulatedTouch final : public Device {
   SimulatedTouchParams params_;
   std::array<SubstepPlan, 2> plans_;  // the substeps' linear map, letting go [0] and gripping [1]
   double per_period_ = 1.0;     // 1 / servo period, for the encoder velocity
+  double per_count_ = 0.0;      // [1/m] 1 / encoder resolution (0: no quantization)
   double thermal_decay_ = 1.0;  // exp(-servo period / thermal time constant), once: the tick's exp is constant
   PlantState state_;
   glm::dvec3 hand_target_m_{0.0};

@@ -36,12 +36,5 @@ TEST_F(QuantizeTest, RoundsAsStdRoundOnTheHardCases) {
   for (double x : xs) EXPECT_TRUE(same_bits(round_half_away(x), std::round(x))) << x;
 }
 
-TEST_F(QuantizeTest, QuantizesToTheResolutionAndPassesThroughWithoutOne) {
-  EXPECT_EQ(quantize(0.123456, 0.001), std::round(0.123456 / 0.001) * 0.001);
-  EXPECT_EQ(quantize(-0.0000274, 0.055e-3), std::round(-0.0000274 / 0.055e-3) * 0.055e-3);
-  EXPECT_EQ(quantize(0.123456, 0.0), 0.123456);
-  EXPECT_EQ(quantize(0.123456, -1.0), 0.123456);
-}
-
 }  // namespace
 }  // namespace heritage::engine::haptics
