@@ -6,7 +6,9 @@
 // continuous force) and by a hand: a spring-damper pulling the tip toward a
 // target that the simulated participant moves. The reported sample is
 // encoder-quantized and arrives a configurable number of ticks late. It is a
-// lumped Cartesian model, not the Touch's arm kinematics.
+// lumped Cartesian model, not the Touch's arm kinematics. Each servo period
+// is `substeps` semi-implicit Euler steps, taken as one tabulated linear map
+// while an axis slides one way (touch_substeps.hpp).
 #pragma once
 
 #include <array>
