@@ -122,6 +122,75 @@ TEST_F(SimulatedTouchTest, HandPullsTheTipToItsTarget) {
   EXPECT_NEAR(touch.plant().position_m.z, 0.01, 0.02 / 200.0 + 1e-6);
 }
 
+// The plant's substeps as first written: forces in newtons, one substep at
+// a time, the friction rule per axis. The tabulated map must follow it.
+struct ReferencePlant {
+  glm::dvec3 x{0.0}, v{0.0};
+  double work_J = 0.0, loss_J = 0.0;
+  void period(const SimulatedTouchParams& p, const glm::dvec3& force_N, const glm::dvec3& target_m,
+              const glm::dvec3& target_v_m_per_s) {
+    const int n = p.substeps;
+    const double h = p.limits.servo_period_s / n, h_per_m = h / p.mass_kg, b = p.damping_Ns_per_m;
+    const double fc = p.coulomb_friction_N;
+    for (int i = 0; i < n; ++i) {
+      glm::dvec3 other = force_N - b * v;
+      if (p.hand.gripping) {
+        const glm::dvec3 target = target_m + target_v_m_per_s * ((i + 0.5) * h);
+        other += p.hand.stiffness_N_per_m * (target - x) + p.hand.damping_Ns_per_m * (target_v_m_per_s - v);
+      }
+      glm::dvec3 v_new;
+      for (int a = 0; a < 3; ++a) {
+        if (v[a] == 0.0 && std::fabs(other[a]) <= fc) {
+          v_new[a] = 0.0;
+          continue;
+        }
+        const double dir = v[a] != 0.0 ? (v[a] > 0.0 ? 1.0 : -1.0) : (other[a] > 0.0 ? 1.0 : -1.0);
+        const double va = v[a] + (other[a] - fc * dir) * h_per_m;
+        v_new[a] = (v[a] != 0.0 && va * v[a] < 0.0 && std::fabs(other[a]) <= fc) ? 0.0 : va;
+      }
+      const glm::dvec3 dx = v_new * h;
+      work_J += glm::dot(force_N, dx);
+      loss_J += b * glm::dot(v_new, v_new) * h;
+      x += dx;
+      v = v_new;
+    }
+  }
+};
+
+TEST_F(SimulatedTouchTest, FollowsTheSubstepByStepPlantThroughGripsReleasesStopsAndReversals) {
+  SimulatedTouchParams p;
+  p.encoder_resolution_m = 0.0;
+  SimulatedTouch touch(p);
+  ReferencePlant ref;
+  double max_dx_m = 0.0, max_dv_m_per_s = 0.0;
+  for (int k = 0; k < 6000; ++k) {
+    const double t = 1e-3 * k;
+    // The hand sweeps each axis at its own rate, lets go for 0.3 s every
+    // 1.5 s, and the motor pushes below its continuous rating, so neither
+    // saturation nor the thermal derating acts.
+    const glm::dvec3 target_m{0.02 * std::sin(2 * M_PI * 1.3 * t), 0.01 * std::sin(2 * M_PI * 0.4 * t) + 0.002,
+                              0.004 * std::sin(2 * M_PI * 9.5 * t)};
+    const glm::dvec3 target_v{0.02 * 2 * M_PI * 1.3 * std::cos(2 * M_PI * 1.3 * t),
+                              0.01 * 2 * M_PI * 0.4 * std::cos(2 * M_PI * 0.4 * t),
+                              0.004 * 2 * M_PI * 9.5 * std::cos(2 * M_PI * 9.5 * t)};
+    const glm::dvec3 force_N{0.3 * std::cos(2 * M_PI * 0.7 * t), 0.0, 0.2 * std::sin(2 * M_PI * 3.1 * t)};
+    const bool gripping = std::fmod(t, 1.5) < 1.2;
+    touch.set_gripping(gripping);
+    p.hand.gripping = gripping;
+    touch.set_hand_target(target_m, target_v);
+    (void)touch.begin_tick();
+    touch.end_tick(engine::ForceCommand{force_N});
+    ref.period(p, force_N, target_m, target_v);
+    max_dx_m = std::max(max_dx_m, glm::length(touch.plant().position_m - ref.x));
+    max_dv_m_per_s = std::max(max_dv_m_per_s, glm::length(touch.plant().velocity_m_per_s - ref.v));
+  }
+  EXPECT_LT(max_dx_m, 1e-12);      // rounding, over 6 s
+  EXPECT_LT(max_dv_m_per_s, 1e-9);
+  EXPECT_NEAR(touch.plant().motor_work_J, ref.work_J, 1e-9 * std::fabs(ref.work_J) + 1e-15);
+  EXPECT_NEAR(touch.plant().damping_loss_J, ref.loss_J, 1e-9 * ref.loss_J);
+  EXPECT_GT(ref.loss_J, 0.0);
+}
+
 double trajectory_error(int substeps) {
   auto run = [](int n) {
     SimulatedTouchParams p;
