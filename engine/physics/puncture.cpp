@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <glm/geometric.hpp>
+
 namespace heritage::engine::physics {
 
 std::string_view puncture_phase_name(PuncturePhase phase) {
@@ -43,15 +45,11 @@ glm::dvec3 on_plane(const HoopSpec& hoop, glm::dvec2 plane) {
   return {hoop.center_m.x + plane.x, hoop.center_m.y, hoop.center_m.z + plane.y};
 }
 
-// Fabric-plane lengths in metres: plain sqrt, no overflow to guard against
-// (std::hypot's guarded path is a per-tick cost).
-double len(glm::dvec2 v) { return std::sqrt(v.x * v.x + v.y * v.y); }
-
 int find_hole(const PunctureState& s, glm::dvec2 at, double radius) {
   int best = -1;
   double best_d = radius;
   for (std::size_t i = 0; i < s.holes.size(); ++i) {
-    const double d = len(s.holes[i] - at);
+    const double d = glm::length(s.holes[i] - at);
     if (d <= best_d) {
       best = static_cast<int>(i);
       best_d = d;
@@ -78,14 +76,14 @@ double axial_friction(const PunctureParams& p, PunctureState& s, double tip_y) {
 glm::dvec2 lateral_hold(const PunctureParams& p, PunctureState& s, glm::dvec2 plane, glm::dvec2 velocity) {
   if (p.lateral_stiffness_N_per_m <= 0) return glm::dvec2(0.0);
   glm::dvec2 e = plane - s.contact_m;
-  const double el = len(e);
+  const double el = glm::length(e);
   const double max_e = p.lateral_max_force_N / p.lateral_stiffness_N_per_m;
   if (el > max_e) {
     s.contact_m = plane - e * (max_e / el);
     e = plane - s.contact_m;
   }
   glm::dvec2 f = -p.lateral_stiffness_N_per_m * e - p.lateral_damping_Ns_per_m * velocity;
-  const double fl = len(f);
+  const double fl = glm::length(f);
   if (fl > p.lateral_max_force_N && fl > 0) f *= p.lateral_max_force_N / fl;
   return f;
 }
@@ -124,7 +122,7 @@ PunctureStep puncture_step(const HoopSpec& hoop, PunctureState& s, const glm::dv
     const double span = now.depth - prev.depth;
     const double t0 = span > 0 ? std::clamp(-prev.depth / span, 0.0, 1.0) : 1.0;
     const glm::dvec2 crossing = prev.plane + t0 * (now.plane - prev.plane);
-    if (len(crossing) >= hoop.radius_m) {
+    if (glm::length(crossing) >= hoop.radius_m) {
       enter(PuncturePhase::under);
     } else if (const int h = find_hole(s, crossing, p.hole_radius_m); h >= 0) {
       // Re-entry: the needle finds the hole, no yield (Eq. 6 at once).
@@ -145,7 +143,7 @@ PunctureStep puncture_step(const HoopSpec& hoop, PunctureState& s, const glm::dv
   if (s.phase == PuncturePhase::deformation) {
     if (now.depth <= 0) {
       enter(PuncturePhase::approach);
-    } else if (len(now.plane) >= hoop.radius_m) {
+    } else if (glm::length(now.plane) >= hoop.radius_m) {
       enter(PuncturePhase::under);
     } else {
       s.contact_m = now.plane;

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include <glm/geometric.hpp>
+
 #include "common/check.hpp"
 
 namespace heritage::engine::physics {
@@ -48,12 +50,6 @@ glm::dvec2 closest_on_segment(glm::dvec2 a, glm::dvec2 b, glm::dvec2 q, double& 
   return a + t * ab;
 }
 
-// Per-tick lengths in the meridian plane. The coordinates are metres, far
-// from where x^2 + y^2 could overflow or underflow, so plain sqrt serves:
-// std::hypot's guarded, correctly rounded path cost 5 % of a power-sim
-// replicate. The two differ by at most an ulp or so.
-double norm(double x, double y) { return std::sqrt(x * x + y * y); }
-double dist(glm::dvec2 a, glm::dvec2 b) { return norm(a.x - b.x, a.y - b.y); }
 
 }  // namespace
 
@@ -149,7 +145,10 @@ int VaseSurface::StepIndex::last_at_or_below(double x) const {
 
 glm::dvec2 VaseSurface::to_meridian(const glm::dvec3& p) const {
   const glm::dvec3 r = p - base_center_m_;
-  return {norm(r.x, r.z), r.y};
+  // glm::length, sqrt(x^2 + z^2): metre-scale values, nothing to overflow.
+  // std::hypot's guarded, correctly rounded path cost 5 % of a power-sim
+  // replicate; the two differ by an ulp.
+  return {glm::length(glm::dvec2(r.x, r.z)), r.y};
 }
 
 double VaseSurface::radius_at(double h) const {
@@ -172,7 +171,7 @@ VaseSurface::Closest VaseSurface::closest_local(glm::dvec2 q, int start_edge) co
   int e = std::clamp(start_edge, 0, edge_count() - 1);
   double t = 0;
   glm::dvec2 c = closest_on_segment(boundary_[e], boundary_[e + 1], q, t);
-  double d = dist(c, q);
+  double d = glm::distance(c, q);
   // Descend along the polyline only through a vertex: while the closest point
   // is interior to the current edge, the proxy stays there (god-object history).
   for (int guard = 0; guard < edge_count(); ++guard) {
@@ -182,7 +181,7 @@ VaseSurface::Closest VaseSurface::closest_local(glm::dvec2 q, int start_edge) co
     if (next < 0) break;
     double tn = 0;
     const glm::dvec2 cn = closest_on_segment(boundary_[next], boundary_[next + 1], q, tn);
-    const double dn = dist(cn, q);
+    const double dn = glm::distance(cn, q);
     if (!(dn < d - 1e-15)) break;
     e = next;
     c = cn;
@@ -197,7 +196,7 @@ VaseSurface::Closest VaseSurface::closest_global(glm::dvec2 q) const {
   for (int e = 0; e < edge_count(); ++e) {
     double t = 0;
     const glm::dvec2 c = closest_on_segment(boundary_[e], boundary_[e + 1], q, t);
-    const double d = dist(c, q);
+    const double d = glm::distance(c, q);
     if (d < best.distance_m) best = Closest{c, e, d};
   }
   return best;
@@ -236,7 +235,7 @@ std::optional<VaseSurface::Hit> VaseSurface::first_hit(const glm::dvec3& from, c
     int e = std::clamp(side_heights_.last_at_or_below(y0), first, last);
     while (e > first && boundary_[static_cast<std::size_t>(e)].y >= y0) --e;
     while (e < last && boundary_[static_cast<std::size_t>(e) + 1].y < y0) ++e;
-    for (; e <= last_side_edge() && boundary_[e].y <= y1; ++e) {
+    for (; e <= last && boundary_[e].y <= y1; ++e) {
       const glm::dvec2 p0 = boundary_[e], p1 = boundary_[e + 1];
       const double m = (p1.x - p0.x) / (p1.y - p0.y);
       const double c0 = p0.x + m * (a.y - p0.y), c1 = m * d.y;  // rho_surface(t) = c0 + c1 t
@@ -274,7 +273,7 @@ double VaseSurface::side_arc_m(int edge, glm::dvec2 point) const {
   if (edge < first_side_edge()) return 0.0;
   if (edge > last_side_edge()) return side_arc_.back();
   const std::size_t k = static_cast<std::size_t>(edge - 1);
-  return side_arc_[k] + dist(point, boundary_[static_cast<std::size_t>(edge)]);
+  return side_arc_[k] + glm::distance(point, boundary_[static_cast<std::size_t>(edge)]);
 }
 
 glm::dvec2 VaseSurface::side_point_at_arc(double arc) const {
