@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include <glm/vec3.hpp>
 
@@ -51,7 +52,9 @@ class MouseMapping {
   static constexpr double kPerWheelStep = 1.0 / kWheelStep_m;        // [1/m]
   glm::dvec3 last_m_{0.0};
   bool have_last_ = false;
-  double dt_s_ = 0.0, per_dt_ = 0.0;  // the last servo period and its reciprocal
+  // The last servo period and its reciprocal (NaN: none yet, so any first
+  // period, 0 included, is taken as given: 1/0 gives the velocity 1/0 gave).
+  double dt_s_ = std::numeric_limits<double>::quiet_NaN(), per_dt_ = 0.0;
 };
 
 }  // namespace heritage::engine::haptics

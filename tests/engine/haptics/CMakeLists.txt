@@ -17,6 +17,7 @@ heritage_add_test_suite(heritage_haptics_tests
     device_limits_test.cpp
     simulated_touch_test.cpp
     quantize_test.cpp
+    mouse_mapping_test.cpp
     touch_substeps_test.cpp
     safety_test.cpp
     passivity_test.cpp
